@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>rot_convert</name>
+  <version>0.1.0</version>
+  <description>
+    Converts 3-D rotations between quaternions, rotation matrices, Euler/fixed angles (all 24
+    conventions), Rodrigues (Gibbs) vectors, rotation vectors, modified Rodrigues parameters and
+    axis-angle: a ROS-free core library, a converter node for topics and a conversion service.
+  </description>
+  <maintainer email="rot-convert@example.com">rot_convert developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rot_convert_interfaces</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

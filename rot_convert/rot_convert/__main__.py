@@ -1,0 +1,7 @@
+"""`python -m rot_convert [--ros-args ...]` starts the converter node."""
+
+import sys
+
+from rot_convert.ros.node import main
+
+sys.exit(main())

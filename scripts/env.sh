@@ -1,0 +1,10 @@
+# Source this file (bash) for a shell with rot_convert's environment: the project's .venv and
+# colcon's install space, so `python -m rot_convert`, `rot-convert` and
+# `from rot_convert_interfaces.srv import ConvertRotation` work. Run scripts/setup once first.
+_rot_convert_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck disable=SC1091
+source "$_rot_convert_root/.venv/bin/activate"
+# shellcheck disable=SC1091
+source "$_rot_convert_root/install/setup.bash"
+export PATH="$_rot_convert_root/install/rot_convert/lib/rot_convert:$PATH"
+unset _rot_convert_root
