@@ -1,0 +1,94 @@
+"""
+Axis-angle: 4 values [ax, ay, az, angle], unit axis, angle in [0, pi] (or [0, 180] degrees).
+
+Input axes of any non-zero length are normalised (overflow-safe); a zero axis is an error; any
+finite angle is accepted. The identity is returned as [1, 0, 0, 0]. The angle is
+2 atan2(|xyz|, w) and the axis xyz / |xyz| from the quaternion, so both stay accurate near 0 and
+near 180 degrees (where R - R^T vanishes).
+
+"""
+
+import math
+
+import numpy as np
+
+from rot_convert.core.errors import ConversionError
+from rot_convert.core.quaternion import canonical, canonical_rows, clean
+
+_hypot = math.hypot
+_sin = math.sin
+_cos = math.cos
+_atan2 = math.atan2
+D2R = math.pi / 180.0
+R2D = 180.0 / math.pi
+
+_ZERO_AXIS = 'axis_angle has a zero axis (norm 0); the axis must be a non-zero 3-vector'
+
+
+def to_quat(values, conv, degrees):
+    """Axis-angle (ax, ay, az, angle) -> canonical unit quaternion (x, y, z, w)."""
+    try:
+        ax, ay, az, angle = values
+        n = _hypot(ax, ay, az)
+        if n * 0.0 + angle * 0.0 != 0.0:
+            raise ValueError
+    except (TypeError, ValueError):
+        ax, ay, az, angle = clean(values, 4, 'axis_angle')
+        n = _hypot(ax, ay, az)
+    if not 1e-150 < n < 1e150:
+        big = max(abs(ax), abs(ay), abs(az))
+        if big == 0.0:
+            raise ConversionError(_ZERO_AXIS)
+        ax, ay, az = ax / big, ay / big, az / big
+        n = _hypot(ax, ay, az)
+    if degrees:
+        angle *= D2R
+    h = 0.5 * angle
+    s = _sin(h) / n
+    return canonical(ax * s, ay * s, az * s, _cos(h))
+
+
+def from_quat(q, conv, degrees):
+    """Canonical unit quaternion -> [ax, ay, az, angle], angle in [0, pi]."""
+    x, y, z, w = q
+    s = _hypot(x, y, z)
+    if s == 0.0:
+        return [1.0, 0.0, 0.0, 0.0]
+    angle = 2.0 * _atan2(s, w)
+    if degrees:
+        angle *= R2D
+    return [x / s, y / s, z / s, angle]
+
+
+def to_quat_batch(arr, conv, degrees):
+    """(N, 4) axis-angles -> (N, 4) canonical unit quaternions."""
+    axis = arr[:, :3]
+    n = np.hypot(np.hypot(axis[:, 0], axis[:, 1]), axis[:, 2])
+    bad = ~((n > 1e-150) & (n < 1e150))
+    if bad.any():
+        big = np.max(np.abs(axis[bad]), axis=1)
+        if (big == 0.0).any():
+            row = int(np.flatnonzero(bad)[np.flatnonzero(big == 0.0)[0]])
+            raise ConversionError('row %d: %s' % (row, _ZERO_AXIS))
+        axis = axis.copy()
+        axis[bad] /= big[:, None]
+        n = np.hypot(np.hypot(axis[:, 0], axis[:, 1]), axis[:, 2])
+    angle = arr[:, 3] * D2R if degrees else arr[:, 3]
+    h = 0.5 * angle
+    q = np.empty((arr.shape[0], 4))
+    q[:, :3] = axis * (np.sin(h) / n)[:, None]
+    q[:, 3] = np.cos(h)
+    return canonical_rows(q)
+
+
+def from_quat_batch(q, conv, degrees):
+    """(N, 4) canonical unit quaternions -> (N, 4) axis-angles."""
+    xyz = q[:, :3]
+    s = np.hypot(np.hypot(xyz[:, 0], xyz[:, 1]), xyz[:, 2])
+    zero = s == 0.0
+    out = np.empty((q.shape[0], 4))
+    with np.errstate(divide='ignore', invalid='ignore'):
+        out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), xyz / s[:, None])
+    angle = 2.0 * np.arctan2(s, q[:, 3])
+    out[:, 3] = angle * R2D if degrees else angle
+    return out

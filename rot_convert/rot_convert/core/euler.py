@@ -1,0 +1,303 @@
+"""
+Euler angles (a, b, c) in any of the 24 conventions of :mod:`rot_convert.core.conventions`.
+
+Angles are given and returned in the order the convention names them. Output ranges: a and c in
+(-pi, pi] (-pi is folded to +pi), b in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper Euler).
+With ``degrees=True`` the same ranges hold in degrees.
+
+Quaternion -> Euler uses the direct method of Bernardes and Viollet (2022, PLoS ONE 17(11):
+e0276302), derived here for the intrinsic form q = q_i(a) q_j(b) q_k(c) with half angles
+A, B, C and e_i e_j = eps e_m:
+
+- proper (k = i): w = cos B cos(A+C), q_i = cos B sin(A+C), q_j = sin B cos(A-C),
+  eps q_m = sin B sin(A-C);
+- Tait-Bryan: with C' = eps C, w + q_j = (cos B + sin B) cos(A+C'),
+  q_i + eps q_k = (cos B + sin B) sin(A+C'), w - q_j = (cos B - sin B) cos(A-C'),
+  q_i - eps q_k = (cos B - sin B) sin(A-C').
+
+So b comes from atan2 of two hypots (never asin) and A +- C from two atan2 calls; all are
+well conditioned. At gimbal lock one of the two hypots vanishes and only A + C or A - C is
+defined. Only at an *exact* lock (the vanishing hypot <= :data:`EXACT_LOCK`, i.e. b within about
+1e-15 rad of the lock) the undefined half is chosen so that the third angle is 0 and the whole
+angle goes into the first; anywhere else nothing is snapped: the angles are computed as they
+are and reproduce the rotation to rounding error.
+
+"""
+
+import math
+
+import numpy as np
+
+from rot_convert.core.conventions import _DEFAULT, parse_convention
+from rot_convert.core.errors import ConversionError
+from rot_convert.core.quaternion import canonical, canonical_rows, clean
+
+_atan2 = math.atan2
+_hypot = math.hypot
+_sin = math.sin
+_cos = math.cos
+PI = math.pi
+TAU = 2.0 * math.pi
+HALF_PI = 0.5 * math.pi
+D2R = math.pi / 180.0
+R2D = 180.0 / math.pi
+
+#: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact.
+EXACT_LOCK = 4.0 * 2.220446049250313e-16
+
+#: Radians. is_gimbal_lock() reports a lock when the middle angle is this close to it. The first
+#: and third angles individually have an error of about 1e-16 / d at a distance d from the lock
+#: (only their sum or difference is well defined); at d = 1e-9 that is 1e-7 rad, coarser than a
+#: float32 angle, so below this distance the split into a and c carries no reliable information.
+GIMBAL_LOCK_TOLERANCE = 1e-9
+
+
+def _conv(convention):
+    if convention is None:
+        return _DEFAULT
+    return parse_convention(convention)
+
+
+def to_quat(values, conv, degrees):
+    """Euler angles (a, b, c) -> canonical unit quaternion (x, y, z, w)."""
+    try:
+        a, b, c = values
+        if a * 0.0 + b * 0.0 + c * 0.0 != 0.0:
+            raise ValueError
+    except (TypeError, ValueError):
+        a, b, c = clean(values, 3, 'euler')
+    if degrees:
+        a *= D2R
+        b *= D2R
+        c *= D2R
+    if conv.extrinsic:
+        a, c = c, a
+    ha = 0.5 * a
+    hb = 0.5 * b
+    hc = 0.5 * c
+    q = [0.0, 0.0, 0.0, 0.0]
+    if conv.proper:
+        cb = _cos(hb)
+        sb = _sin(hb)
+        s = ha + hc
+        d = ha - hc
+        q[3] = cb * _cos(s)
+        q[conv.i] = cb * _sin(s)
+        q[conv.j] = sb * _cos(d)
+        q[conv.m] = conv.eps * sb * _sin(d)
+    else:
+        ca, sa = _cos(ha), _sin(ha)
+        cb, sb = _cos(hb), _sin(hb)
+        cc, sc = _cos(hc), _sin(hc)
+        e = conv.eps
+        q[3] = ca * cb * cc - e * sa * sb * sc
+        q[conv.i] = sa * cb * cc + e * ca * sb * sc
+        q[conv.j] = ca * sb * cc - e * sa * cb * sc
+        q[conv.k] = ca * cb * sc + e * sa * sb * cc
+    return canonical(q[0], q[1], q[2], q[3])
+
+
+def from_quat(q, conv, degrees):
+    """Convert a unit quaternion (x, y, z, w) to [a, b, c] in range (Bernardes-Viollet)."""
+    w = q[3]
+    qi = q[conv.i]
+    qj = q[conv.j]
+    if conv.proper:
+        qm = conv.eps * q[conv.m]
+        hp = _hypot(w, qi)
+        hm = _hypot(qj, qm)
+        b = 2.0 * _atan2(hm, hp)
+        plus = _atan2(qi, w)
+        minus = _atan2(qm, qj)
+        ec = 1.0
+    else:
+        ec = conv.eps
+        qk = ec * q[conv.k]
+        pr = w + qj
+        pi_ = qi + qk
+        mr = w - qj
+        mi = qi - qk
+        hp = _hypot(pr, pi_)
+        hm = _hypot(mr, mi)
+        b = 2.0 * _atan2(hp, hm) - HALF_PI
+        plus = _atan2(pi_, pr)
+        minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus if conv.extrinsic else plus
+    elif hp <= EXACT_LOCK:
+        plus = -minus if conv.extrinsic else minus
+    a = plus + minus
+    c = ec * (plus - minus)
+    if conv.extrinsic:
+        a, c = c, a
+    if a > PI:
+        a -= TAU
+    elif a <= -PI:
+        a += TAU
+    if c > PI:
+        c -= TAU
+    elif c <= -PI:
+        c += TAU
+    if degrees:
+        a *= R2D
+        b *= R2D
+        c *= R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+# ---------------------------------------------------------------------------------------------
+# Arrays. The same formulas as above, vectorised; tests compare both on the same inputs.
+
+def _wrap_rows(a):
+    a = np.where(a > PI, a - TAU, a)
+    return np.where(a <= -PI, a + TAU, a)
+
+
+def to_quat_batch(arr, conv, degrees):
+    """(N, 3) Euler angles -> (N, 4) canonical unit quaternions."""
+    if degrees:
+        arr = arr * D2R
+    a, b, c = arr[:, 0], arr[:, 1], arr[:, 2]
+    if conv.extrinsic:
+        a, c = c, a
+    ha, hb, hc = 0.5 * a, 0.5 * b, 0.5 * c
+    q = np.empty((arr.shape[0], 4))
+    if conv.proper:
+        cb, sb = np.cos(hb), np.sin(hb)
+        s = ha + hc
+        d = ha - hc
+        q[:, 3] = cb * np.cos(s)
+        q[:, conv.i] = cb * np.sin(s)
+        q[:, conv.j] = sb * np.cos(d)
+        q[:, conv.m] = conv.eps * sb * np.sin(d)
+    else:
+        ca, sa = np.cos(ha), np.sin(ha)
+        cb, sb = np.cos(hb), np.sin(hb)
+        cc, sc = np.cos(hc), np.sin(hc)
+        e = conv.eps
+        q[:, 3] = ca * cb * cc - e * sa * sb * sc
+        q[:, conv.i] = sa * cb * cc + e * ca * sb * sc
+        q[:, conv.j] = ca * sb * cc - e * sa * cb * sc
+        q[:, conv.k] = ca * cb * sc + e * sa * sb * cc
+    return canonical_rows(q)
+
+
+def from_quat_batch(q, conv, degrees):
+    """(N, 4) unit quaternions -> (N, 3) Euler angles in range."""
+    w = q[:, 3]
+    qi = q[:, conv.i]
+    qj = q[:, conv.j]
+    if conv.proper:
+        qm = conv.eps * q[:, conv.m]
+        hp = np.hypot(w, qi)
+        hm = np.hypot(qj, qm)
+        b = 2.0 * np.arctan2(hm, hp)
+        plus = np.arctan2(qi, w)
+        minus = np.arctan2(qm, qj)
+        ec = 1.0
+    else:
+        ec = conv.eps
+        qk = ec * q[:, conv.k]
+        pr, pi_, mr, mi = w + qj, qi + qk, w - qj, qi - qk
+        hp = np.hypot(pr, pi_)
+        hm = np.hypot(mr, mi)
+        b = 2.0 * np.arctan2(hp, hm) - HALF_PI
+        plus = np.arctan2(pi_, pr)
+        minus = np.arctan2(mi, mr)
+    lock_m = hm <= EXACT_LOCK
+    lock_p = (hp <= EXACT_LOCK) & ~lock_m
+    sgn = -1.0 if conv.extrinsic else 1.0
+    minus = np.where(lock_m, sgn * plus, minus)
+    plus = np.where(lock_p, sgn * minus, plus)
+    a = plus + minus
+    c = ec * (plus - minus)
+    if conv.extrinsic:
+        a, c = c, a
+    out = np.empty((q.shape[0], 3))
+    out[:, 0] = _wrap_rows(a)
+    out[:, 1] = b
+    out[:, 2] = _wrap_rows(c)
+    if degrees:
+        out *= R2D
+        out[:, 0::2][out[:, 0::2] == -180.0] = 180.0
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Euler-specific helpers of the public API.
+
+def _angles(angles, degrees):
+    a, b, c = clean(angles, 3, 'euler')
+    if degrees:
+        a, b, c = a * D2R, b * D2R, c * D2R
+    return a, b, c
+
+
+def is_gimbal_lock(angles, convention, *, degrees=False, tolerance=GIMBAL_LOCK_TOLERANCE):
+    """
+    Tell whether Euler angles are within ``tolerance`` of gimbal lock.
+
+    Parameters
+    ----------
+    angles : sequence of 3 floats
+        (a, b, c) in the order the convention names them; radians unless ``degrees``.
+    convention : str or None
+        Any accepted spelling; None means the default ``sxyz``.
+    degrees : bool
+        Angles are in degrees.
+    tolerance : float
+        Radians (also when ``degrees`` is True). The lock is b = +-pi/2 (Tait-Bryan) or
+        b in {0, pi} (proper Euler), modulo 2 pi.
+
+    Returns
+    -------
+    bool
+        True when |cos b| (Tait-Bryan) or |sin b| (proper) <= sin(tolerance), i.e. b is within
+        ``tolerance`` of a lock, for any b (not only the principal range).
+
+    """
+    conv = _conv(convention)
+    _, b, _ = _angles(angles, degrees)
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError, OverflowError):
+        raise ConversionError('tolerance must be a number, got %r' % (tolerance,)) from None
+    if not tol >= 0.0:
+        raise ConversionError('tolerance must be >= 0, got %r' % (tolerance,))
+    limit = _sin(min(tol, HALF_PI))
+    off = abs(_sin(b)) if conv.proper else abs(_cos(b))
+    return off <= limit
+
+
+def euler_second_solution(angles, convention, *, degrees=False):
+    """
+    Return the other Euler triple describing the same rotation.
+
+    Tait-Bryan: (a + pi, pi - b, c + pi); proper Euler: (a + pi, -b, c + pi). The first and third
+    angles are wrapped into (-pi, pi]; the middle angle is *not* wrapped and lies outside the
+    principal range when the input was inside it (that is what makes it the second solution).
+    Degrees in and out when ``degrees`` is True.
+
+    """
+    conv = _conv(convention)
+    a, b, c = _angles(angles, degrees)
+    a += PI
+    c += PI
+    b = -b if conv.proper else PI - b
+    a = math.remainder(a, TAU)
+    c = math.remainder(c, TAU)
+    if a <= -PI:
+        a += TAU
+    if c <= -PI:
+        c += TAU
+    if degrees:
+        a, b, c = a * R2D, b * R2D, c * R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]

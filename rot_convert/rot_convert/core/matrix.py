@@ -1,0 +1,162 @@
+"""
+Rotation matrices: 9 values, row-major (r00, r01, r02, r10, ..., r22).
+
+An input matrix must be finite, orthonormal within :data:`ORTHONORMAL_TOLERANCE` (Frobenius norm
+of R^T R - I) and have det R > 0; otherwise ConversionError says how far off it is. Use
+:func:`rot_convert.core.ops.nearest_rotation` explicitly to repair a matrix.
+
+Matrix -> quaternion is Shepperd's method: the largest of (trace, r00, r11, r22) is the pivot, so
+the division is always by a number >= 1/2 (the plain trace formula fails near 180 degrees).
+
+"""
+
+import math
+
+import numpy as np
+
+from rot_convert.core.errors import ConversionError
+from rot_convert.core.quaternion import canonical, canonical_rows, clean
+
+_sqrt = math.sqrt
+
+#: Frobenius norm of R^T R - I above which an input matrix is rejected.
+ORTHONORMAL_TOLERANCE = 1e-6
+
+
+def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22):
+    """Return (||R^T R - I||_F, det R) for one matrix."""
+    # Columns dot products.
+    c00 = r00 * r00 + r10 * r10 + r20 * r20 - 1.0
+    c11 = r01 * r01 + r11 * r11 + r21 * r21 - 1.0
+    c22 = r02 * r02 + r12 * r12 + r22 * r22 - 1.0
+    c01 = r00 * r01 + r10 * r11 + r20 * r21
+    c02 = r00 * r02 + r10 * r12 + r20 * r22
+    c12 = r01 * r02 + r11 * r12 + r21 * r22
+    err = _sqrt(c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12))
+    det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+           + r02 * (r10 * r21 - r11 * r20))
+    return err, det
+
+
+def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22):
+    """Return an unnormalised quaternion (x, y, z, w) of a rotation matrix (Shepperd pivot)."""
+    trace = r00 + r11 + r22
+    if trace >= r00 and trace >= r11 and trace >= r22:
+        return (r21 - r12, r02 - r20, r10 - r01, 1.0 + trace)
+    if r00 >= r11 and r00 >= r22:
+        return (1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12)
+    if r11 >= r22:
+        return (r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20)
+    return (r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01)
+
+
+def check_matrix(values):
+    """Validate 9 row-major values as a rotation matrix; return them as floats."""
+    try:
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
+        err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
+        if not (err <= ORTHONORMAL_TOLERANCE and det > 0.0):
+            raise ValueError
+    except (TypeError, ValueError):
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')
+        err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
+        if not err <= ORTHONORMAL_TOLERANCE:
+            raise ConversionError(
+                'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
+                'use nearest_rotation() to repair it explicitly' % (err, ORTHONORMAL_TOLERANCE)
+            ) from None
+        if not det > 0.0:
+            raise ConversionError('matrix has det = %.6g <= 0: a reflection, not a rotation'
+                                  % det) from None
+    return r00, r01, r02, r10, r11, r12, r20, r21, r22
+
+
+def to_quat(values, conv, degrees):
+    """Rotation matrix (9 values, row-major) -> canonical unit quaternion (x, y, z, w)."""
+    x, y, z, w = shepperd(*check_matrix(values))
+    n = math.hypot(x, y, z, w)
+    return canonical(x / n, y / n, z / n, w / n)
+
+
+def from_quat(q, conv, degrees):
+    """Convert a unit quaternion (x, y, z, w) to 9 row-major matrix entries."""
+    x, y, z, w = q
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    return [
+        1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
+        2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
+        2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy),
+    ]
+
+
+# ---------------------------------------------------------------------------------------------
+# Arrays.
+
+def check_matrix_rows(arr):
+    """Validate an (N, 9) array of row-major matrices; raise naming the first bad row."""
+    m = arr.reshape(-1, 3, 3)
+    gram = np.einsum('nki,nkj->nij', m, m) - np.eye(3)
+    err = np.sqrt(np.einsum('nij,nij->n', gram, gram))
+    det = np.linalg.det(m) if len(m) else np.zeros(0)
+    bad = ~(err <= ORTHONORMAL_TOLERANCE)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ConversionError(
+            'matrix in row %d is not orthonormal: ||R^T R - I|| = %.3g > %.3g '
+            '(ORTHONORMAL_TOLERANCE); %d of %d rows fail'
+            % (row, err[row], ORTHONORMAL_TOLERANCE, int(bad.sum()), len(m)))
+    bad = ~(det > 0.0)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ConversionError('matrix in row %d has det = %.6g <= 0: a reflection, not a rotation'
+                              % (row, det[row]))
+
+
+def shepperd_rows(arr):
+    """Unnormalised quaternions (N, 4) of (N, 9) matrices, Shepperd pivot per row."""
+    r00, r01, r02 = arr[:, 0], arr[:, 1], arr[:, 2]
+    r10, r11, r12 = arr[:, 3], arr[:, 4], arr[:, 5]
+    r20, r21, r22 = arr[:, 6], arr[:, 7], arr[:, 8]
+    trace = r00 + r11 + r22
+    pivot = np.argmax(np.stack([trace, r00, r11, r22], axis=1), axis=1)
+    q = np.empty((arr.shape[0], 4))
+    for case, cols in (
+        (0, (r21 - r12, r02 - r20, r10 - r01, 1.0 + trace)),
+        (1, (1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12)),
+        (2, (r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20)),
+        (3, (r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01)),
+    ):
+        sel = pivot == case
+        if sel.any():
+            for col in range(4):
+                q[sel, col] = cols[col][sel]
+    return q
+
+
+def to_quat_batch(arr, conv, degrees):
+    """(N, 9) rotation matrices -> (N, 4) canonical unit quaternions."""
+    check_matrix_rows(arr)
+    q = shepperd_rows(arr)
+    q /= np.sqrt(np.einsum('ij,ij->i', q, q))[:, None]
+    return canonical_rows(q)
+
+
+def from_quat_batch(q, conv, degrees):
+    """(N, 4) unit quaternions -> (N, 9) row-major matrices."""
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    out = np.empty((q.shape[0], 9))
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    out[:, 0] = 1.0 - 2.0 * (yy + zz)
+    out[:, 1] = 2.0 * (xy - wz)
+    out[:, 2] = 2.0 * (xz + wy)
+    out[:, 3] = 2.0 * (xy + wz)
+    out[:, 4] = 1.0 - 2.0 * (xx + zz)
+    out[:, 5] = 2.0 * (yz - wx)
+    out[:, 6] = 2.0 * (xz - wy)
+    out[:, 7] = 2.0 * (yz + wx)
+    out[:, 8] = 1.0 - 2.0 * (xx + yy)
+    return out

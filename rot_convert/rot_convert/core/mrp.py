@@ -1,0 +1,75 @@
+"""
+Modified Rodrigues parameters: p = n tan(theta / 4) = (x, y, z) / (1 + w), dimensionless.
+
+Output (from a canonical quaternion, w >= 0) has |p| <= 1. Input of any size is accepted: when
+|p| > 1 the shadow set -p / |p|^2 (the same rotation) is used, which also keeps |p|^2 from
+overflowing. Inverse: w = (1 - |p|^2) / (1 + |p|^2), xyz = 2 p / (1 + |p|^2).
+
+"""
+
+import math
+
+import numpy as np
+
+from rot_convert.core.quaternion import canonical, canonical_rows, clean
+
+_hypot = math.hypot
+
+
+def _shadow(x, y, z):
+    """Return -p / |p|^2 without overflow or underflow of |p|^2."""
+    big = max(abs(x), abs(y), abs(z))
+    ux, uy, uz = x / big, y / big, z / big
+    nu = _hypot(ux, uy, uz)
+    f = -1.0 / nu / nu / big
+    return ux * f, uy * f, uz * f
+
+
+def to_quat(values, conv, degrees):
+    """MRP (3 values) -> canonical unit quaternion (x, y, z, w)."""
+    try:
+        x, y, z = values
+        n2 = x * x + y * y + z * z
+        if n2 * 0.0 != 0.0:
+            raise ValueError
+    except (TypeError, ValueError, OverflowError):
+        x, y, z = clean(values, 3, 'mrp')
+        n2 = math.inf
+    if not n2 <= 1.0:
+        x, y, z = _shadow(x, y, z)
+        n2 = x * x + y * y + z * z
+    d = 1.0 / (1.0 + n2)
+    t = 2.0 * d
+    return canonical(x * t, y * t, z * t, (1.0 - n2) * d)
+
+
+def from_quat(q, conv, degrees):
+    """Canonical unit quaternion -> [px, py, pz] with |p| <= 1."""
+    d = 1.0 + q[3]
+    return [q[0] / d, q[1] / d, q[2] / d]
+
+
+def to_quat_batch(arr, conv, degrees):
+    """(N, 3) MRPs -> (N, 4) canonical unit quaternions."""
+    p = arr
+    with np.errstate(over='ignore', invalid='ignore'):
+        n2 = np.einsum('ij,ij->i', p, p)
+    outside = ~(n2 <= 1.0)
+    if outside.any():
+        p = p.copy()
+        sub = p[outside]
+        big = np.max(np.abs(sub), axis=1)
+        u = sub / big[:, None]
+        nu = np.sqrt(np.einsum('ij,ij->i', u, u))
+        p[outside] = u * (-1.0 / nu / nu / big)[:, None]
+        n2 = np.einsum('ij,ij->i', p, p)
+    d = 1.0 / (1.0 + n2)
+    q = np.empty((arr.shape[0], 4))
+    q[:, :3] = p * (2.0 * d)[:, None]
+    q[:, 3] = (1.0 - n2) * d
+    return canonical_rows(q)
+
+
+def from_quat_batch(q, conv, degrees):
+    """(N, 4) canonical unit quaternions -> (N, 3) MRPs."""
+    return q[:, :3] / (1.0 + q[:, 3])[:, None]
