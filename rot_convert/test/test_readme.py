@@ -1,0 +1,31 @@
+"""The README's two commands exist, and CI runs the README's test command."""
+
+import re
+
+from conftest import REPO
+
+
+def _first_block_under(heading_word, text):
+    """The first fenced code block after the first heading that contains `heading_word`."""
+    match = re.search(rf'^#+ [^\n]*\b{heading_word}\b[^\n]*\n(.*?)^```\w*\n(.*?)^```',
+                      text, re.M | re.S)
+    assert match, f'README has no heading with "{heading_word}" followed by a code block'
+    return match.group(2).strip()
+
+
+def test_readme_gives_a_run_and_a_test_command():
+    readme = (REPO / 'README.md').read_text()
+    run = _first_block_under('Run', readme)
+    test = _first_block_under('Test', readme)
+    assert run.count('\n') == 0 and test.count('\n') == 0, 'each is one command'
+    assert (REPO / run.split()[0]).is_file()
+    assert (REPO / test.split()[0]).is_file()
+
+
+def test_ci_runs_the_readme_test_command():
+    readme = (REPO / 'README.md').read_text()
+    test = _first_block_under('Test', readme)
+    ci = (REPO / '.ci' / 'run').read_text()
+    commands = [line.strip() for line in ci.splitlines()
+                if line.strip() and not line.lstrip().startswith('#')]
+    assert any(line.endswith(test) for line in commands), ci
