@@ -1,0 +1,342 @@
+"""
+rot-convert: convert rotations between representations at the command line, without ROS.
+
+Usage::
+
+    rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C] [--degrees]
+                [--json] [--precision N] [--keep-going]
+    rot-convert --list [--json]
+
+With VALUES (spaces or commas, negative numbers need no ``--``) one rotation is converted. Without
+VALUES one rotation per line is read from standard input (spaces and/or commas between numbers;
+blank lines and ``#`` comments are skipped), and one result line is written per input line.
+
+Exit codes: 0 when everything converted; 2 for a usage error or when any rotation could not be
+converted (the core's message goes to stderr, prefixed with the input line number for standard
+input, and nothing is written to stdout for that rotation). Without ``--keep-going`` standard input
+processing stops at the first bad line (the lines before it are already written); with it every
+bad line is reported and all the others are converted, and the exit code is still 2.
+
+Standard input is converted in blocks through the core's (N, k) array path; a block containing a
+bad line is converted again line by line, so the results are identical either way. When standard
+input is a terminal every line is converted as soon as it is typed.
+
+This module imports no rclpy.
+"""
+
+import argparse
+import json
+import os
+import re
+import sys
+
+from rot_convert import CONVENTIONS, REPRESENTATIONS, ConversionError, convert, parse_convention
+
+#: Exit code for bad input or usage, as argparse uses for usage errors.
+EXIT_BAD_INPUT = 2
+#: Default number of decimals in text output.
+DEFAULT_PRECISION = 6
+#: Lines converted together through the array path when standard input is not a terminal.
+BLOCK_LINES = 8192
+
+#: Value layout of each representation, for --list (units follow the core's conventions).
+LAYOUTS = {
+    'quaternion': 'x y z w (scalar last, normalised; output canonical, w >= 0)',
+    'matrix': 'r00 r01 r02 r10 r11 r12 r20 r21 r22 (row-major, orthonormal, det +1)',
+    'euler': 'a b c (the three angles of the convention, in its order; rad or --degrees)',
+    'rodrigues': 'gx gy gz (Gibbs vector, axis * tan(angle / 2); none for 180 degrees)',
+    'rotation_vector': 'vx vy vz (axis * angle; rad or --degrees)',
+    'mrp': 'px py pz (modified Rodrigues parameters, axis * tan(angle / 4))',
+    'axis_angle': 'ax ay az angle (unit axis, angle in [0, pi]; rad or --degrees)',
+}
+
+_SEPARATORS = re.compile(r'[\s,]+')
+
+
+class _UsageError(Exception):
+    """A problem with the command line itself, reported like an argparse error."""
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog='rot-convert',
+        description='Convert 3-D rotations between representations (no ROS needed). With no '
+                    'VALUES, reads one rotation per line from standard input.',
+        epilog='Examples: rot-convert quaternion euler 0 0 0.7071068 0.7071068 '
+               '--to-convention rzyx --degrees;  rot-convert euler matrix -1.2 0 0;  '
+               'rot-convert rotation_vector quaternion < vectors.txt. '
+               'Exit code 2 when any input could not be converted. See --list.')
+    parser.add_argument('from_repr', metavar='FROM', nargs='?',
+                        help='input representation (see --list)')
+    parser.add_argument('to_repr', metavar='TO', nargs='?',
+                        help='output representation (see --list)')
+    parser.add_argument('values', metavar='VALUES', nargs='*',
+                        help='one rotation: numbers separated by spaces or commas; omit to read '
+                             'one rotation per line from standard input')
+    parser.add_argument('--from-convention', metavar='C', default=None,
+                        help='Euler convention of the input when FROM is euler (default sxyz)')
+    parser.add_argument('--to-convention', metavar='C', default=None,
+                        help='Euler convention of the output when TO is euler (default sxyz)')
+    parser.add_argument('--degrees', action='store_true',
+                        help='Euler angles, rotation-vector magnitude and axis-angle angle in '
+                             'degrees, in and out (default radians)')
+    parser.add_argument('--json', action='store_true',
+                        help='one JSON object per rotation (per line for standard input); '
+                             'full precision unless --precision is given')
+    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+                        help='decimals in the output (0-17; default %d for text, full precision '
+                             'for --json)' % DEFAULT_PRECISION)
+    parser.add_argument('--keep-going', action='store_true',
+                        help='standard input: report bad lines on stderr and convert the rest '
+                             '(the exit code is still 2 if any line failed)')
+    parser.add_argument('--list', action='store_true',
+                        help='list the representations (with their value layouts) and the '
+                             'Euler conventions, then exit')
+    return parser
+
+
+def _precision(text):
+    try:
+        digits = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError('expected an integer 0-17, got %r' % text) from None
+    if not 0 <= digits <= 17:
+        raise argparse.ArgumentTypeError('expected an integer 0-17, got %d' % digits)
+    return digits
+
+
+def _protect_negative_numbers(argv):
+    """
+    Keep negative numbers such as ``-1.2`` or ``-1e-3`` from being read as options.
+
+    argparse only recognises ``-1`` and ``-1.5`` as numbers (not ``-1e-3``, ``-.5e2`` or
+    ``-inf``); a leading space makes any token that parses as a float a positional argument, and
+    ``float()`` ignores the space again. Options never take negative numbers here.
+    """
+    out = []
+    for arg in argv:
+        if len(arg) > 1 and arg[0] == '-' and arg != '--' and _is_number(arg):
+            arg = ' ' + arg
+        out.append(arg)
+    return out
+
+
+def _is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _parse_numbers(tokens):
+    """Split tokens on spaces and commas into floats; raise ConversionError for a non-number."""
+    numbers = []
+    for token in tokens:
+        for part in _SEPARATORS.split(token.strip()):
+            if not part:
+                continue
+            try:
+                numbers.append(float(part))
+            except ValueError:
+                raise ConversionError('%r is not a number' % part) from None
+    return numbers
+
+
+def _format_text(values, precision):
+    digits = DEFAULT_PRECISION if precision is None else precision
+    parts = []
+    for v in values:
+        text = '%.*f' % (digits, v)
+        if text.startswith('-') and not text.strip('-0.'):
+            text = text[1:]  # -0.000 -> 0.000
+        parts.append(text)
+    return ' '.join(parts)
+
+
+def _json_values(values, precision):
+    if precision is None:
+        return [float(v) + 0.0 for v in values]
+    return [round(float(v), precision) + 0.0 for v in values]
+
+
+class _Converter:
+    """Converts rotations with the options of one command line and writes the results."""
+
+    def __init__(self, args, out, err):
+        self.args = args
+        self.out = out
+        self.err = err
+        self.failed = False
+        self.to_convention = None
+        if args.to_repr == 'euler':
+            self.to_convention = parse_convention(args.to_convention).name
+        self.from_convention = None
+        if args.from_repr == 'euler':
+            self.from_convention = parse_convention(args.from_convention).name
+
+    def convert(self, rotations):
+        """Convert a list of flat rotations; return the list of results (lists of floats)."""
+        if len(rotations) == 1:
+            return [self._one(rotations[0])]
+        return [list(row) for row in self._one(rotations).tolist()]
+
+    def _one(self, values):
+        a = self.args
+        return convert(values, a.from_repr, a.to_repr, from_convention=a.from_convention,
+                       to_convention=a.to_convention, degrees=a.degrees)
+
+    def write(self, values, result, line=None):
+        if self.args.json:
+            record = {'from': self.args.from_repr, 'to': self.args.to_repr}
+            if self.from_convention:
+                record['from_convention'] = self.from_convention
+            if self.to_convention:
+                record['to_convention'] = self.to_convention
+            record['degrees'] = self.args.degrees
+            if line is not None:
+                record['line'] = line
+            record['input'] = [float(v) for v in values]
+            record['output'] = _json_values(result, self.args.precision)
+            self.out.write(json.dumps(record) + '\n')
+        else:
+            self.out.write(_format_text(result, self.args.precision) + '\n')
+
+    def report(self, message, line=None):
+        self.failed = True
+        where = '' if line is None else 'line %d: ' % line
+        self.err.write('rot-convert: %s%s\n' % (where, message))
+        self.err.flush()
+
+
+def _check_names(args):
+    """Validate names and conventions once, before any input is read."""
+    for name in (args.from_repr, args.to_repr):
+        if name not in REPRESENTATIONS:
+            raise _UsageError('unknown representation %r; accepted: %s'
+                         % (name, ', '.join(REPRESENTATIONS)))
+    for option, repr_name, value in (('--from-convention', args.from_repr, args.from_convention),
+                                     ('--to-convention', args.to_repr, args.to_convention)):
+        if value is None:
+            continue
+        parse_convention(value)  # raises ConversionError with the accepted spellings
+        if repr_name != 'euler':
+            raise _UsageError('%s applies only when the %s representation is euler, not %s'
+                         % (option, 'input' if option.startswith('--from') else 'output',
+                            repr_name))
+
+
+def _read_lines(stream):
+    """Yield (line number, numbers or ConversionError) for each rotation line of stream."""
+    for number, line in enumerate(stream, start=1):
+        text = line.split('#', 1)[0].strip()
+        if not text:
+            continue
+        try:
+            yield number, _parse_numbers([text])
+        except ConversionError as exc:
+            yield number, exc
+
+
+def _blocks(stream, size):
+    block = []
+    for item in _read_lines(stream):
+        block.append(item)
+        if len(block) >= size:
+            yield block
+            block = []
+    if block:
+        yield block
+
+
+def _run_block(conv, block):
+    """Convert one block of lines; return False when processing must stop (bad line, no -k)."""
+    good = [(n, v) for n, v in block if not isinstance(v, ConversionError)]
+    if len(good) == len(block) and len({len(v) for _, v in block}) == 1:
+        try:
+            results = conv.convert([v for _, v in block])
+        except ConversionError:
+            pass  # some row is bad: redo the block line by line to find it
+        else:
+            for (n, v), r in zip(block, results, strict=True):
+                conv.write(v, r, line=n)
+            return True
+    for n, v in block:
+        if not isinstance(v, ConversionError):
+            try:
+                r = conv.convert([v])[0]
+            except ConversionError as exc:
+                v = exc
+            else:
+                conv.write(v, r, line=n)
+                continue
+        conv.report(v, line=n)
+        if not conv.args.keep_going:
+            return False
+    return True
+
+
+def _list(out, as_json):
+    groups = {}
+    for spelling in CONVENTIONS:
+        groups.setdefault(parse_convention(spelling).name, []).append(spelling)
+    if as_json:
+        out.write(json.dumps({
+            'representations': {name: LAYOUTS.get(name, '') for name in REPRESENTATIONS},
+            'conventions': groups}, indent=2) + '\n')
+        return
+    out.write('Representations (values in this order):\n')
+    width = max(len(name) for name in REPRESENTATIONS)
+    for name in REPRESENTATIONS:
+        out.write('  %-*s  %s\n' % (width, name, LAYOUTS.get(name, '')))
+    out.write('\nEuler conventions (s = static/extrinsic axes, r = rotating/intrinsic axes;\n'
+              'each row lists equivalent spellings; default sxyz = ROS roll, pitch, yaw):\n')
+    for spellings in groups.values():
+        out.write('  ' + '  '.join('%-4s' % s for s in spellings).rstrip() + '\n')
+
+
+def main(argv=None):
+    """Run rot-convert; return the process exit code (0 ok, 2 bad input or usage)."""
+    parser = _parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse_intermixed_args(_protect_negative_numbers(argv))
+    out, err = sys.stdout, sys.stderr
+    try:
+        if args.list:
+            _list(out, args.json)
+            return 0
+        if args.from_repr is None or args.to_repr is None:
+            parser.error('FROM and TO are required (or --list)')
+        try:
+            _check_names(args)
+        except _UsageError as exc:
+            parser.error(str(exc))
+        conv = _Converter(args, out, err)
+        if args.values:
+            try:
+                values = _parse_numbers(args.values)
+                conv.write(values, conv.convert([values])[0])
+            except ConversionError as exc:
+                conv.report(exc)
+        else:
+            size = 1 if sys.stdin.isatty() else BLOCK_LINES
+            for block in _blocks(sys.stdin, size):
+                if not _run_block(conv, block):
+                    break
+                out.flush()
+        out.flush()
+        return EXIT_BAD_INPUT if conv.failed else 0
+    except ConversionError as exc:
+        err.write('rot-convert: %s\n' % exc)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        # The reader went away (e.g. `| head`): stop quietly, as cat does.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+if __name__ == '__main__':
+    sys.exit(main())
+
