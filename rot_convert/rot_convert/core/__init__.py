@@ -30,6 +30,7 @@ Every bad input raises :class:`ConversionError` (a ValueError) naming the proble
 
 """
 
+from rot_convert.core.cayley import SKEW_TOLERANCE, cayley_from_skew, cayley_to_skew
 from rot_convert.core.conventions import (
     CONVENTIONS,
     DEFAULT_CONVENTION,
@@ -50,6 +51,23 @@ from rot_convert.core.euler import (
 )
 from rot_convert.core.gibbs import GIBBS_180_TOLERANCE
 from rot_convert.core.matrix import ORTHONORMAL_TOLERANCE
+from rot_convert.core.ops import (
+    matrix_nearest_rotation,
+    quaternion_angle,
+    quaternion_apply,
+    quaternion_inverse,
+    quaternion_multiply,
+    quaternion_slerp,
+)
+from rot_convert.core.transform import (
+    transform_apply,
+    transform_from_pose,
+    transform_from_rt,
+    transform_inverse,
+    transform_multiply,
+    transform_to_pose,
+    transform_to_rt,
+)
 
 __all__ = [
     'CONVENTIONS',
@@ -60,6 +78,22 @@ __all__ = [
     'GIMBAL_LOCK_TOLERANCE',
     'ORTHONORMAL_TOLERANCE',
     'REPRESENTATIONS',
+    'SKEW_TOLERANCE',
+    'cayley_from_skew',
+    'cayley_to_skew',
+    'matrix_nearest_rotation',
+    'quaternion_angle',
+    'quaternion_apply',
+    'quaternion_inverse',
+    'quaternion_multiply',
+    'quaternion_slerp',
+    'transform_apply',
+    'transform_from_pose',
+    'transform_from_rt',
+    'transform_inverse',
+    'transform_multiply',
+    'transform_to_pose',
+    'transform_to_rt',
     'convert',
     'euler_second_solution',
     'from_quaternion',

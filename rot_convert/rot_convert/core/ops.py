@@ -1,0 +1,158 @@
+"""
+Operations on rotations: composition, inverse, applying to vectors, slerp, angle, repair.
+
+Quaternions are single rotations [x, y, z, w] (any non-zero norm; normalised on the way in) and
+results are canonical unit quaternions; conventions as in :mod:`rot_convert.core`.
+
+"""
+
+import math
+
+import numpy as np
+
+from rot_convert.core.errors import ConversionError
+from rot_convert.core.quaternion import canonical, clean, normalize
+
+_hypot = math.hypot
+_atan2 = math.atan2
+R2D = 180.0 / math.pi
+
+
+def _unit(q, what='quaternion'):
+    x, y, z, w = clean(q, 4, what)
+    return normalize(x, y, z, w, what)
+
+
+def _mul(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
+
+
+def quaternion_multiply(q1, q2):
+    """
+    Compose two rotations: q1 * q2 (Hamilton product), i.e. R(q1) R(q2).
+
+    The result rotates by q2 first, then by q1. Returns a canonical unit [x, y, z, w].
+
+    """
+    x, y, z, w = _mul(_unit(q1, 'q1'), _unit(q2, 'q2'))
+    return list(normalize(x, y, z, w))
+
+
+def quaternion_inverse(q):
+    """Return the inverse rotation (the conjugate) as a canonical unit [x, y, z, w]."""
+    x, y, z, w = _unit(q)
+    return list(canonical(-x, -y, -z, w))
+
+
+def quaternion_apply(q, vectors):
+    """
+    Rotate vectors: v' = R(q) v.
+
+    Parameters
+    ----------
+    q : sequence of 4 floats
+        [x, y, z, w], any non-zero norm.
+    vectors : sequence of 3 floats, or (N, 3) array-like
+        One vector (returns a list) or N vectors as rows (returns an (N, 3) array).
+
+    """
+    x, y, z, w = _unit(q)
+    try:
+        arr = np.asarray(vectors, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ConversionError('vectors must be 3 numbers or an (N, 3) array, got %r'
+                              % (vectors,)) from None
+    if arr.ndim not in (1, 2) or arr.shape[-1] != 3:
+        raise ConversionError('vectors must have shape (3,) or (N, 3), got %s' % (arr.shape,))
+    if not np.isfinite(arr).all():
+        raise ConversionError('vectors contain non-finite values')
+    u = np.array([x, y, z])
+    t = 2.0 * np.cross(u, arr)
+    out = arr + w * t + np.cross(u, t)
+    if arr.ndim == 1:
+        return [float(v) for v in out]
+    return out
+
+
+def quaternion_slerp(q0, q1, t):
+    """
+    Spherical linear interpolation from q0 (t = 0) to q1 (t = 1) along the shorter arc.
+
+    Any finite t is accepted (outside [0, 1] extrapolates). Returns a canonical unit
+    [x, y, z, w]. The arc angle is 2 atan2(|q0 - q1|, |q0 + q1|) (accurate at small angles);
+    below 1e-12 rad plain normalised linear interpolation is used.
+
+    """
+    a = _unit(q0, 'q0')
+    b = _unit(q1, 'q1')
+    try:
+        t = float(t)
+    except (TypeError, ValueError, OverflowError):
+        raise ConversionError('t must be a number, got %r' % (t,)) from None
+    if not math.isfinite(t):
+        raise ConversionError('t must be finite, got %r' % t)
+    if sum(p * r for p, r in zip(a, b, strict=True)) < 0.0:
+        b = tuple(-v for v in b)
+    diff = _hypot(*(p - r for p, r in zip(a, b, strict=True)))
+    summ = _hypot(*(p + r for p, r in zip(a, b, strict=True)))
+    omega = 2.0 * _atan2(diff, summ)
+    if omega < 1e-12:
+        ka, kb = 1.0 - t, t
+    else:
+        s = math.sin(omega)
+        ka, kb = math.sin((1.0 - t) * omega) / s, math.sin(t * omega) / s
+    x, y, z, w = (ka * p + kb * r for p, r in zip(a, b, strict=True))
+    return list(normalize(x, y, z, w))
+
+
+def quaternion_angle(q1, q2, *, degrees=False):
+    """
+    Return the angle of the rotation taking q1 to q2 (the geodesic distance), in [0, pi].
+
+    Computed as 4 atan2(|q1 - q2|, |q1 + q2|) with the signs aligned, accurate also for tiny
+    angles (no acos). Radians unless ``degrees``.
+
+    """
+    a = _unit(q1, 'q1')
+    b = _unit(q2, 'q2')
+    if sum(p * r for p, r in zip(a, b, strict=True)) < 0.0:
+        b = tuple(-v for v in b)
+    diff = _hypot(*(p - r for p, r in zip(a, b, strict=True)))
+    summ = _hypot(*(p + r for p, r in zip(a, b, strict=True)))
+    angle = 4.0 * _atan2(diff, summ)
+    return angle * R2D if degrees else angle
+
+
+def matrix_nearest_rotation(matrix):
+    """
+    Return the rotation nearest (Frobenius) to a 3x3 matrix, as 9 row-major values.
+
+    Only on explicit request: convert() rejects non-orthonormal input instead. Uses the SVD
+    M = U S V^T and returns U diag(1, 1, d) V^T with d = sign det(U V^T), so det = +1.
+    Accepts 9 values or a 3x3 nested sequence; raises ConversionError for non-finite or
+    rank-deficient (rank < 2) input, where the nearest rotation is not unique.
+
+    """
+    try:
+        arr = np.asarray(matrix, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ConversionError('matrix must be 9 numbers or 3x3, got %r' % (matrix,)) from None
+    if arr.size != 9 or arr.ndim not in (1, 2):
+        raise ConversionError('matrix must have 9 values (or 3x3), got shape %s' % (arr.shape,))
+    if not np.isfinite(arr).all():
+        raise ConversionError('matrix contains non-finite values')
+    m = arr.reshape(3, 3)
+    scale = np.abs(m).max()
+    if scale == 0.0:
+        raise ConversionError('zero matrix has no nearest rotation')
+    u, s, vt = np.linalg.svd(m / scale)
+    if s[1] <= 1e-12 * s[0]:
+        raise ConversionError('matrix has rank < 2; its nearest rotation is not unique')
+    d = 1.0 if np.linalg.det(u @ vt) > 0.0 else -1.0
+    r = (u * np.array([1.0, 1.0, d])) @ vt
+    return [float(v) for v in r.ravel()]
