@@ -1,0 +1,454 @@
+"""
+rot_convert's speed benchmark (issue 6): one command, one table, every figure a side-by-side ratio.
+
+    python bench/speed.py [--json out.json] [--quick] [--only single,arrays,node,memory]
+
+Sections (every number is the median of repeats measured in this one run):
+
+1. single calls, µs per call: rot_convert's ``convert`` against scipy's ``Rotation``,
+   transforms3d and Gohlke's ``transformations`` (C extension) doing the same conversion through
+   their public API. Each reference gets its fastest natural input (numpy arrays for scipy and
+   ``transformations``, lists for transforms3d; wxyz order where the library wants it); that
+   reordering is done once, outside the timing. Repeats are interleaved library by library so a
+   noisy neighbour hits every library alike.
+2. arrays, ns per rotation at 1e3, 1e5 and 1e6 rotations: rot_convert against scipy.
+3. the node against the bare rclpy relay (``bench/relay.py``), both separate processes with the
+   same executor and QoS: ping-pong latency, and the highest publish rate at which every message
+   comes out within the window (reliable QoS, deep queues).
+4. the node's resident memory (psutil RSS) at start and after 100k messages.
+
+``--quick`` shrinks every size so a smoke test finishes in well under a minute; its figures are
+not meant to be quoted.
+"""
+
+import argparse
+import datetime
+import json
+import math
+import os
+import pathlib
+import platform
+import statistics
+import sys
+import time
+import timeit
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent
+sys.path.insert(0, str(REPO / 'rot_convert'))  # the source tree, ahead of any installed copy
+sys.path.insert(0, str(HERE))
+
+import numpy as np  # noqa: E402
+
+SECTIONS = ('single', 'arrays', 'node', 'memory')
+
+# Targets (issue 6).
+SINGLE_VS_SCIPY = 10.0      # rot_convert at least this many times faster than scipy
+SINGLE_VS_TRANSFORMATIONS = 1.2   # quaternion -> euler: at most this many times transformations
+ARRAY_VS_SCIPY = 3.0        # at 1e6 rotations
+LATENCY_VS_RELAY = 1.1
+RATE_VS_RELAY = 0.9
+MEMORY_GROWTH_MB = 5.0
+
+
+# --------------------------------------------------------------------------- inputs
+
+def random_quaternions(n, seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    q[q[:, 3] < 0] *= -1.0
+    return q
+
+
+def inputs(n, seed=6):
+    """N random rotations in every representation the benchmark feeds (float64, xyzw)."""
+    from scipy.spatial.transform import Rotation
+
+    q = random_quaternions(n, seed)
+    rot = Rotation.from_quat(q)
+    mat = rot.as_matrix()
+    hom = np.zeros((n, 4, 4))
+    hom[:, :3, :3] = mat
+    hom[:, 3, 3] = 1.0
+    return {
+        'quat': q,
+        'wxyz': q[:, [3, 0, 1, 2]].copy(),
+        'euler_sxyz': rot.as_euler('xyz'),
+        'mat9': mat.reshape(n, 9).copy(),
+        'mat33': mat,
+        'mat44': hom,
+        'rotvec': rot.as_rotvec(),
+    }
+
+
+# --------------------------------------------------------------------------- timing
+
+def interleaved(timers, repeats, min_batch_s):
+    """
+    Time several statements side by side.
+
+    timers: {label: (timeit.Timer, items per execution)}. Each gets a loop count so one batch
+    takes about min_batch_s; then every repeat times every label once, in turn. Returns
+    {label: [seconds per item, one per repeat]}.
+    """
+    numbers = {}
+    for label, (timer, _) in timers.items():
+        timer.timeit(1)  # warm caches, first-call imports
+        number = 1
+        while True:
+            elapsed = timer.timeit(number)
+            if elapsed >= min_batch_s or number >= 1 << 20:
+                break
+            number *= 2 if elapsed <= 0 else max(2, min(10, int(min_batch_s / elapsed) + 1))
+        numbers[label] = number
+    samples = {label: [] for label in timers}
+    for _ in range(repeats):
+        for label, (timer, items) in timers.items():
+            samples[label].append(timer.timeit(numbers[label]) / (numbers[label] * items))
+    return samples
+
+
+# --------------------------------------------------------------------------- 1. single calls
+
+# Each case: name, rot_convert statement, {reference library: (statement, input key) or None}.
+# Statements run inside `for x in X:`; X is a list of inputs of the given key.
+SINGLE_CASES = [
+    ('quaternion -> euler sxyz',
+     ("convert(x, 'quaternion', 'euler', to_convention='sxyz')", 'quat'),
+     {'scipy': ("R.from_quat(x).as_euler('xyz')", 'quat'),
+      'transforms3d': ("t3e.quat2euler(x, 'sxyz')", 'wxyz'),
+      'transformations': ("tr.euler_from_quaternion(x, 'sxyz')", 'wxyz')}),
+    ('quaternion -> euler rzxz',
+     ("convert(x, 'quaternion', 'euler', to_convention='rzxz')", 'quat'),
+     {'scipy': ("R.from_quat(x).as_euler('ZXZ')", 'quat'),
+      'transforms3d': ("t3e.quat2euler(x, 'rzxz')", 'wxyz'),
+      'transformations': ("tr.euler_from_quaternion(x, 'rzxz')", 'wxyz')}),
+    ('euler sxyz -> quaternion',
+     ("convert(x, 'euler', 'quaternion', from_convention='sxyz')", 'euler_sxyz'),
+     {'scipy': ("R.from_euler('xyz', x).as_quat()", 'euler_sxyz'),
+      'transforms3d': ("t3e.euler2quat(x[0], x[1], x[2], 'sxyz')", 'euler_sxyz'),
+      'transformations': ("tr.quaternion_from_euler(x[0], x[1], x[2], 'sxyz')", 'euler_sxyz')}),
+    ('matrix -> quaternion',
+     ("convert(x, 'matrix', 'quaternion')", 'mat9'),
+     {'scipy': ('R.from_matrix(x).as_quat()', 'mat33'),
+      'transforms3d': ('t3q.mat2quat(x)', 'mat33'),
+      'transformations': ('tr.quaternion_from_matrix(x)', 'mat44')}),
+    ('quaternion -> matrix',
+     ("convert(x, 'quaternion', 'matrix')", 'quat'),
+     {'scipy': ('R.from_quat(x).as_matrix()', 'quat'),
+      'transforms3d': ('t3q.quat2mat(x)', 'wxyz'),
+      'transformations': ('tr.quaternion_matrix(x)', 'wxyz')}),
+    ('quaternion -> rotation_vector',
+     ("convert(x, 'quaternion', 'rotation_vector')", 'quat'),
+     {'scipy': ('R.from_quat(x).as_rotvec()', 'quat'),
+      # public API gives (axis, angle); the product is the rotation vector
+      'transforms3d': ('v, a = t3q.quat2axangle(x); v * a', 'wxyz'),
+      'transformations': None}),
+    ('rotation_vector -> quaternion',
+     ("convert(x, 'rotation_vector', 'quaternion')", 'rotvec'),
+     {'scipy': ('R.from_rotvec(x).as_quat()', 'rotvec'),
+      # both take (axis, angle) and normalise the axis themselves
+      'transforms3d': ('t3q.axangle2quat(x, math.hypot(x[0], x[1], x[2]))', 'rotvec'),
+      'transformations': ('tr.quaternion_about_axis(math.hypot(x[0], x[1], x[2]), x)',
+                          'rotvec')}),
+    ('quaternion -> rodrigues',
+     ("convert(x, 'quaternion', 'rodrigues')", 'quat'),
+     {# no Gibbs vector in scipy: normalise through Rotation, then xyz / w
+      'scipy': ('q = R.from_quat(x).as_quat(); q[:3] / q[3]', 'quat'),
+      'transforms3d': None,
+      'transformations': None}),
+]
+REFERENCES = ('scipy', 'transforms3d', 'transformations')
+# Input type each library gets: its fastest natural one (measured: transforms3d is faster on lists,
+# scipy and transformations' C extension on arrays; 3x3 and 4x4 matrices are always arrays).
+AS_LIST = {'rot_convert': True, 'scipy': False, 'transforms3d': True, 'transformations': False}
+
+
+def bench_single(quick):
+    from scipy.spatial.transform import Rotation
+    import transformations
+    import transforms3d.euler
+    import transforms3d.quaternions
+
+    from rot_convert import convert
+
+    n = 32 if quick else 256
+    data = inputs(n)
+    namespace = {'convert': convert, 'R': Rotation, 'tr': transformations, 'math': math,
+                 't3e': transforms3d.euler, 't3q': transforms3d.quaternions}
+    repeats, min_batch = (3, 0.002) if quick else (9, 0.05)
+    rows = []
+    for name, (rc_stmt, rc_key), refs in SINGLE_CASES:
+        timers = {}
+        for lib, spec in [('rot_convert', (rc_stmt, rc_key))] + list(refs.items()):
+            if spec is None:
+                continue
+            stmt, key = spec
+            arr = data[key]
+            as_list = AS_LIST[lib] and (lib == 'rot_convert' or arr.ndim == 2)
+            xs = [row.tolist() for row in arr] if as_list else list(arr)
+            timers[lib] = (timeit.Timer('for x in X:\n    ' + stmt.replace('; ', '\n    '),
+                                        globals={**namespace, 'X': xs}), len(xs))
+        samples = interleaved(timers, repeats, min_batch)
+        us = {lib: statistics.median(s) * 1e6 for lib, s in samples.items()}
+        rows.append({'case': name, 'us_per_call': us,
+                     'na': [lib for lib in REFERENCES if refs.get(lib) is None],
+                     'max_abs_diff_vs_scipy': _agree(name, rc_stmt, rc_key, refs, data,
+                                                     namespace)})
+    return rows
+
+
+def _agree(name, rc_stmt, rc_key, refs, data, namespace):
+    """Largest difference between rot_convert's and scipy's result on the inputs (sign-free)."""
+    worst = 0.0
+    for i in range(min(16, len(data['quat']))):
+        ours = np.asarray(eval(rc_stmt, namespace, {'x': data[rc_key][i].tolist()}), float)
+        stmt = refs['scipy'][0]
+        local = {'x': data[refs['scipy'][1]][i]}
+        if ';' in stmt:
+            first, expr = stmt.split('; ')
+            exec(first, namespace, local)
+            stmt = expr
+        theirs = np.asarray(eval(stmt, namespace, local), float).ravel()
+        diff = float(np.max(np.abs(ours - theirs)))
+        if name.endswith('-> quaternion'):
+            diff = min(diff, float(np.max(np.abs(ours + theirs))))
+        worst = max(worst, diff)
+    return worst
+
+
+# --------------------------------------------------------------------------- 2. arrays
+
+ARRAY_CASES = [
+    ('quaternion -> euler sxyz', "convert(A, 'quaternion', 'euler', to_convention='sxyz')",
+     'quat', "R.from_quat(A).as_euler('xyz')", 'quat'),
+    ('euler sxyz -> quaternion', "convert(A, 'euler', 'quaternion', from_convention='sxyz')",
+     'euler_sxyz', "R.from_euler('xyz', A).as_quat()", 'euler_sxyz'),
+    ('matrix -> quaternion', "convert(A, 'matrix', 'quaternion')", 'mat9',
+     'R.from_matrix(A).as_quat()', 'mat33'),
+    ('quaternion -> rotation_vector', "convert(A, 'quaternion', 'rotation_vector')", 'quat',
+     'R.from_quat(A).as_rotvec()', 'quat'),
+]
+
+
+def bench_arrays(quick):
+    from scipy.spatial.transform import Rotation
+
+    from rot_convert import convert
+
+    sizes = (100, 1000, 10000) if quick else (1000, 100000, 1000000)
+    rows = []
+    for size in sizes:
+        data = inputs(size, seed=size)
+        repeats = 3 if quick else (5 if size >= 1000000 else 7)
+        min_batch = 0.002 if quick else 0.1
+        for name, rc_stmt, rc_key, sp_stmt, sp_key in ARRAY_CASES:
+            timers = {
+                'rot_convert': (timeit.Timer(rc_stmt, globals={'convert': convert,
+                                                              'A': data[rc_key]}), size),
+                'scipy': (timeit.Timer(sp_stmt, globals={'R': Rotation, 'A': data[sp_key]}),
+                          size),
+            }
+            samples = interleaved(timers, repeats, min_batch)
+            rows.append({'case': name, 'n': size,
+                         'ns_per_rotation': {lib: statistics.median(s) * 1e9
+                                             for lib, s in samples.items()}})
+        del data
+    return rows
+
+
+# --------------------------------------------------------------------------- table
+
+def _fmt(value, digits=3):
+    if value is None:
+        return '-'
+    if isinstance(value, str):
+        return value
+    if value == 0 or not math.isfinite(value):
+        return str(value)
+    mag = math.floor(math.log10(abs(value)))
+    decimals = max(0, digits - 1 - mag)
+    return '%.*f' % (decimals, value)
+
+
+def _met(ok):
+    return '-' if ok is None else ('MET' if ok else 'MISSED')
+
+
+def table_rows(results):
+    """Every result as one uniform table row (also stored in the JSON)."""
+    rows = []
+    for r in results.get('single', []):
+        us = r['us_per_call']
+        rc = us['rot_convert']
+        speedup = us['scipy'] / rc
+        vals = {lib: us.get(lib, 'n/a') for lib in ('rot_convert',) + REFERENCES}
+        rows.append(dict(section='1 single', what=r['case'], unit='us/call', values=vals,
+                         ratio='scipy/rc %sx' % _fmt(speedup), target='>= 10x vs scipy',
+                         met=speedup >= SINGLE_VS_SCIPY))
+        if r['case'].startswith('quaternion -> euler'):
+            rel = rc / us['transformations']
+            rows.append(dict(section='1 single', what=r['case'], unit='us/call', values={},
+                             ratio='rc/transformations %sx' % _fmt(rel),
+                             target='<= 1.2x transformations',
+                             met=rel <= SINGLE_VS_TRANSFORMATIONS))
+    for r in results.get('arrays', []):
+        ns = r['ns_per_rotation']
+        speedup = ns['scipy'] / ns['rot_convert']
+        is_top = r['n'] == max(x['n'] for x in results['arrays'])
+        rows.append(dict(section='2 arrays', what='%s  N=%s' % (r['case'], _count(r['n'])),
+                         unit='ns/rot', values={'rot_convert': ns['rot_convert'],
+                                                'scipy': ns['scipy']},
+                         ratio='scipy/rc %sx' % _fmt(speedup),
+                         target='>= 3x vs scipy' if is_top else '-',
+                         met=(speedup >= ARRAY_VS_SCIPY) if is_top else None))
+    for r in results.get('node', []):
+        tag = '[%s] %s' % (r['executor'], r['outputs'])
+        euler_only = r['outputs'] == 'euler'
+        node, relay = r['node'], r['relay']
+        for key, label in (('latency_median_us', 'latency median'),
+                           ('latency_p99_us', 'latency p99')):
+            ratio = node[key] / relay[key]
+            gated = euler_only and key == 'latency_median_us'
+            rows.append(dict(section='3 node', what='%s %s' % (label, tag), unit='us',
+                             values={'rot_convert': node[key], 'relay': relay[key]},
+                             ratio='node/relay %sx' % _fmt(ratio),
+                             target='<= 1.1x relay' if gated else '-',
+                             met=(ratio <= LATENCY_VS_RELAY) if gated else None))
+        ratio = node['max_rate_hz'] / relay['max_rate_hz']
+        note = ''
+        if node.get('driver_limited') or relay.get('driver_limited'):
+            note = ' (driver-limited)'
+        rows.append(dict(section='3 node', what='max lossless rate %s%s' % (tag, note),
+                         unit='msg/s', values={'rot_convert': node['max_rate_hz'],
+                                               'relay': relay['max_rate_hz']},
+                         ratio='node/relay %sx' % _fmt(ratio),
+                         target='>= 0.9x relay' if euler_only else '-',
+                         met=(ratio >= RATE_VS_RELAY) if euler_only else None))
+    for r in results.get('executors', []):
+        rows.append(dict(section='3 node', what=r['what'], unit=r['unit'],
+                         values={'rot_convert': r.get('node'), 'relay': r.get('relay')},
+                         ratio=r['ratio'], target='-', met=None))
+    mem = results.get('memory')
+    if mem:
+        n = _count(mem['messages'])
+        rows.append(dict(section='4 memory', what='node RSS at start [%s]' % mem['outputs'],
+                         unit='MB', values={'rot_convert': mem['rss_start_mb']}, ratio='-',
+                         target='-', met=None))
+        rows.append(dict(section='4 memory', what='node RSS after %s msgs' % n, unit='MB',
+                         values={'rot_convert': mem['rss_end_mb']}, ratio='-', target='-',
+                         met=None))
+        growth = mem['rss_end_mb'] - mem['rss_start_mb']
+        rows.append(dict(section='4 memory', what='RSS growth over %s msgs (after 1k: %s)'
+                         % (n, _fmt(mem['rss_end_mb'] - mem['rss_warm_mb'])), unit='MB',
+                         values={'rot_convert': growth}, ratio='-', target='< 5 MB',
+                         met=growth < MEMORY_GROWTH_MB))
+    return rows
+
+
+def _count(n):
+    return '%de%d' % (n / 10 ** int(math.log10(n)), int(math.log10(n))) if n >= 1000 else str(n)
+
+
+COLUMNS = ('rot_convert', 'scipy', 'transforms3d', 'transformations', 'relay')
+
+
+def render(rows):
+    header = ['section', 'measurement', 'unit', *COLUMNS, 'ratio', 'target', 'met']
+    lines = [header]
+    for r in rows:
+        lines.append([r['section'], r['what'], r['unit'],
+                      *[_fmt(r['values'].get(c)) for c in COLUMNS],
+                      r['ratio'], r['target'], _met(r['met'])])
+    widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
+    out = []
+    for k, line in enumerate(lines):
+        cells = [c.ljust(w) if i < 3 or i >= len(header) - 3 else c.rjust(w)
+                 for i, (c, w) in enumerate(zip(line, widths, strict=True))]
+        out.append('  '.join(cells).rstrip())
+        if k == 0:
+            out.append('  '.join('-' * w for w in widths))
+    return '\n'.join(out)
+
+
+# --------------------------------------------------------------------------- main
+
+def machine():
+    import scipy
+    import transformations
+    import transforms3d
+
+    return {
+        'date': datetime.datetime.now().astimezone().isoformat(timespec='seconds'),
+        'cores': os.cpu_count(),
+        'cpu': _cpu_name(),
+        'python': platform.python_version(),
+        'numpy': np.__version__, 'scipy': scipy.__version__,
+        'transforms3d': transforms3d.__version__, 'transformations': transformations.__version__,
+        'openblas_env': {k: v for k, v in os.environ.items() if k.startswith('OPENBLAS')},
+    }
+
+
+def _cpu_name():
+    try:
+        for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                return line.split(':', 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--json', help='also write every figure to this JSON file')
+    parser.add_argument('--quick', action='store_true', help='tiny sizes (smoke test)')
+    parser.add_argument('--only', default=','.join(SECTIONS),
+                        help='comma-separated sections to run (default: all)')
+    parser.add_argument('--executors', default='default,events',
+                        help="executors for section 3: 'default' and/or 'events'")
+    args = parser.parse_args(argv)
+    only = [s.strip() for s in args.only.split(',') if s.strip()]
+    unknown = set(only) - set(SECTIONS)
+    if unknown:
+        parser.error('unknown section(s): %s' % ', '.join(sorted(unknown)))
+
+    started = time.monotonic()
+    results = {'meta': {**machine(), 'quick': args.quick,
+                        'command': ' '.join(['python', 'bench/speed.py'] + sys.argv[1:])}}
+    if 'single' in only:
+        results['single'] = bench_single(args.quick)
+    if 'arrays' in only:
+        results['arrays'] = bench_arrays(args.quick)
+    if 'node' in only or 'memory' in only:
+        import rosbench
+
+        executors = [e.strip() for e in args.executors.split(',') if e.strip()]
+        results.update(rosbench.run(quick=args.quick, executors=executors,
+                                    node='node' in only, memory='memory' in only))
+    results['meta']['seconds'] = round(time.monotonic() - started, 1)
+    for r in results.get('single', []):
+        if r['max_abs_diff_vs_scipy'] > 1e-9:
+            results.setdefault('notes', []).append(
+                'single %s: rot_convert and scipy disagree by %.3g (not the same conversion?)'
+                % (r['case'], r['max_abs_diff_vs_scipy']))
+    rows = table_rows(results)
+    results['rows'] = rows
+    meta = results['meta']
+    print('rot_convert speed, %s, %s cores (%s), Python %s, numpy %s, scipy %s%s'
+          % (meta['date'], meta['cores'], meta['cpu'], meta['python'], meta['numpy'],
+             meta['scipy'], ', QUICK sizes (not for quoting)' if args.quick else ''))
+    if meta['openblas_env']:
+        print('OPENBLAS settings in effect: %s' % meta['openblas_env'])
+    print(render(rows))
+    for note in results.get('notes', []):
+        print('note: ' + note)
+    print('total %.1f s' % meta['seconds'])
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(results, indent=1, default=float))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
