@@ -19,7 +19,7 @@ Accepted spellings (all meaning the same 24 conventions):
 
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from rot_convert.core.errors import ConversionError
 
@@ -57,6 +57,8 @@ class Convention:
         The axis not among (i, j); for Tait-Bryan it equals k.
     eps : float
         Sign (+1.0 or -1.0) of the permutation (i, j, m) of (0, 1, 2).
+    plan : tuple
+        (proper, extrinsic, i, j, m, eps), unpacked in one step by the fast single-rotation code.
 
     """
 
@@ -69,6 +71,7 @@ class Convention:
     k: int
     m: int
     eps: float
+    plan: tuple = field(default=(), repr=False, compare=False)
 
 
 def _build():
@@ -88,6 +91,7 @@ def _build():
                 i=i, j=j, k=k, m=m,
                 eps=1.0 if (j - i) % 3 == 1 else -1.0,
             )
+            object.__setattr__(conv, 'plan', (conv.proper, extrinsic, i, j, m, conv.eps))
             table[conv.name] = conv
             table[conv.scipy] = conv
     table['rpy'] = table['sxyz']

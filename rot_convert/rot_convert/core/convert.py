@@ -119,23 +119,31 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
     try:
         to_q = _TO_Q[from_repr]
         from_q = _FROM_Q[to_repr]
-    except (KeyError, TypeError):
+    except Exception:  # noqa: BLE001 - KeyError, unhashable, hostile objects
         to_q = _representation(from_repr, _TO_Q)
         from_q = _representation(to_repr, _FROM_Q)
-    cin = _convention(from_convention, from_repr)
-    cout = _convention(to_convention, to_repr)
+    if from_convention is None:
+        cin = _DEFAULT
+    else:
+        cin = _TABLE.get(from_convention) if type(from_convention) is str else None
+        if cin is None:
+            cin = parse_convention(from_convention)
+    if to_convention is None:
+        cout = _DEFAULT
+    else:
+        cout = _TABLE.get(to_convention) if type(to_convention) is str else None
+        if cout is None:
+            cout = parse_convention(to_convention)
     if degrees is not False and degrees is not True:
         degrees = _flag(degrees)
-    kind = type(values)
-    if (kind is list or kind is tuple) and values and type(values[0]) is float:
-        # Fast path: one rotation of plain floats.
-        try:
-            q = to_q(values, cin, degrees)
-        except ConversionError:
-            raise
-        except Exception:  # noqa: BLE001 - anything odd in the values becomes a clean error
-            q = to_q(quaternion.clean(values, _COUNT[from_repr], from_repr), cin, degrees)
-        return from_q(q, cout, degrees)
+    try:
+        # Fast path: one rotation as a list or tuple of plain floats.
+        if type(values[0]) is float and (type(values) is list or type(values) is tuple):
+            return from_q(to_q(values, cin, degrees), cout, degrees)
+    except ConversionError:
+        raise
+    except Exception:  # noqa: BLE001 - anything odd in the values: take the careful path
+        pass
     if _is_batch(values, from_repr):
         return _convert_batch(values, from_repr, to_repr, cin, cout, degrees)
     vals = _single_values(values, _COUNT[from_repr], from_repr)

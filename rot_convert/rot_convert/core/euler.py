@@ -59,77 +59,91 @@ def _conv(convention):
 
 
 def to_quat(values, conv, degrees):
-    """Euler angles (a, b, c) -> canonical unit quaternion (x, y, z, w)."""
+    """Convert Euler angles (a, b, c) to a canonical unit quaternion (x, y, z, w)."""
     try:
         a, b, c = values
         if a * 0.0 + b * 0.0 + c * 0.0 != 0.0:
             raise ValueError
     except (TypeError, ValueError):
         a, b, c = clean(values, 3, 'euler')
+    proper, extrinsic, i, j, m, e = conv.plan
     if degrees:
         a *= D2R
         b *= D2R
         c *= D2R
-    if conv.extrinsic:
+    if extrinsic:
         a, c = c, a
-    ha = 0.5 * a
-    hb = 0.5 * b
-    hc = 0.5 * c
     q = [0.0, 0.0, 0.0, 0.0]
-    if conv.proper:
+    if proper:
+        hb = 0.5 * b
         cb = _cos(hb)
         sb = _sin(hb)
-        s = ha + hc
-        d = ha - hc
-        q[3] = cb * _cos(s)
-        q[conv.i] = cb * _sin(s)
-        q[conv.j] = sb * _cos(d)
-        q[conv.m] = conv.eps * sb * _sin(d)
+        s = 0.5 * (a + c)
+        d = 0.5 * (a - c)
+        w = cb * _cos(s)
+        q[i] = cb * _sin(s)
+        q[j] = sb * _cos(d)
+        q[m] = e * sb * _sin(d)
     else:
-        ca, sa = _cos(ha), _sin(ha)
-        cb, sb = _cos(hb), _sin(hb)
-        cc, sc = _cos(hc), _sin(hc)
-        e = conv.eps
-        q[3] = ca * cb * cc - e * sa * sb * sc
-        q[conv.i] = sa * cb * cc + e * ca * sb * sc
-        q[conv.j] = ca * sb * cc - e * sa * cb * sc
-        q[conv.k] = ca * cb * sc + e * sa * sb * cc
-    return canonical(q[0], q[1], q[2], q[3])
+        ha = 0.5 * a
+        hb = 0.5 * b
+        hc = 0.5 * c
+        ca = _cos(ha)
+        sa = _sin(ha)
+        cb = _cos(hb)
+        sb = _sin(hb)
+        cc = _cos(hc)
+        sc = _sin(hc)
+        cacb = ca * cb
+        sasb = e * sa * sb
+        casb = ca * sb
+        sacb = e * sa * cb
+        w = cacb * cc - sasb * sc
+        q[i] = e * (sacb * cc + casb * sc)
+        q[j] = casb * cc - sacb * sc
+        q[m] = cacb * sc + sasb * cc
+    if w > 0.0:
+        return (q[0], q[1], q[2], w)
+    return canonical(q[0], q[1], q[2], w)
 
 
 def from_quat(q, conv, degrees):
     """Convert a unit quaternion (x, y, z, w) to [a, b, c] in range (Bernardes-Viollet)."""
+    proper, extrinsic, i, j, m, e = conv.plan
     w = q[3]
-    qi = q[conv.i]
-    qj = q[conv.j]
-    if conv.proper:
-        qm = conv.eps * q[conv.m]
+    qi = q[i]
+    qj = q[j]
+    qm = e * q[m]
+    if proper:
         hp = _hypot(w, qi)
         hm = _hypot(qj, qm)
         b = 2.0 * _atan2(hm, hp)
         plus = _atan2(qi, w)
         minus = _atan2(qm, qj)
-        ec = 1.0
     else:
-        ec = conv.eps
-        qk = ec * q[conv.k]
         pr = w + qj
-        pi_ = qi + qk
+        pi_ = qi + qm
         mr = w - qj
-        mi = qi - qk
+        mi = qi - qm
         hp = _hypot(pr, pi_)
         hm = _hypot(mr, mi)
         b = 2.0 * _atan2(hp, hm) - HALF_PI
         plus = _atan2(pi_, pr)
         minus = _atan2(mi, mr)
     if hm <= EXACT_LOCK:
-        minus = -plus if conv.extrinsic else plus
+        minus = -plus if extrinsic else plus
     elif hp <= EXACT_LOCK:
-        plus = -minus if conv.extrinsic else minus
-    a = plus + minus
-    c = ec * (plus - minus)
-    if conv.extrinsic:
-        a, c = c, a
+        plus = -minus if extrinsic else minus
+    if extrinsic:
+        c = plus + minus
+        a = plus - minus
+        if not proper:
+            a *= e
+    else:
+        a = plus + minus
+        c = plus - minus
+        if not proper:
+            c *= e
     if a > PI:
         a -= TAU
     elif a <= -PI:

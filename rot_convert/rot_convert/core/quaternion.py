@@ -115,6 +115,8 @@ def to_quat(values, conv, degrees):
         x, y, z, w = clean(values, 4, 'quaternion')
         n = _hypot(x, y, z, w)
     if 1e-150 < n < 1e150:
+        if w > 0.0:
+            return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
     x, y, z, w = clean(values, 4, 'quaternion')
     return normalize(x, y, z, w)
