@@ -50,9 +50,6 @@ LAYOUTS = {
     'axis_angle': 'ax ay az angle (unit axis, angle in [0, pi]; rad or --degrees)',
 }
 
-_SEPARATORS = re.compile(r'[\s,]+')
-
-
 class _UsageError(Exception):
     """A problem with the command line itself, reported like an argparse error."""
 
@@ -107,15 +104,15 @@ def _precision(text):
 
 def _protect_negative_numbers(argv):
     """
-    Keep negative numbers such as ``-1.2`` or ``-1e-3`` from being read as options.
+    Keep negative numbers such as ``-1.2``, ``-1e-3`` or ``-1,0,0`` from being read as options.
 
-    argparse only recognises ``-1`` and ``-1.5`` as numbers (not ``-1e-3``, ``-.5e2`` or
-    ``-inf``); a leading space makes any token that parses as a float a positional argument, and
-    ``float()`` ignores the space again. Options never take negative numbers here.
+    argparse only recognises ``-1`` and ``-1.5`` as numbers (not ``-1e-3``, ``-.5e2``, ``-inf`` or
+    a comma-separated rotation); a leading space makes such a token a positional argument, and the
+    number parser ignores the space again. No option here takes a negative number.
     """
     out = []
     for arg in argv:
-        if len(arg) > 1 and arg[0] == '-' and arg != '--' and _is_number(arg):
+        if len(arg) > 1 and arg[0] == '-' and arg[1] != '-' and _is_numbers(arg):
             arg = ' ' + arg
         out.append(arg)
     return out
@@ -129,29 +126,31 @@ def _is_number(text):
     return True
 
 
+def _is_numbers(text):
+    parts = text.replace(',', ' ').split()
+    return bool(parts) and all(_is_number(part) for part in parts)
+
+
 def _parse_numbers(tokens):
     """Split tokens on spaces and commas into floats; raise ConversionError for a non-number."""
-    numbers = []
-    for token in tokens:
-        for part in _SEPARATORS.split(token.strip()):
-            if not part:
-                continue
-            try:
-                numbers.append(float(part))
-            except ValueError:
-                raise ConversionError('%r is not a number' % part) from None
-    return numbers
+    parts = ' '.join(tokens).replace(',', ' ').split()
+    try:
+        return [float(part) for part in parts]
+    except ValueError:
+        bad = next(part for part in parts if not _is_number(part))
+        raise ConversionError('%r is not a number' % bad) from None
+
+
+_NEGATIVE_ZERO = re.compile(r'(?<![\w.])-(?=0(?:\.0*)?(?![\w.]))')
 
 
 def _format_text(values, precision):
-    digits = DEFAULT_PRECISION if precision is None else precision
-    parts = []
-    for v in values:
-        text = '%.*f' % (digits, v)
-        if text.startswith('-') and not text.strip('-0.'):
-            text = text[1:]  # -0.000 -> 0.000
-        parts.append(text)
-    return ' '.join(parts)
+    """Format one result as numbers with ``precision`` decimals; -0.000 is written 0.000."""
+    fmt = '%%.%df' % (DEFAULT_PRECISION if precision is None else precision)
+    text = ' '.join([fmt % v for v in values])
+    if '-0' in text:
+        text = _NEGATIVE_ZERO.sub('', text)
+    return text
 
 
 def _json_values(values, precision):
@@ -166,6 +165,7 @@ class _Converter:
     def __init__(self, args, out, err):
         self.args = args
         self.out = out
+        self._pending = []
         self.err = err
         self.failed = False
         self.to_convention = None
@@ -198,11 +198,20 @@ class _Converter:
                 record['line'] = line
             record['input'] = [float(v) for v in values]
             record['output'] = _json_values(result, self.args.precision)
-            self.out.write(json.dumps(record) + '\n')
+            self._pending.append(json.dumps(record))
         else:
-            self.out.write(_format_text(result, self.args.precision) + '\n')
+            self._pending.append(_format_text(result, self.args.precision))
+
+    def flush(self):
+        """Write the results kept so far to the output, one per line."""
+        if self._pending:
+            self._pending.append('')
+            self.out.write('\n'.join(self._pending))
+            self._pending = []
+        self.out.flush()
 
     def report(self, message, line=None):
+        self.flush()  # results of earlier lines first
         self.failed = True
         where = '' if line is None else 'line %d: ' % line
         self.err.write('rot-convert: %s%s\n' % (where, message))
@@ -323,8 +332,8 @@ def main(argv=None):
             for block in _blocks(sys.stdin, size):
                 if not _run_block(conv, block):
                     break
-                out.flush()
-        out.flush()
+                conv.flush()
+        conv.flush()
         return EXIT_BAD_INPUT if conv.failed else 0
     except ConversionError as exc:
         err.write('rot-convert: %s\n' % exc)
