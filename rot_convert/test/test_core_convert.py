@@ -1,0 +1,358 @@
+"""convert(): hand-derived values, scipy oracles for every representation pair, batches."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import rot_convert
+from rot_convert import convert, parse_convention, REPRESENTATIONS
+
+SQRT_HALF = math.sqrt(0.5)
+OUT_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
+             'mrp': 3, 'axis_angle': 4}
+EULER_SAMPLE = ['sxyz', 'rzyx', 'szxz', 'ryxy', 'XZY', 'zyz']
+
+
+# ---------------------------------------------------------------------------------------------
+# Independent oracles (scipy, or formulas from rotations.md written with numpy).
+
+def skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def oracle_matrix(rep, values, conv=None, degrees=False):
+    v = np.asarray(values, dtype=float)
+    if rep == 'quaternion':
+        return Rotation.from_quat(v).as_matrix()
+    if rep == 'matrix':
+        return v.reshape(3, 3)
+    if rep == 'euler':
+        return Rotation.from_euler(parse_convention(conv).scipy, v, degrees=degrees).as_matrix()
+    if rep == 'rotation_vector':
+        return Rotation.from_rotvec(v, degrees=degrees).as_matrix()
+    if rep == 'mrp':
+        return Rotation.from_mrp(v).as_matrix()
+    if rep == 'axis_angle':
+        angle = math.radians(v[3]) if degrees else v[3]
+        return Rotation.from_rotvec(v[:3] / np.linalg.norm(v[:3]) * angle).as_matrix()
+    if rep == 'rodrigues':  # q = (g, 1) / sqrt(1 + |g|^2), rotations.md section 4
+        return Rotation.from_quat(np.append(v, 1.0)).as_matrix()
+    raise AssertionError(rep)
+
+
+def oracle_values(rep, rot, conv=None, degrees=False):
+    """Input values for rep describing scipy rotation rot, computed without rot_convert."""
+    if rep == 'quaternion':
+        return rot.as_quat()
+    if rep == 'matrix':
+        return rot.as_matrix().ravel()
+    if rep == 'euler':
+        return rot.as_euler(parse_convention(conv).scipy, degrees=degrees)
+    if rep == 'rotation_vector':
+        return rot.as_rotvec(degrees=degrees)
+    if rep == 'mrp':
+        return rot.as_mrp()
+    if rep == 'axis_angle':
+        v = rot.as_rotvec()
+        angle = np.linalg.norm(v)
+        axis = v / angle if angle > 0 else np.array([1.0, 0.0, 0.0])
+        return np.append(axis, math.degrees(angle) if degrees else angle)
+    if rep == 'rodrigues':
+        q = rot.as_quat()
+        return q[:3] / q[3]
+    raise AssertionError(rep)
+
+
+def check_range(rep, out, conv=None, degrees=False):
+    out = np.asarray(out, dtype=float)
+    half_turn = 180.0 if degrees else math.pi
+    assert np.isfinite(out).all()
+    if rep == 'quaternion':
+        assert abs(np.linalg.norm(out) - 1.0) <= 4e-16
+        assert out[3] >= 0.0
+        if out[3] == 0.0:
+            assert out[np.flatnonzero(out[:3])[0]] > 0.0
+    elif rep == 'euler':
+        proper = parse_convention(conv).proper
+        assert -half_turn < out[0] <= half_turn and -half_turn < out[2] <= half_turn
+        if proper:
+            assert 0.0 <= out[1] <= half_turn
+        else:
+            assert -half_turn / 2 <= out[1] <= half_turn / 2
+    elif rep == 'rotation_vector':
+        assert np.linalg.norm(out) <= half_turn * (1 + 4e-16)
+    elif rep == 'mrp':
+        assert np.linalg.norm(out) <= 1.0 + 4e-16
+    elif rep == 'axis_angle':
+        assert abs(np.linalg.norm(out[:3]) - 1.0) <= 4e-16
+        assert 0.0 <= out[3] <= half_turn
+
+
+def random_rotations(seed, count):
+    return Rotation.random(count, random_state=np.random.default_rng(seed))
+
+
+def hard_rotations():
+    """Near 180 deg, near identity, and half/quarter turns about axes."""
+    rng = np.random.default_rng(99)
+    axes = rng.normal(size=(4, 3))
+    axes /= np.linalg.norm(axes, axis=1)[:, None]
+    axes = np.vstack([axes, np.eye(3), -np.eye(3)])
+    rots = []
+    for axis in axes:
+        for angle in (math.pi, math.pi - 1e-12, math.pi - 1e-9, math.pi - 1e-6, 1e-9, 1e-12,
+                      1e-300, math.pi / 2, 0.0):
+            rots.append(Rotation.from_rotvec(axis * angle))
+    return rots
+
+
+# ---------------------------------------------------------------------------------------------
+# Hand-derived values (rotations.md), independent of the code under test.
+
+@pytest.mark.parametrize('theta', [0.3, -1.2, 2.5, 1e-9])
+def test_rz_hand_values(theta):
+    q = [0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2)]
+    assert convert(q, 'quaternion', 'rodrigues') == pytest.approx(
+        [0.0, 0.0, math.tan(theta / 2)], rel=1e-15, abs=1e-300)
+    assert convert(q, 'quaternion', 'mrp') == pytest.approx(
+        [0.0, 0.0, math.tan(theta / 4)], rel=1e-15, abs=1e-300)
+    assert convert(q, 'quaternion', 'rotation_vector') == pytest.approx(
+        [0.0, 0.0, theta], rel=1e-15, abs=1e-300)
+    c, s = math.cos(theta), math.sin(theta)
+    assert convert(q, 'quaternion', 'matrix') == pytest.approx(
+        [c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0], rel=1e-15, abs=1e-16)
+    assert convert([0.0, 0.0, math.tan(theta / 2)], 'rodrigues', 'rotation_vector') == \
+        pytest.approx([0.0, 0.0, theta], rel=1e-15, abs=1e-300)
+    sign = 1.0 if theta > 0 else -1.0
+    assert convert(q, 'quaternion', 'axis_angle') == pytest.approx(
+        [0.0, 0.0, sign, abs(theta)], rel=1e-15, abs=1e-300)
+    assert convert([0.0, 0.0, theta], 'euler', 'quaternion', from_convention='sxyz') == \
+        pytest.approx(q, rel=1e-15, abs=1e-300)
+
+
+def test_quarter_turn_about_z():
+    assert convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=True) == pytest.approx(
+        [0.0, 0.0, SQRT_HALF, SQRT_HALF], abs=2.3e-16)
+    assert convert([0.0, 0.0, math.pi / 2], 'rotation_vector', 'matrix') == pytest.approx(
+        convert([0.0, 0.0, 1.0, math.pi / 2], 'axis_angle', 'matrix'), abs=1e-16)
+    m = convert([0.0, 0.0, SQRT_HALF, SQRT_HALF], 'quaternion', 'matrix')
+    assert m == pytest.approx([0, -1, 0, 1, 0, 0, 0, 0, 1], abs=1e-15)
+    assert convert([0, -1, 0, 1, 0, 0, 0, 0, 1], 'matrix', 'euler') == pytest.approx(
+        [0.0, 0.0, math.pi / 2], abs=1e-15)
+    assert convert([0.0, 0.0, 90.0], 'rotation_vector', 'axis_angle', degrees=True) == \
+        pytest.approx([0.0, 0.0, 1.0, 90.0], abs=1e-13)
+
+
+def test_identity_everywhere():
+    ident = [0.0, 0.0, 0.0, 1.0]
+    assert convert(ident, 'quaternion', 'axis_angle') == [1.0, 0.0, 0.0, 0.0]
+    assert convert(ident, 'quaternion', 'rotation_vector') == [0.0, 0.0, 0.0]
+    assert convert(ident, 'quaternion', 'mrp') == [0.0, 0.0, 0.0]
+    assert convert(ident, 'quaternion', 'rodrigues') == [0.0, 0.0, 0.0]
+    assert convert(ident, 'quaternion', 'euler') == [0.0, 0.0, 0.0]
+    assert convert(ident, 'quaternion', 'matrix') == [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
+    assert convert([1.0, 0.0, 0.0, 0.0], 'axis_angle', 'quaternion') == ident
+    assert convert([0.0, 1.0, 0.0, 12.0 * math.pi], 'axis_angle', 'quaternion') == \
+        pytest.approx(ident, abs=1e-14)
+
+
+def test_quaternion_canonical_sign():
+    assert convert([0.0, 0.0, 0.6, -0.8], 'quaternion', 'quaternion') == pytest.approx(
+        [0.0, 0.0, -0.6, 0.8])
+    assert convert([-1.0, 0.0, 0.0, 0.0], 'quaternion', 'quaternion') == [1.0, 0.0, 0.0, 0.0]
+    assert convert([0.0, -3.0, 4.0, 0.0], 'quaternion', 'quaternion') == pytest.approx(
+        [0.0, 0.6, -0.8, 0.0])
+    assert convert([-0.0, -0.0, -2.0, -0.0], 'quaternion', 'quaternion') == [0.0, 0.0, 1.0, 0.0]
+    out = convert([-0.0, -0.0, 2.0, -0.0], 'quaternion', 'quaternion')
+    assert [math.copysign(1.0, v) for v in out] == [1.0, 1.0, 1.0, 1.0]
+    assert convert([0.0, 0.0, 0.0, 7.0], 'quaternion', 'quaternion') == [0.0, 0.0, 0.0, 1.0]
+
+
+def test_half_turns():
+    # 180 deg about x: q = (1, 0, 0, 0); rotvec has norm pi; axis angle pi; mrp unit.
+    q = [1.0, 0.0, 0.0, 0.0]
+    assert convert(q, 'quaternion', 'rotation_vector') == pytest.approx([math.pi, 0, 0])
+    assert convert(q, 'quaternion', 'axis_angle') == pytest.approx([1, 0, 0, math.pi])
+    assert convert(q, 'quaternion', 'mrp') == [1.0, 0.0, 0.0]
+    assert convert(q, 'quaternion', 'matrix') == [1.0, 0, 0, 0, -1.0, 0, 0, 0, -1.0]
+    assert convert([1, 0, 0, 0, -1, 0, 0, 0, -1.0], 'matrix', 'quaternion') == q
+    assert convert([-1.0, 0, 0, 0, -1.0, 0, 0, 0, 1.0], 'matrix', 'quaternion') == [0, 0, 1.0, 0]
+    assert convert(q, 'quaternion', 'euler') == pytest.approx([math.pi, 0.0, 0.0])
+
+
+def test_shadow_mrp_input():
+    # p and -p / |p|^2 are the same rotation.
+    p = [0.3, -0.2, 0.4]
+    n2 = sum(v * v for v in p)
+    shadow = [-v / n2 for v in p]
+    assert convert(shadow, 'mrp', 'quaternion') == pytest.approx(
+        convert(p, 'mrp', 'quaternion'), abs=1e-15)
+    # |p| -> infinity means theta -> 2 pi: the identity.
+    assert convert([1e200, 0.0, 0.0], 'mrp', 'quaternion') == pytest.approx([0.0, 0, 0, 1.0])
+
+
+def test_gibbs_just_short_of_half_turn():
+    # 1e-9 rad short of 180 deg: w = sin(5e-10), |g| = cot(5e-10) ~ 2e9, exact and finite.
+    angle = math.pi - 1e-9
+    q = [math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2)]
+    g = convert(q, 'quaternion', 'rodrigues')
+    assert g[0] == pytest.approx(math.tan(angle / 2), rel=1e-6)
+    assert g[0] == pytest.approx(q[0] / q[3], rel=1e-15)
+    back = convert(g, 'rodrigues', 'quaternion')
+    assert back == pytest.approx(q, abs=1e-16)
+
+
+# ---------------------------------------------------------------------------------------------
+# Every representation pair against the oracle.
+
+PAIRS = list(itertools.product(REPRESENTATIONS, REPRESENTATIONS))
+
+
+def conventions_for(rep_from, rep_to, index):
+    cin = EULER_SAMPLE[index % len(EULER_SAMPLE)] if rep_from == 'euler' else None
+    cout = EULER_SAMPLE[(index + 2) % len(EULER_SAMPLE)] if rep_to == 'euler' else None
+    return cin, cout
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+@pytest.mark.parametrize('rep_from,rep_to', PAIRS)
+def test_pair_random_against_oracle(rep_from, rep_to, degrees):
+    rots = random_rotations(PAIRS.index((rep_from, rep_to)), 40)
+    for index, rot in enumerate(rots):
+        cin, cout = conventions_for(rep_from, rep_to, index)
+        values = oracle_values(rep_from, rot, cin, degrees)
+        out = convert(list(values), rep_from, rep_to, from_convention=cin, to_convention=cout,
+                      degrees=degrees)
+        assert isinstance(out, list) and len(out) == OUT_COUNT[rep_to]
+        assert all(type(v) is float for v in out)
+        check_range(rep_to, out, cout, degrees)
+        got = oracle_matrix(rep_to, out, cout, degrees)
+        assert np.linalg.norm(got - rot.as_matrix()) <= 1e-12, (values, out)
+
+
+@pytest.mark.parametrize('rep_from,rep_to', PAIRS)
+def test_pair_hard_set_against_oracle(rep_from, rep_to):
+    for index, rot in enumerate(hard_rotations()):
+        cin, cout = conventions_for(rep_from, rep_to, index)
+        if rep_from == 'rodrigues' and abs(rot.as_quat()[3]) < 1e-12:
+            continue
+        values = oracle_values(rep_from, rot, cin)
+        if rep_from == 'euler':
+            # scipy snaps near gimbal lock; the truth is the rotation these angles describe.
+            rot = Rotation.from_euler(parse_convention(cin).scipy, values)
+        w = abs(rot.as_quat()[3])
+        if rep_to == 'rodrigues' and w < rot_convert.GIBBS_180_TOLERANCE:
+            with pytest.raises(rot_convert.ConversionError, match='180'):
+                convert(list(values), rep_from, rep_to, from_convention=cin)
+            continue
+        out = convert(list(values), rep_from, rep_to, from_convention=cin, to_convention=cout)
+        check_range(rep_to, out, cout)
+        got = oracle_matrix(rep_to, out, cout)
+        assert np.linalg.norm(got - rot.as_matrix()) <= 1e-12, (values, out)
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+def test_outputs_match_scipy_directly(degrees):
+    rots = random_rotations(5, 200)
+    q = rots.as_quat(canonical=True)
+    assert np.abs(convert(q, 'quaternion', 'quaternion') - q).max() <= 4e-16
+    assert np.abs(convert(q, 'quaternion', 'matrix')
+                  - rots.as_matrix().reshape(-1, 9)).max() <= 1e-15
+    assert np.abs(convert(q, 'quaternion', 'rotation_vector', degrees=degrees)
+                  - rots.as_rotvec(degrees=degrees)).max() <= (1e-13 if degrees else 4e-15)
+    assert np.abs(convert(q, 'quaternion', 'mrp') - rots.as_mrp()).max() <= 1e-15
+    m = rots.as_matrix().reshape(-1, 9)
+    assert np.abs(convert(m, 'matrix', 'quaternion') - q).max() <= 1e-15
+
+
+# ---------------------------------------------------------------------------------------------
+# Batches: row i equals converting row i alone (to a few ulps; numpy and math round alike
+# except for hypot/sqrt details).
+
+@pytest.mark.parametrize('degrees', [False, True])
+@pytest.mark.parametrize('rep_from,rep_to', PAIRS)
+def test_batch_equals_rows(rep_from, rep_to, degrees):
+    rots = random_rotations(100 + PAIRS.index((rep_from, rep_to)), 30)
+    rots = Rotation.concatenate([rots] + [r for r in hard_rotations()
+                                          if abs(r.as_quat()[3]) > 1e-6])
+    cin = 'rzxz' if rep_from == 'euler' else None
+    cout = 'sxzy' if rep_to == 'euler' else None
+    batch_in = np.array([oracle_values(rep_from, r, cin, degrees) for r in rots])
+    out = convert(batch_in, rep_from, rep_to, from_convention=cin, to_convention=cout,
+                  degrees=degrees)
+    assert isinstance(out, np.ndarray) and out.shape == (len(rots), OUT_COUNT[rep_to])
+    rows = np.array([convert(list(row), rep_from, rep_to, from_convention=cin,
+                             to_convention=cout, degrees=degrees) for row in batch_in])
+    scale = np.maximum(1.0, np.abs(rows))
+    diff = np.abs(out - rows) / scale
+    if rep_to == 'euler':  # +-pi wrap is the same angle
+        half = 180.0 if degrees else math.pi
+        diff = np.minimum(diff, np.abs(np.abs(out - rows) - 2 * half) / scale)
+    # math.hypot and np.hypot may differ by an ulp; near a lock that is amplified a little.
+    assert diff.max() <= 1e-14
+
+
+def test_batch_inputs_of_every_kind():
+    q = [[0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 1.0, 1.0]]
+    expected = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, math.pi / 2]])
+    for values in (q, tuple(map(tuple, q)), np.array(q), [np.array(r) for r in q],
+                   np.array(q, dtype=np.float32), np.array(q, dtype=int)):
+        out = convert(values, 'quaternion', 'euler')
+        assert isinstance(out, np.ndarray)
+        assert np.allclose(out, expected, atol=1e-15)
+
+
+def test_empty_batch():
+    out = convert(np.zeros((0, 4)), 'quaternion', 'matrix')
+    assert out.shape == (0, 9)
+
+
+def test_single_inputs_of_every_kind():
+    expected = convert([0.1, 0.2, 0.3, 0.9], 'quaternion', 'euler')
+    for values in ((0.1, 0.2, 0.3, 0.9), np.array([0.1, 0.2, 0.3, 0.9]),
+                   [np.float64(0.1), 0.2, 0.3, 0.9], [np.float32(0.1), 0.2, 0.3, 0.9]):
+        out = convert(values, 'quaternion', 'euler')
+        assert isinstance(out, list)
+        assert all(type(v) is float for v in out)
+        assert out == pytest.approx(expected, abs=1e-8)
+    out = convert([0, 0, 1, 1], 'quaternion', 'quaternion')
+    assert all(type(v) is float for v in out)
+    assert convert([0, 0, 0], 'euler', 'quaternion') == [0.0, 0.0, 0.0, 1.0]
+
+
+def test_non_unit_quaternion_is_normalised():
+    out = convert([0.0, 0.0, 3.0, 4.0], 'quaternion', 'quaternion')
+    assert out == pytest.approx([0.0, 0.0, 0.6, 0.8], abs=1e-16)
+    tiny = convert([0.0, 0.0, 3e-320, 4e-320], 'quaternion', 'quaternion')
+    assert tiny == pytest.approx([0.0, 0.0, 0.6, 0.8], abs=1e-3)
+    assert abs(math.hypot(*tiny) - 1.0) < 1e-15
+    huge = convert([0.0, 0.0, 1.5e308, 1.5e308], 'quaternion', 'quaternion')
+    assert huge == pytest.approx([0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)], abs=2.3e-16)
+    batch = convert([[0.0, 0.0, 1.5e308, 1.5e308], [0, 0, 3e-320, 4e-320], [0, 0, 3, 4]],
+                    'quaternion', 'quaternion')
+    assert np.allclose(np.linalg.norm(batch, axis=1), 1.0, atol=1e-15)
+
+
+def test_to_and_from_quaternion():
+    q = rot_convert.to_quaternion([0.1, 0.2, 0.3], 'euler', convention='rzyx')
+    assert isinstance(q, tuple) and len(q) == 4
+    assert all(type(v) is float for v in q)
+    assert list(q) == convert([0.1, 0.2, 0.3], 'euler', 'quaternion', from_convention='rzyx')
+    e = rot_convert.from_quaternion(q, 'euler', convention='rzyx')
+    assert e == pytest.approx([0.1, 0.2, 0.3], abs=1e-15)
+    assert rot_convert.from_quaternion(q, 'euler', convention='rzyx', degrees=True) == \
+        pytest.approx([math.degrees(v) for v in (0.1, 0.2, 0.3)], abs=1e-13)
+    assert rot_convert.to_quaternion(np.array([0.0, 0.0, 0.0, 2.0]), 'quaternion') == \
+        (0.0, 0.0, 0.0, 1.0)
+    assert rot_convert.from_quaternion([0.0, 0.0, 0.0, 1.0], 'axis_angle') == [1.0, 0, 0, 0]
+
+
+def test_convention_for_other_representations():
+    q = [0.0, 0.0, 0.0, 1.0]
+    assert convert(q, 'quaternion', 'matrix', from_convention='rzyx', to_convention='') == \
+        convert(q, 'quaternion', 'matrix')
+    with pytest.raises(rot_convert.ConversionError, match='unknown Euler convention'):
+        convert(q, 'quaternion', 'matrix', to_convention='bogus')
