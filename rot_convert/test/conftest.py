@@ -179,3 +179,81 @@ def ros(rclpy_context):
     harness = RosHarness(rclpy_context)
     yield harness
     harness.close()
+
+
+# -- Appended for the converter node and service tests (test_node_*.py, test_service*.py). ------
+
+def node_command(*ros_args):
+    """Argv of `python -m rot_convert [--ros-args ARGS...]`."""
+    cmd = [sys.executable, '-m', 'rot_convert']
+    if ros_args:
+        cmd += ['--ros-args', *ros_args]
+    return cmd
+
+
+@pytest.fixture(scope='module')
+def start_module_node():
+    """Like start_node, but the node processes live until the end of the test module."""
+    started = []
+
+    def start(*ros_args, env=None):
+        child = ChildProcess(node_command(*ros_args), env)
+        started.append(child)
+        return child
+
+    yield start
+    for child in started:
+        child.close()
+
+
+@pytest.fixture(scope='module')
+def module_ros(rclpy_context):
+    """A test node shared by the tests of one module (keeps discovery out of each test)."""
+    harness = RosHarness(rclpy_context)
+    yield harness
+    harness.close()
+
+
+def wait_for_service(ros, client, process=None, timeout=20.0):
+    """Wait until `client`'s service is ready; fail with the process output if it is not."""
+    if not ros.spin_until(client.service_is_ready, timeout):
+        output = process.output() if process is not None else ''
+        pytest.fail(f'service {client.srv_name} not ready after {timeout} s\n{output}')
+
+
+_STAMPS = iter(range(1000, 1 << 30))
+
+
+def stamp(msg, frame_id='test_frame'):
+    """Give msg.header a unique stamp (sec) and `frame_id`; return the sec used as a key."""
+    sec = next(_STAMPS)
+    msg.header.stamp.sec = sec
+    msg.header.stamp.nanosec = 987654321
+    msg.header.frame_id = frame_id
+    return sec
+
+
+def with_stamp(received, sec):
+    """Messages of `received` whose header.stamp.sec is `sec`."""
+    return [m for m in received if m.header.stamp.sec == sec]
+
+
+def publish_until(ros, publisher, msg, done, timeout=10.0, period=0.25):
+    """Publish msg every `period` s until done() (discovery may drop the first); bounded."""
+    deadline = time.monotonic() + timeout
+    while True:
+        publisher.publish(msg)
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return False
+        if ros.spin_until(done, min(period, remaining)):
+            return True
+
+
+def latest_diagnostics(received, name_prefix):
+    """The key/values of the newest DiagnosticStatus whose name starts with name_prefix."""
+    for array in reversed(received):
+        for status in array.status:
+            if status.name.startswith(name_prefix):
+                return {kv.key: kv.value for kv in status.values}
+    return None
