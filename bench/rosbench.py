@@ -1,0 +1,491 @@
+"""
+Sections 3 and 4 of bench/speed.py: the node against the bare relay, and the node's memory.
+
+The system under test (the node, ``python -m rot_convert``, or ``bench/relay.py``) runs as its own
+process; this process is the driver. Both get the same executor (``ROT_CONVERT_EXECUTOR``) and a
+reliable, deep input queue. The driver itself always uses rclpy's EventsExecutor (measured: with
+the SingleThreadedExecutor the driver saturated a core at ~2k msg/s before the relay did, and
+capped both sides alike), so its own cost is the same in every measurement;
+``BENCH_DRIVER_EXECUTOR=default`` switches it back.
+
+- Latency: ping-pong, one message in flight; the next PoseStamped goes out from the callback that
+  received the last reply (for several outputs: the last of them). Relay and node pings are taken
+  in alternating blocks, both processes up, so drift on the machine hits both alike.
+- Rate: the driver publishes at a fixed rate for a fixed window and counts what comes back within
+  the window plus a short grace; a rate passes when every output topic got every message. Rates
+  step up by 1.5x until one fails (twice: one retry absorbs a hiccup), then bisect. If the driver
+  cannot itself publish at the asked rate the result is marked driver-limited.
+- Memory: a fresh node, every output on; RSS (psutil) when it is ready, after 1k and after all the
+  messages (flow-controlled: at most a few hundred in flight, so none is ever dropped).
+"""
+
+import importlib
+import os
+import pathlib
+import random
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+# Isolation as the tests do it: a private domain, localhost-only discovery; set before rclpy loads
+# so the children inherit it.
+os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(101, 200)))
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.pop('ROS_STATIC_PEERS', None)
+os.environ['PYTHONUNBUFFERED'] = '1'
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent
+
+NODE_IN = '/rot_convert/in/pose'
+NODE_OUT = '/rot_convert/out/'
+ALL_OUTPUTS = ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')
+RELAY_IN = '/bench/relay/in'
+RELAY_OUT = '/bench/relay/out'
+DEPTH = 1000  # input queue depth of node and relay, and the driver's queues
+
+
+class Child:
+    """A process under test, output kept in a temporary file."""
+
+    def __init__(self, cmd, env):
+        self.cmd = cmd
+        self.log = tempfile.NamedTemporaryFile(prefix='rot_convert_bench_', suffix='.log')
+        self.proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL, stdout=self.log,
+                                     stderr=subprocess.STDOUT, start_new_session=True)
+
+    def output(self):
+        with open(self.log.name, errors='replace') as f:
+            return f.read()
+
+    def rss_mb(self):
+        import psutil
+
+        return psutil.Process(self.proc.pid).memory_info().rss / 1e6
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait(timeout=5)
+        self.log.close()
+
+
+def child_env(executor):
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(
+        p for p in (str(REPO / 'rot_convert'), env.get('PYTHONPATH', '')) if p)
+    env.pop('ROT_CONVERT_EXECUTOR', None)
+    if executor == 'events':
+        env['ROT_CONVERT_EXECUTOR'] = 'events'
+    return env
+
+
+def start_relay(executor):
+    cmd = [sys.executable, str(HERE / 'relay.py'), '--in', RELAY_IN, '--out', RELAY_OUT,
+           '--reliable', '--depth', str(DEPTH), '--pub-depth', str(DEPTH)]
+    return Child(cmd, child_env(executor))
+
+
+def start_node(executor, outputs):
+    over = 'qos_overrides.%s.subscription.' % NODE_IN
+    cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
+           '-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs),
+           '-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
+    return Child(cmd, child_env(executor))
+
+
+def msg_class(type_name):
+    pkg, _, name = type_name.split('/')
+    return getattr(importlib.import_module(pkg + '.msg'), name)
+
+
+class Target:
+    """The driver's view of one process under test: its input publisher and output counters."""
+
+    def __init__(self, driver, label, child, topic_in, topics_out):
+        from geometry_msgs.msg import PoseStamped
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        self.driver, self.label, self.child = driver, label, child
+        node = driver.node
+        qos = QoSProfile(depth=DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub = node.create_publisher(PoseStamped, topic_in, qos)
+        self.topic_in, self.topics_out = topic_in, list(topics_out)
+        self.msg = PoseStamped()
+        self.msg.header.frame_id = 'bench'
+        self.msg.pose.orientation.x, self.msg.pose.orientation.w = 0.1, 0.99498743710662
+        self.phase = 0
+        self.counts = [0] * len(self.topics_out)
+        self.on_reply = None
+        self.trial_log = []
+        self.cpu_log = []  # (rate, [driver, child] CPU seconds per second) per trial
+        self.subs = []
+        types = driver.wait_for_types(self.topics_out, child)
+        for index, topic in enumerate(self.topics_out):
+            self.subs.append(node.create_subscription(
+                msg_class(types[topic]), topic, self._callback(index), qos))
+
+    def _callback(self, index):
+        def callback(msg):
+            stamp = msg.header.stamp
+            if stamp.sec != self.phase:
+                return
+            self.counts[index] += 1
+            if self.on_reply is not None:
+                self.on_reply(index, stamp.nanosec)
+        return callback
+
+    def new_phase(self):
+        self.phase += 1
+        self.counts = [0] * len(self.topics_out)
+
+    def send(self, seq):
+        stamp = self.msg.header.stamp
+        stamp.sec, stamp.nanosec = self.phase, seq
+        self.pub.publish(self.msg)
+
+    def ready(self, timeout=30.0):
+        """Wait for discovery both ways, then until one message makes the full round trip."""
+        d = self.driver
+        if not d.spin_until(lambda: self.pub.get_subscription_count() >= 1 and all(
+                s.get_publisher_count() >= 1 for s in self.subs), timeout):
+            raise RuntimeError('%s: no match on its topics\n%s' % (self.label,
+                                                                    self.child.output()))
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            self.new_phase()
+            self.send(0)
+            if d.spin_until(lambda: min(self.counts) >= 1, 1.0):
+                self.new_phase()
+                return
+        raise RuntimeError('%s: no reply\n%s' % (self.label, self.child.output()))
+
+    # ---------------------------------------------------------------- latency
+
+    def pingpong(self, count, timeout=30.0):
+        """Round-trip times (s) of `count` ping-pongs, one message in flight."""
+        self.new_phase()
+        times = []
+        n_out = len(self.topics_out)
+        state = {'seq': 0, 'got': 0, 't0': 0.0}
+        clock = time.perf_counter
+
+        def on_reply(index, seq):
+            if seq != state['seq']:
+                return
+            state['got'] += 1
+            if state['got'] < n_out:
+                return
+            times.append(clock() - state['t0'])
+            state['seq'] = seq + 1
+            state['got'] = 0
+            if len(times) < count:
+                state['t0'] = clock()
+                self.send(seq + 1)
+
+        self.on_reply = on_reply
+        try:
+            state['t0'] = clock()
+            self.send(0)
+            deadline = time.monotonic() + timeout
+            executor = self.driver.executor
+            while len(times) < count and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.2)
+                if clock() - state['t0'] > 1.0:  # lost: start a fresh sequence number
+                    state['seq'] += 1
+                    state['got'] = 0
+                    state['t0'] = clock()
+                    self.send(state['seq'])
+        finally:
+            self.on_reply = None
+        return times
+
+    # ---------------------------------------------------------------- rate
+
+    def trial(self, rate, window, grace):
+        """Publish at `rate` for `window` s; (all arrived in time, achieved send rate)."""
+        self.new_phase()
+        total = max(1, int(rate * window))
+        sent = [0]
+        clock = time.perf_counter
+
+        def sender():
+            start = clock()
+            while sent[0] < total:
+                due = min(total, int((clock() - start) * rate) + 1)
+                while sent[0] < due:
+                    self.send(sent[0])
+                    sent[0] += 1
+                time.sleep(0.0005)
+            sent.append(clock() - start)
+
+        thread = threading.Thread(target=sender, daemon=True)
+        thread.start()
+        d = self.driver
+        cpu0 = self._cpu()
+        d.spin_until(lambda: not thread.is_alive(), window * 3 + 10)
+        thread.join()
+        cpu1 = self._cpu()
+        self.cpu_log.append((rate, [(b - a) / sent[1] for a, b in zip(cpu0, cpu1, strict=True)]))
+        elapsed = sent[1]
+        d.spin_until(lambda: min(self.counts) >= total, grace)
+        ok = min(self.counts) >= total
+        late = total - min(self.counts)
+        lost = self.drain(total)
+        achieved = total / elapsed if elapsed > 0 else float('inf')
+        self.trial_log.append({'rate': rate, 'ok': ok, 'sent_rate': achieved, 'late': late,
+                               'lost': lost})
+        return ok, achieved
+
+    def _cpu(self):
+        import psutil
+
+        return [sum(psutil.Process(pid).cpu_times()[:2])
+                for pid in (os.getpid(), self.child.proc.pid)]
+
+    def drain(self, total, quiet=0.5, limit=20.0):
+        """Spin until every message of this phase is back or nothing has come for `quiet` s."""
+        d = self.driver
+        deadline = time.monotonic() + limit
+        last = sum(self.counts)
+        while min(self.counts) < total and time.monotonic() < deadline:
+            d.spin_until(lambda: False, quiet)
+            now = sum(self.counts)
+            if now == last:
+                break
+            last = now
+        lost = total - min(self.counts)
+        self.new_phase()
+        return lost
+
+    def max_rate(self, window, grace, start_rate, bisections):
+        best, fail, rate, limited = 0.0, None, start_rate, False
+        self.trial_log, self.cpu_log = [], []
+        while True:
+            ok, achieved = self.trial(rate, window, grace)
+            if not ok:
+                ok, achieved = self.trial(rate, window, grace)
+            if achieved < 0.97 * rate:
+                limited = True
+                if ok:
+                    best = max(best, achieved)
+                else:
+                    fail = rate
+                break
+            if not ok:
+                fail = rate
+                break
+            best = rate
+            rate *= 1.5
+        lo, hi = best, fail
+        if lo > 0 and hi is not None and not limited:
+            for _ in range(bisections):
+                mid = (lo * hi) ** 0.5
+                ok, achieved = self.trial(mid, window, grace)
+                if not ok:
+                    ok, achieved = self.trial(mid, window, grace)
+                if ok:
+                    lo = mid
+                else:
+                    hi = mid
+        return {'max_rate_hz': lo, 'first_failing_hz': hi, 'driver_limited': limited,
+                'trials': self.trial_log, 'cpu': self.cpu_log}
+
+    # ---------------------------------------------------------------- bulk
+
+    def flood(self, count, in_flight=200, timeout=600.0):
+        """Send `count` messages, at most `in_flight` unanswered (on the first output topic)."""
+        self.new_phase()
+        sent = 0
+        executor = self.driver.executor
+        deadline = time.monotonic() + timeout
+        while self.counts[0] < count and time.monotonic() < deadline:
+            while sent < count and sent - self.counts[0] < in_flight:
+                self.send(sent % 1000000000)
+                sent += 1
+            executor.spin_once(timeout_sec=0.5)
+        got = self.counts[0]
+        self.new_phase()
+        return sent, got
+
+
+class Driver:
+    def __init__(self):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+
+        self.context = Context()
+        rclpy.init(context=self.context,
+                   signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+        self.node = Node('bench_driver_%d' % os.getpid(), context=self.context)
+        if os.environ.get('BENCH_DRIVER_EXECUTOR', 'events') == 'events':
+            from rclpy.experimental import EventsExecutor
+
+            self.executor = EventsExecutor(context=self.context)
+        else:
+            self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout):
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                return False
+            self.executor.spin_once(timeout_sec=min(0.05, remaining))
+        return True
+
+    def wait_for_types(self, topics, child, timeout=30.0):
+        found = {}
+
+        def look():
+            if child.proc.poll() is not None:
+                raise RuntimeError('process exited (%s)\n%s' % (child.proc.returncode,
+                                                                 child.output()))
+            for name, types in self.node.get_topic_names_and_types():
+                if name in topics and self.node.count_publishers(name) > 0:
+                    found[name] = types[0]
+            return len(found) == len(topics)
+
+        if not self.spin_until(look, timeout):
+            raise RuntimeError('topics %s not published; found %s\n%s'
+                               % (topics, found, child.output()))
+        return found
+
+    def drop(self, target):
+        for sub in target.subs:
+            self.node.destroy_subscription(sub)
+        self.node.destroy_publisher(target.pub)
+        target.child.stop()
+
+    def close(self):
+        import rclpy
+
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def _lat_stats(times):
+    us = sorted(t * 1e6 for t in times)
+    p99 = us[min(len(us) - 1, int(round(0.99 * (len(us) - 1))))]
+    return {'latency_median_us': statistics.median(us), 'latency_p99_us': p99,
+            'latency_samples': len(us)}
+
+
+def node_vs_relay(driver, executor, quick, notes):
+    """Latency and rate of the relay and of the node (Euler only, all five), one executor."""
+    pings, blocks = (40, 2) if quick else (100, 4)   # per block; blocks alternate relay/node
+    window, grace, start_rate, bis = (0.3, 0.2, 400, 1) if quick else (2.0, 0.25, 500, 3)
+    relay = Target(driver, 'relay', start_relay(executor), RELAY_IN, [RELAY_OUT])
+    results = []
+    relay_times, relay_rate = [], None
+    try:
+        relay.ready()
+        for outputs in (('euler',), ALL_OUTPUTS):
+            label = 'euler' if outputs == ('euler',) else 'all five'
+            node = Target(driver, 'node', start_node(executor, outputs), NODE_IN,
+                          [NODE_OUT + o for o in outputs])
+            try:
+                node.ready()
+                node_times = []
+                for _ in range(blocks):
+                    relay_times += relay.pingpong(pings)
+                    node_times += node.pingpong(pings)
+                if relay_rate is None:
+                    relay_rate = relay.max_rate(window, grace, start_rate, bis)
+                node_rate = node.max_rate(window, grace, start_rate, bis)
+                out = node.child.output()
+                if 'Traceback' in out:
+                    notes.append('node [%s] printed a traceback:\n%s' % (label, out[-2000:]))
+            finally:
+                driver.drop(node)
+            results.append({'executor': executor, 'outputs': label,
+                            'node': {**_lat_stats(node_times), **node_rate}})
+    finally:
+        driver.drop(relay)
+    relay_stats = {**_lat_stats(relay_times), **relay_rate}
+    for r in results:
+        r['relay'] = relay_stats
+    return results
+
+
+def measure_memory(driver, executor, quick):
+    total = 2000 if quick else 100000
+    node = Target(driver, 'node', start_node(executor, ALL_OUTPUTS), NODE_IN,
+                  [NODE_OUT + 'euler'])
+    try:
+        node.ready()
+        time.sleep(0.5)
+        start = node.child.rss_mb()
+        node.flood(1000)
+        warm = node.child.rss_mb()
+        t0 = time.monotonic()
+        sent, got = node.flood(total - 1000)
+        seconds = time.monotonic() - t0
+        time.sleep(0.5)
+        end = node.child.rss_mb()
+    finally:
+        driver.drop(node)
+    return {'executor': executor, 'outputs': 'all five', 'messages': total,
+            'rss_start_mb': start, 'rss_warm_mb': warm, 'rss_end_mb': end,
+            'lost': sent - got, 'flood_rate_hz': (total - 1000) / seconds}
+
+
+def _executor_available():
+    """Whether the node reads ROT_CONVERT_EXECUTOR (it may not offer the choice)."""
+    node_src = REPO / 'rot_convert' / 'rot_convert' / 'ros'
+    return any('ROT_CONVERT_EXECUTOR' in p.read_text() for p in node_src.glob('*.py'))
+
+
+def run(quick, executors, node=True, memory=True):
+    notes = []
+    if quick:
+        executors = executors[:1]
+    if 'events' in executors and not _executor_available():
+        notes.append('the node does not read ROT_CONVERT_EXECUTOR: events executor skipped')
+        executors = [e for e in executors if e != 'events'] or ['default']
+    driver = Driver()
+    out = {'notes': notes}
+    try:
+        if node:
+            out['node'] = []
+            for executor in executors:
+                out['node'] += node_vs_relay(driver, executor, quick, notes)
+            out['executors'] = _compare_executors(out['node'])
+        if memory:
+            out['memory'] = measure_memory(driver, executors[0], quick)
+    finally:
+        driver.close()
+    return out
+
+
+def _compare_executors(rows):
+    """Events vs default executor, for the relay and for the node, where both were run."""
+    by = {(r['executor'], r['outputs']): r for r in rows}
+    out = []
+    for outputs in ('euler', 'all five'):
+        a, b = by.get(('default', outputs)), by.get(('events', outputs))
+        if not (a and b):
+            continue
+        for key, what, _unit in (('latency_median_us', 'latency median', 'us'),
+                                ('max_rate_hz', 'max lossless rate', 'msg/s')):
+            node_ratio = b['node'][key] / a['node'][key]
+            relay_ratio = b['relay'][key] / a['relay'][key]
+            entry = {'what': 'events/default %s [%s]' % (what, outputs), 'unit': 'ratio',
+                     'node': node_ratio, 'relay': relay_ratio,
+                     'ratio': 'node %.2fx relay %.2fx' % (node_ratio, relay_ratio)}
+            if outputs == 'all five' and key == 'latency_median_us':
+                continue  # the relay row is the same as for euler; keep the table short
+            out.append(entry)
+    return out
