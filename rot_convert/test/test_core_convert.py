@@ -8,7 +8,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import rot_convert
-from rot_convert import convert, parse_convention, REPRESENTATIONS
+from rot_convert import REPRESENTATIONS, convert, parse_convention
 
 SQRT_HALF = math.sqrt(0.5)
 OUT_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
@@ -269,8 +269,8 @@ def test_outputs_match_scipy_directly(degrees):
 
 
 # ---------------------------------------------------------------------------------------------
-# Batches: row i equals converting row i alone (to a few ulps; numpy and math round alike
-# except for hypot/sqrt details).
+# Batches: row i equals converting row i alone, bit for bit (the single and array code evaluate
+# the same expressions in the same order; sqrt, sin, cos and atan2 round alike in math/numpy).
 
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('rep_from,rep_to', PAIRS)
@@ -291,8 +291,7 @@ def test_batch_equals_rows(rep_from, rep_to, degrees):
     if rep_to == 'euler':  # +-pi wrap is the same angle
         half = 180.0 if degrees else math.pi
         diff = np.minimum(diff, np.abs(np.abs(out - rows) - 2 * half) / scale)
-    # math.hypot and np.hypot may differ by an ulp; near a lock that is amplified a little.
-    assert diff.max() <= 1e-14
+    assert diff.max() == 0.0
 
 
 def test_batch_inputs_of_every_kind():

@@ -13,9 +13,10 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, canonical_rows, clean
+from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
+from rot_convert.core.rotvec import _sin_half, sin_half_rows
 
-_hypot = math.hypot
+_sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
 _atan2 = math.atan2
@@ -26,32 +27,32 @@ _ZERO_AXIS = 'axis_angle has a zero axis (norm 0); the axis must be a non-zero 3
 
 
 def to_quat(values, conv, degrees):
-    """Axis-angle (ax, ay, az, angle) -> canonical unit quaternion (x, y, z, w)."""
+    """Convert axis-angle (ax, ay, az, angle) to a canonical unit quaternion (x, y, z, w)."""
     try:
         ax, ay, az, angle = values
-        n = _hypot(ax, ay, az)
-        if n * 0.0 + angle * 0.0 != 0.0:
+        n2 = ax * ax + ay * ay + az * az
+        if n2 * 0.0 + angle * 0.0 != 0.0:
             raise ValueError
     except (TypeError, ValueError):
         ax, ay, az, angle = clean(values, 4, 'axis_angle')
-        n = _hypot(ax, ay, az)
-    if not 1e-150 < n < 1e150:
+        n2 = ax * ax + ay * ay + az * az
+    if not 1e-300 < n2 < 1e300:
         big = max(abs(ax), abs(ay), abs(az))
         if big == 0.0:
             raise ConversionError(_ZERO_AXIS)
         ax, ay, az = ax / big, ay / big, az / big
-        n = _hypot(ax, ay, az)
+        n2 = ax * ax + ay * ay + az * az
     if degrees:
         angle *= D2R
     h = 0.5 * angle
-    s = _sin(h) / n
+    s = _sin(h) / _sqrt(n2)
     return canonical(ax * s, ay * s, az * s, _cos(h))
 
 
 def from_quat(q, conv, degrees):
-    """Canonical unit quaternion -> [ax, ay, az, angle], angle in [0, pi]."""
+    """Convert a canonical unit quaternion to [ax, ay, az, angle], angle in [0, pi]."""
     x, y, z, w = q
-    s = _hypot(x, y, z)
+    s = _sin_half(x, y, z)
     if s == 0.0:
         return [1.0, 0.0, 0.0, 0.0]
     angle = 2.0 * _atan2(s, w)
@@ -61,10 +62,11 @@ def from_quat(q, conv, degrees):
 
 
 def to_quat_batch(arr, conv, degrees):
-    """(N, 4) axis-angles -> (N, 4) canonical unit quaternions."""
+    """Convert (N, 4) axis-angles to (N, 4) canonical unit quaternions."""
     axis = arr[:, :3]
-    n = np.hypot(np.hypot(axis[:, 0], axis[:, 1]), axis[:, 2])
-    bad = ~((n > 1e-150) & (n < 1e150))
+    with np.errstate(over='ignore'):
+        n2 = sumsq_rows(axis)
+    bad = ~((n2 > 1e-300) & (n2 < 1e300))
     if bad.any():
         big = np.max(np.abs(axis[bad]), axis=1)
         if (big == 0.0).any():
@@ -72,23 +74,22 @@ def to_quat_batch(arr, conv, degrees):
             raise ConversionError('row %d: %s' % (row, _ZERO_AXIS))
         axis = axis.copy()
         axis[bad] /= big[:, None]
-        n = np.hypot(np.hypot(axis[:, 0], axis[:, 1]), axis[:, 2])
+        n2 = sumsq_rows(axis)
     angle = arr[:, 3] * D2R if degrees else arr[:, 3]
     h = 0.5 * angle
     q = np.empty((arr.shape[0], 4))
-    q[:, :3] = axis * (np.sin(h) / n)[:, None]
+    q[:, :3] = axis * (np.sin(h) / np.sqrt(n2))[:, None]
     q[:, 3] = np.cos(h)
     return canonical_rows(q)
 
 
 def from_quat_batch(q, conv, degrees):
-    """(N, 4) canonical unit quaternions -> (N, 4) axis-angles."""
-    xyz = q[:, :3]
-    s = np.hypot(np.hypot(xyz[:, 0], xyz[:, 1]), xyz[:, 2])
+    """Convert (N, 4) canonical unit quaternions to (N, 4) axis-angles."""
+    s = sin_half_rows(q)
     zero = s == 0.0
     out = np.empty((q.shape[0], 4))
     with np.errstate(divide='ignore', invalid='ignore'):
-        out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), xyz / s[:, None])
+        out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), q[:, :3] / s[:, None])
     angle = 2.0 * np.arctan2(s, q[:, 3])
     out[:, 3] = angle * R2D if degrees else angle
     return out

@@ -33,7 +33,7 @@ from rot_convert.core.errors import ConversionError
 from rot_convert.core.quaternion import canonical, canonical_rows, clean
 
 _atan2 = math.atan2
-_hypot = math.hypot
+_sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
 PI = math.pi
@@ -115,8 +115,8 @@ def from_quat(q, conv, degrees):
     qj = q[j]
     qm = e * q[m]
     if proper:
-        hp = _hypot(w, qi)
-        hm = _hypot(qj, qm)
+        hp = _sqrt(w * w + qi * qi)
+        hm = _sqrt(qj * qj + qm * qm)
         b = 2.0 * _atan2(hm, hp)
         plus = _atan2(qi, w)
         minus = _atan2(qm, qj)
@@ -125,8 +125,8 @@ def from_quat(q, conv, degrees):
         pi_ = qi + qm
         mr = w - qj
         mi = qi - qm
-        hp = _hypot(pr, pi_)
-        hm = _hypot(mr, mi)
+        hp = _sqrt(pr * pr + pi_ * pi_)
+        hm = _sqrt(mr * mr + mi * mi)
         b = 2.0 * _atan2(hp, hm) - HALF_PI
         plus = _atan2(pi_, pr)
         minus = _atan2(mi, mr)
@@ -178,25 +178,37 @@ def to_quat_batch(arr, conv, degrees):
     a, b, c = arr[:, 0], arr[:, 1], arr[:, 2]
     if conv.extrinsic:
         a, c = c, a
-    ha, hb, hc = 0.5 * a, 0.5 * b, 0.5 * c
+    proper, _, i, j, m, e = conv.plan
     q = np.empty((arr.shape[0], 4))
-    if conv.proper:
-        cb, sb = np.cos(hb), np.sin(hb)
-        s = ha + hc
-        d = ha - hc
+    # Same expressions, in the same order, as to_quat() above.
+    if proper:
+        hb = 0.5 * b
+        cb = np.cos(hb)
+        sb = np.sin(hb)
+        s = 0.5 * (a + c)
+        d = 0.5 * (a - c)
         q[:, 3] = cb * np.cos(s)
-        q[:, conv.i] = cb * np.sin(s)
-        q[:, conv.j] = sb * np.cos(d)
-        q[:, conv.m] = conv.eps * sb * np.sin(d)
+        q[:, i] = cb * np.sin(s)
+        q[:, j] = sb * np.cos(d)
+        q[:, m] = e * sb * np.sin(d)
     else:
-        ca, sa = np.cos(ha), np.sin(ha)
-        cb, sb = np.cos(hb), np.sin(hb)
-        cc, sc = np.cos(hc), np.sin(hc)
-        e = conv.eps
-        q[:, 3] = ca * cb * cc - e * sa * sb * sc
-        q[:, conv.i] = sa * cb * cc + e * ca * sb * sc
-        q[:, conv.j] = ca * sb * cc - e * sa * cb * sc
-        q[:, conv.k] = ca * cb * sc + e * sa * sb * cc
+        ha = 0.5 * a
+        hb = 0.5 * b
+        hc = 0.5 * c
+        ca = np.cos(ha)
+        sa = np.sin(ha)
+        cb = np.cos(hb)
+        sb = np.sin(hb)
+        cc = np.cos(hc)
+        sc = np.sin(hc)
+        cacb = ca * cb
+        sasb = e * sa * sb
+        casb = ca * sb
+        sacb = e * sa * cb
+        q[:, 3] = cacb * cc - sasb * sc
+        q[:, i] = e * (sacb * cc + casb * sc)
+        q[:, j] = casb * cc - sacb * sc
+        q[:, m] = cacb * sc + sasb * cc
     return canonical_rows(q)
 
 
@@ -207,8 +219,8 @@ def from_quat_batch(q, conv, degrees):
     qj = q[:, conv.j]
     if conv.proper:
         qm = conv.eps * q[:, conv.m]
-        hp = np.hypot(w, qi)
-        hm = np.hypot(qj, qm)
+        hp = np.sqrt(w * w + qi * qi)
+        hm = np.sqrt(qj * qj + qm * qm)
         b = 2.0 * np.arctan2(hm, hp)
         plus = np.arctan2(qi, w)
         minus = np.arctan2(qm, qj)
@@ -217,8 +229,8 @@ def from_quat_batch(q, conv, degrees):
         ec = conv.eps
         qk = ec * q[:, conv.k]
         pr, pi_, mr, mi = w + qj, qi + qk, w - qj, qi - qk
-        hp = np.hypot(pr, pi_)
-        hm = np.hypot(mr, mi)
+        hp = np.sqrt(pr * pr + pi_ * pi_)
+        hm = np.sqrt(mr * mr + mi * mi)
         b = 2.0 * np.arctan2(hp, hm) - HALF_PI
         plus = np.arctan2(pi_, pr)
         minus = np.arctan2(mi, mr)

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, canonical_rows, clean
+from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
 
 _sqrt = math.sqrt
 
@@ -74,7 +74,7 @@ def check_matrix(values):
 def to_quat(values, conv, degrees):
     """Rotation matrix (9 values, row-major) -> canonical unit quaternion (x, y, z, w)."""
     x, y, z, w = shepperd(*check_matrix(values))
-    n = math.hypot(x, y, z, w)
+    n = _sqrt(x * x + y * y + z * z + w * w)
     return canonical(x / n, y / n, z / n, w / n)
 
 
@@ -139,7 +139,7 @@ def to_quat_batch(arr, conv, degrees):
     """(N, 9) rotation matrices -> (N, 4) canonical unit quaternions."""
     check_matrix_rows(arr)
     q = shepperd_rows(arr)
-    q /= np.sqrt(np.einsum('ij,ij->i', q, q))[:, None]
+    q /= np.sqrt(sumsq_rows(q))[:, None]
     return canonical_rows(q)
 
 

@@ -11,16 +11,16 @@ import math
 
 import numpy as np
 
-from rot_convert.core.quaternion import canonical, canonical_rows, clean
+from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
 
-_hypot = math.hypot
+_sqrt = math.sqrt
 
 
 def _shadow(x, y, z):
     """Return -p / |p|^2 without overflow or underflow of |p|^2."""
     big = max(abs(x), abs(y), abs(z))
     ux, uy, uz = x / big, y / big, z / big
-    nu = _hypot(ux, uy, uz)
+    nu = _sqrt(ux * ux + uy * uy + uz * uz)
     f = -1.0 / nu / nu / big
     return ux * f, uy * f, uz * f
 
@@ -53,16 +53,16 @@ def to_quat_batch(arr, conv, degrees):
     """(N, 3) MRPs -> (N, 4) canonical unit quaternions."""
     p = arr
     with np.errstate(over='ignore', invalid='ignore'):
-        n2 = np.einsum('ij,ij->i', p, p)
+        n2 = sumsq_rows(p)
     outside = ~(n2 <= 1.0)
     if outside.any():
         p = p.copy()
         sub = p[outside]
         big = np.max(np.abs(sub), axis=1)
         u = sub / big[:, None]
-        nu = np.sqrt(np.einsum('ij,ij->i', u, u))
+        nu = np.sqrt(sumsq_rows(u))
         p[outside] = u * (-1.0 / nu / nu / big)[:, None]
-        n2 = np.einsum('ij,ij->i', p, p)
+        n2 = sumsq_rows(p)
     d = 1.0 / (1.0 + n2)
     q = np.empty((arr.shape[0], 4))
     q[:, :3] = p * (2.0 * d)[:, None]

@@ -23,7 +23,6 @@ import numpy as np
 from rot_convert.core.conventions import _show
 from rot_convert.core.errors import ConversionError
 
-_hypot = math.hypot
 _sqrt = math.sqrt
 
 
@@ -92,29 +91,33 @@ def normalize(x, y, z, w, what='quaternion'):
     """
     Return the canonical unit quaternion along (x, y, z, w); inputs must be finite floats.
 
-    Overflow- and underflow-safe: a norm outside [1e-150, 1e150] is rescaled by the largest
-    component first. Raises ConversionError for a zero quaternion.
+    The norm is sqrt(x*x + y*y + z*z + w*w), evaluated in exactly this order by the single and
+    the array code so both round alike. Overflow- and underflow-safe: a squared norm outside
+    (1e-300, 1e300) is rescaled by the largest component first. Raises ConversionError for a
+    zero quaternion.
 
     """
-    n = _hypot(x, y, z, w)
-    if not 1e-150 < n < 1e150:
+    n2 = x * x + y * y + z * z + w * w
+    if not 1e-300 < n2 < 1e300:
         big = max(abs(x), abs(y), abs(z), abs(w))
         if big == 0.0:
             raise ConversionError('zero %s (norm 0) does not describe a rotation' % what)
         x, y, z, w = x / big, y / big, z / big, w / big
-        n = _hypot(x, y, z, w)
+        n2 = x * x + y * y + z * z + w * w
+    n = _sqrt(n2)
     return canonical(x / n, y / n, z / n, w / n)
 
 
 def to_quat(values, conv, degrees):
-    """Quaternion (x, y, z, w), any non-zero norm -> canonical unit quaternion."""
+    """Normalise a quaternion (x, y, z, w) of any non-zero norm to canonical unit form."""
     try:
         x, y, z, w = values
-        n = _hypot(x, y, z, w)
+        n2 = x * x + y * y + z * z + w * w
     except (TypeError, ValueError):
         x, y, z, w = clean(values, 4, 'quaternion')
-        n = _hypot(x, y, z, w)
-    if 1e-150 < n < 1e150:
+        n2 = x * x + y * y + z * z + w * w
+    if 1e-300 < n2 < 1e300:
+        n = _sqrt(n2)
         if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
@@ -143,8 +146,8 @@ def canonical_rows(q):
 
 def normalize_rows(q, what='quaternion'):
     """Canonical unit quaternions from an (N, 4) array of finite rows; zero rows are errors."""
-    n = np.sqrt(np.einsum('ij,ij->i', q, q))
-    bad = ~((n > 1e-150) & (n < 1e150))
+    n2 = sumsq_rows(q)
+    bad = ~((n2 > 1e-300) & (n2 < 1e300))
     if bad.any():
         big = np.max(np.abs(q[bad]), axis=1)
         if (big == 0.0).any():
@@ -153,9 +156,16 @@ def normalize_rows(q, what='quaternion'):
                                   % (what, row))
         q = q.copy()
         q[bad] /= big[:, None]
-        n = n.copy()
-        n[bad] = np.sqrt(np.einsum('ij,ij->i', q[bad], q[bad]))
-    return canonical_rows(q / n[:, None])
+        n2 = sumsq_rows(q)
+    return canonical_rows(q / np.sqrt(n2)[:, None])
+
+
+def sumsq_rows(a):
+    """Row-wise sum of squares, column by column left to right (the order the math code uses)."""
+    total = a[:, 0] * a[:, 0]
+    for col in range(1, a.shape[1]):
+        total = total + a[:, col] * a[:, col]
+    return total
 
 
 def to_quat_batch(arr, conv, degrees):

@@ -1,0 +1,246 @@
+"""Euler angles: ranges, round trips, gimbal lock (exact and near), second solution."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from rot_convert import (
+    ConversionError,
+    convert,
+    euler_second_solution,
+    GIMBAL_LOCK_TOLERANCE,
+    is_gimbal_lock,
+    parse_convention,
+)
+from rot_convert.core import euler as euler_module
+
+SEQUENCES = ['xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
+             'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz']
+ALL = [p + s for s in SEQUENCES for p in 'sr']
+DISTANCES = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12]
+
+
+def matrix(angles, spelling, degrees=False):
+    return Rotation.from_euler(parse_convention(spelling).scipy, angles,
+                               degrees=degrees).as_matrix()
+
+
+def locks(spelling):
+    return [0.0, math.pi] if parse_convention(spelling).proper else [math.pi / 2, -math.pi / 2]
+
+
+def in_range(out, spelling, degrees=False):
+    half = 180.0 if degrees else math.pi
+    assert -half < out[0] <= half
+    assert -half < out[2] <= half
+    if parse_convention(spelling).proper:
+        assert 0.0 <= out[1] <= half
+    else:
+        assert -half / 2 <= out[1] <= half / 2
+
+
+def principal(spelling, rng, count):
+    """Random angle triples in the principal range."""
+    a = rng.uniform(-math.pi, math.pi, count)
+    c = rng.uniform(-math.pi, math.pi, count)
+    if parse_convention(spelling).proper:
+        b = rng.uniform(0.0, math.pi, count)
+    else:
+        b = rng.uniform(-math.pi / 2, math.pi / 2, count)
+    return np.stack([a, b, c], axis=1)
+
+
+def seed(spelling):
+    return sum(map(ord, spelling))
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+@pytest.mark.parametrize('spelling', ALL)
+def test_round_trip_euler_quaternion_euler(spelling, degrees):
+    rng = np.random.default_rng(seed(spelling) + degrees)
+    for angles in principal(spelling, rng, 50):
+        if degrees:
+            angles = np.degrees(angles)
+        q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling,
+                    degrees=degrees)
+        back = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+        in_range(back, spelling, degrees)
+        assert np.linalg.norm(matrix(back, spelling, degrees)
+                              - matrix(angles, spelling, degrees)) <= 1e-12
+        # Away from the lock the principal triple is unique, so the angles come back.
+        tol = 1e-9 * (180 / math.pi if degrees else 1.0)
+        assert np.allclose(back, angles, rtol=0, atol=tol)
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_agrees_with_scipy_away_from_lock(spelling):
+    rng = np.random.default_rng(seed(spelling) + 11)
+    rots = Rotation.random(300, random_state=rng)
+    conv = parse_convention(spelling)
+    ours = convert(rots.as_quat(), 'quaternion', 'euler', to_convention=spelling)
+    theirs = rots.as_euler(conv.scipy)
+    dist = np.min([np.abs(ours[:, 1] - lock) for lock in locks(spelling)], axis=0)
+    far = dist >= 1e-6
+    diff = np.abs(ours - theirs)
+    diff = np.minimum(diff, 2 * math.pi - diff)  # -pi vs +pi
+    assert diff[far].max() <= 1e-9
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_near_gimbal_lock_reproduces_rotation(spelling):
+    rng = np.random.default_rng(seed(spelling) + 3)
+    conv = parse_convention(spelling)
+    worst = 0.0
+    for lock in locks(spelling):
+        for d in DISTANCES:
+            for side in (-1.0, 1.0):
+                b = lock + side * d
+                if conv.proper and not 0.0 <= b <= math.pi:
+                    continue
+                if not conv.proper and abs(b) > math.pi / 2:
+                    continue
+                for a, c in rng.uniform(-math.pi, math.pi, (4, 2)):
+                    angles = [a, b, c]
+                    truth = matrix(angles, spelling)
+                    q = Rotation.from_euler(conv.scipy, angles).as_quat()
+                    out = convert(list(q), 'quaternion', 'euler', to_convention=spelling)
+                    in_range(out, spelling)
+                    assert out[2] != 0.0 or d == 0.0  # no snapping near the lock
+                    err = np.linalg.norm(matrix(out, spelling) - truth)
+                    worst = max(worst, err)
+                    assert abs(out[1] - b) <= 1e-15
+                    if d != GIMBAL_LOCK_TOLERANCE:  # the boundary itself is rounding's call
+                        assert is_gimbal_lock(out, spelling) == (d < GIMBAL_LOCK_TOLERANCE)
+    assert worst <= 2e-15
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_exact_gimbal_lock(spelling):
+    rng = np.random.default_rng(seed(spelling) + 5)
+    conv = parse_convention(spelling)
+    for lock in locks(spelling):
+        for a, c in rng.uniform(-math.pi, math.pi, (10, 2)):
+            angles = [a, lock, c]
+            truth = matrix(angles, spelling)
+            for source in ('euler', 'matrix'):
+                if source == 'euler':
+                    out = convert(angles, 'euler', 'euler', from_convention=spelling,
+                                  to_convention=spelling)
+                else:
+                    out = convert(list(truth.ravel()), 'matrix', 'euler', to_convention=spelling)
+                in_range(out, spelling)
+                assert out[2] == 0.0, out
+                assert is_gimbal_lock(out, spelling)
+                assert np.linalg.norm(matrix(out, spelling) - truth) <= 4e-15
+                # scipy makes the same choice (third angle 0), so the first angle agrees.
+                with pytest.warns(UserWarning):
+                    theirs = Rotation.from_matrix(truth).as_euler(conv.scipy)
+                d = abs(out[0] - theirs[0])
+                assert min(d, 2 * math.pi - d) <= 1e-12
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_tiny_angles(spelling):
+    rng = np.random.default_rng(seed(spelling) + 9)
+    conv = parse_convention(spelling)
+    for scale in (1e-9, 1e-12, 1e-15):
+        for angles in rng.uniform(-scale, scale, (5, 3)):
+            if conv.proper:
+                angles[1] = abs(angles[1]) + math.pi / 3
+            q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling)
+            out = convert(q, 'quaternion', 'euler', to_convention=spelling)
+            assert np.allclose(out, angles, rtol=0, atol=4e-16 + scale * 1e-6)
+            assert np.linalg.norm(matrix(out, spelling) - matrix(angles, spelling)) <= 1e-15
+
+
+def test_minus_pi_folds_to_plus_pi():
+    # atan2(-0.0, -1.0) = -pi: the fold must turn it into +pi.
+    for q in ([1.0, 0.0, 0.0, 0.0], [1.0, -0.0, 0.0, 0.0], [1.0, 0.0, -0.0, 0.0]):
+        out = convert(q, 'quaternion', 'euler')
+        assert out == [math.pi, 0.0, 0.0]
+    out = convert([-math.pi, 0.2, -math.pi], 'euler', 'euler', from_convention='rzyx',
+                  to_convention='rzyx')
+    assert out == pytest.approx([math.pi, 0.2, math.pi])
+    assert out[0] > 0 and out[2] > 0
+    deg = convert([-180.0, 10.0, -180.0], 'euler', 'euler', degrees=True)
+    assert deg[0] == pytest.approx(180.0) and deg[2] == pytest.approx(180.0)
+    assert -180.0 not in deg
+    batch = convert([[1.0, -0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]], 'quaternion', 'euler')
+    assert (batch[:, 0::2] > -math.pi).all()
+    for spelling in ALL:
+        rng = np.random.default_rng(seed(spelling))
+        near = math.pi - rng.uniform(0, 1e-15, (20, 3))
+        near *= rng.choice([-1.0, 1.0], near.shape)
+        out = convert(near, 'euler', 'euler', from_convention=spelling, to_convention=spelling,
+                      degrees=False)
+        assert (out[:, 0::2] > -math.pi).all()
+        out = convert(np.degrees(near), 'euler', 'euler', from_convention=spelling,
+                      to_convention=spelling, degrees=True)
+        assert (out[:, 0::2] > -180.0).all()
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_single_and_batch_formulas_agree(spelling):
+    rng = np.random.default_rng(seed(spelling) + 21)
+    conv = parse_convention(spelling)
+    angles = principal(spelling, rng, 50)
+    lock_rows = []
+    for lock in locks(spelling):
+        for d in [0.0] + DISTANCES:
+            lock_rows.append([0.4, lock + (d if lock <= 0 or conv.proper and lock == 0 else -d),
+                              -1.1])
+    angles = np.vstack([angles, lock_rows])
+    for degrees in (False, True):
+        data = np.degrees(angles) if degrees else angles
+        qb = euler_module.to_quat_batch(data, conv, degrees)
+        qs = np.array([euler_module.to_quat(list(r), conv, degrees) for r in data])
+        assert np.array_equal(qb, qs)
+        eb = euler_module.from_quat_batch(qs, conv, degrees)
+        es = np.array([euler_module.from_quat(tuple(q), conv, degrees) for q in qs])
+        assert np.array_equal(eb, es)
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_second_solution(spelling):
+    rng = np.random.default_rng(seed(spelling) + 31)
+    conv = parse_convention(spelling)
+    for angles in principal(spelling, rng, 10):
+        other = euler_second_solution(list(angles), spelling)
+        assert np.linalg.norm(matrix(other, spelling) - matrix(angles, spelling)) <= 1e-14
+        assert -math.pi < other[0] <= math.pi and -math.pi < other[2] <= math.pi
+        if conv.proper:
+            assert other[1] == -angles[1]
+        else:
+            assert other[1] == pytest.approx(math.pi - angles[1])
+            assert abs(other[1]) >= math.pi / 2
+        deg = euler_second_solution(list(np.degrees(angles)), spelling, degrees=True)
+        assert deg == pytest.approx(np.degrees(other), abs=1e-10)
+
+
+def test_second_solution_hand_value():
+    assert euler_second_solution([0.1, 0.2, 0.3], 'sxyz') == pytest.approx(
+        [0.1 - math.pi, math.pi - 0.2, 0.3 - math.pi])
+    assert euler_second_solution([10.0, 20.0, 30.0], 'szyz', degrees=True) == pytest.approx(
+        [-170.0, -20.0, -150.0])
+
+
+def test_is_gimbal_lock():
+    assert is_gimbal_lock([0.3, math.pi / 2, 0.0], 'sxyz')
+    assert is_gimbal_lock([0.3, -math.pi / 2 + 1e-10, 0.0], 'rzyx')
+    assert not is_gimbal_lock([0.3, math.pi / 2 - 1e-8, 0.0], 'sxyz')
+    assert is_gimbal_lock([0.3, math.pi / 2 - 1e-8, 0.0], 'sxyz', tolerance=1e-7)
+    assert is_gimbal_lock([0.0, 0.0, 0.0], 'szxz')
+    assert is_gimbal_lock([0.0, math.pi, 0.0], 'ZXZ')
+    assert not is_gimbal_lock([0.0, 0.0, 0.0], 'sxyz')
+    assert is_gimbal_lock([10.0, 90.0, 0.0], 'sxyz', degrees=True)
+    assert not is_gimbal_lock([10.0, 89.9, 0.0], 'sxyz', degrees=True)
+    assert is_gimbal_lock([0.0, 3 * math.pi / 2, 0.0], 'sxyz')  # any b, modulo 2 pi
+    assert GIMBAL_LOCK_TOLERANCE == 1e-9
+    with pytest.raises(ConversionError, match='tolerance'):
+        is_gimbal_lock([0.0, 0.0, 0.0], 'sxyz', tolerance=-1.0)
+    with pytest.raises(ConversionError, match='expects 3 values, got 2'):
+        is_gimbal_lock([0.0, 0.0], 'sxyz')
+    with pytest.raises(ConversionError, match='unknown Euler convention'):
+        is_gimbal_lock([0.0, 0.0, 0.0], 'xYz')
