@@ -63,7 +63,8 @@ def _parser():
 
 
 def _vec(values, digits):
-    return '(' + ', '.join('%+.*f' % (digits, v) for v in values) + ')'
+    # round(...) + 0.0 turns a -0.0 into 0.0, so nothing prints as -0.0000.
+    return '(' + ', '.join('%+.*f' % (digits, round(v, digits) + 0.0) for v in values) + ')'
 
 
 def _stamp_key(stamp):

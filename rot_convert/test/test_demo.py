@@ -53,7 +53,7 @@ def test_demo_prints_converted_euler_lines_for_its_duration(start_process):
     expected = Rotation.from_euler('xyz', rpy, degrees=True)
     q = expected.as_quat()
     sign = np.where(np.sum(quat * q, axis=1) < 0, -1.0, 1.0)[:, None]  # q and -q are one rotation
-    np.testing.assert_allclose(quat, sign * q, atol=6e-5)
+    np.testing.assert_allclose(quat, sign * q, atol=3e-4)  # inputs printed to 0.01 deg
     np.testing.assert_allclose(rotvec, expected.as_rotvec(degrees=True), atol=0.03)
     assert 'converter node stopped (exit code 0)' in output
     assert 'Traceback' not in output
