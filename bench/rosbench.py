@@ -95,10 +95,13 @@ def start_relay(executor):
 
 
 def start_node(executor, outputs):
+    # The relay's QoS: reliable subscription and publishers, depth DEPTH on every queue.
     over = 'qos_overrides.%s.subscription.' % NODE_IN
     cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
            '-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs),
            '-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
+    for name in outputs:
+        cmd += ['-p', 'qos_overrides.%s%s.publisher.depth:=%d' % (NODE_OUT, name, DEPTH)]
     return Child(cmd, child_env(executor))
 
 

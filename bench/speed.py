@@ -386,8 +386,22 @@ def machine():
         'python': platform.python_version(),
         'numpy': np.__version__, 'scipy': scipy.__version__,
         'transforms3d': transforms3d.__version__, 'transformations': transformations.__version__,
+        'git': _git(),
         'openblas_env': {k: v for k, v in os.environ.items() if k.startswith('OPENBLAS')},
     }
+
+
+def _git():
+    import subprocess
+
+    try:
+        head = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=REPO, text=True,
+                              capture_output=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(['git', 'status', '--porcelain', '--', 'rot_convert/rot_convert'],
+                               cwd=REPO, text=True, capture_output=True, timeout=10).stdout
+    except (OSError, subprocess.SubprocessError):
+        return 'unknown'
+    return head + (' + uncommitted package changes' if dirty.strip() else '')
 
 
 def _cpu_name():
@@ -436,9 +450,10 @@ def main(argv=None):
     rows = table_rows(results)
     results['rows'] = rows
     meta = results['meta']
-    print('rot_convert speed, %s, %s cores (%s), Python %s, numpy %s, scipy %s%s'
-          % (meta['date'], meta['cores'], meta['cpu'], meta['python'], meta['numpy'],
-             meta['scipy'], ', QUICK sizes (not for quoting)' if args.quick else ''))
+    print('rot_convert speed, %s, git %s, %s cores (%s), Python %s, numpy %s, scipy %s%s'
+          % (meta['date'], meta['git'], meta['cores'], meta['cpu'], meta['python'],
+             meta['numpy'], meta['scipy'],
+             ', QUICK sizes (not for quoting)' if args.quick else ''))
     if meta['openblas_env']:
         print('OPENBLAS settings in effect: %s' % meta['openblas_env'])
     print(render(rows))
