@@ -15,6 +15,9 @@ OUT_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation
              'mrp': 3, 'axis_angle': 4}
 EULER_SAMPLE = ['sxyz', 'rzyx', 'szxz', 'ryxy', 'XZY', 'zyz']
 
+# The scipy oracle warns when it meets a lock; the tests check those cases by matrices.
+pytestmark = pytest.mark.filterwarnings('ignore:Gimbal lock detected:UserWarning')
+
 
 # ---------------------------------------------------------------------------------------------
 # Independent oracles (scipy, or formulas from rotations.md written with numpy).

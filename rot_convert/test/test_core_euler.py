@@ -7,10 +7,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from rot_convert import (
+    GIMBAL_LOCK_TOLERANCE,
     ConversionError,
     convert,
     euler_second_solution,
-    GIMBAL_LOCK_TOLERANCE,
     is_gimbal_lock,
     parse_convention,
 )

@@ -3,7 +3,7 @@ Rotation matrices: 9 values, row-major (r00, r01, r02, r10, ..., r22).
 
 An input matrix must be finite, orthonormal within :data:`ORTHONORMAL_TOLERANCE` (Frobenius norm
 of R^T R - I) and have det R > 0; otherwise ConversionError says how far off it is. Use
-:func:`rot_convert.core.ops.nearest_rotation` explicitly to repair a matrix.
+:func:`rot_convert.core.ops.matrix_nearest_rotation` explicitly to repair a matrix.
 
 Matrix -> quaternion is Shepperd's method: the largest of (trace, r00, r11, r22) is the pivot, so
 the division is always by a number >= 1/2 (the plain trace formula fails near 180 degrees).
@@ -63,7 +63,7 @@ def check_matrix(values):
         if not err <= ORTHONORMAL_TOLERANCE:
             raise ConversionError(
                 'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
-                'use nearest_rotation() to repair it explicitly' % (err, ORTHONORMAL_TOLERANCE)
+                'use matrix_nearest_rotation() to repair it explicitly' % (err, ORTHONORMAL_TOLERANCE)
             ) from None
         if not det > 0.0:
             raise ConversionError('matrix has det = %.6g <= 0: a reflection, not a rotation'
@@ -97,9 +97,10 @@ def from_quat(q, conv, degrees):
 def check_matrix_rows(arr):
     """Validate an (N, 9) array of row-major matrices; raise naming the first bad row."""
     m = arr.reshape(-1, 3, 3)
-    gram = np.einsum('nki,nkj->nij', m, m) - np.eye(3)
-    err = np.sqrt(np.einsum('nij,nij->n', gram, gram))
-    det = np.linalg.det(m) if len(m) else np.zeros(0)
+    with np.errstate(over='ignore', invalid='ignore'):
+        gram = np.einsum('nki,nkj->nij', m, m) - np.eye(3)
+        err = np.sqrt(np.einsum('nij,nij->n', gram, gram))
+        det = np.linalg.det(m) if len(m) else np.zeros(0)
     bad = ~(err <= ORTHONORMAL_TOLERANCE)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])

@@ -44,7 +44,7 @@ def clean(values, count, what):
     non-numeric entry, nesting, non-finite entry).
 
     """
-    if isinstance(values, (str, bytes)) or values is None:
+    if isinstance(values, (str, bytes, bytearray, set, frozenset, dict)) or values is None:
         raise ConversionError(
             '%s expects a sequence of %d numbers, got %s' % (what, count, _show(values)))
     try:
@@ -162,9 +162,10 @@ def normalize_rows(q, what='quaternion'):
 
 def sumsq_rows(a):
     """Row-wise sum of squares, column by column left to right (the order the math code uses)."""
-    total = a[:, 0] * a[:, 0]
-    for col in range(1, a.shape[1]):
-        total = total + a[:, col] * a[:, col]
+    with np.errstate(over='ignore', under='ignore'):
+        total = a[:, 0] * a[:, 0]
+        for col in range(1, a.shape[1]):
+            total = total + a[:, col] * a[:, col]
     return total
 
 
