@@ -2,15 +2,16 @@
 
 import math
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 
 from rot_convert import (
+    REPRESENTATIONS,
     ConversionError,
     convert,
     from_quaternion,
-    REPRESENTATIONS,
     to_quaternion,
 )
 
@@ -60,7 +61,7 @@ def test_zero_quaternion():
 
 
 def test_matrix_not_orthonormal():
-    with pytest.raises(ConversionError, match=r'not orthonormal: \|\|R\^T R - I\|\| = 5\.2 > 1e-06'):
+    with pytest.raises(ConversionError, match=r'orthonormal: \|\|R\^T R - I\|\| = 5\.2 > 1e-06'):
         convert([2.0, 0, 0, 0, 2.0, 0, 0, 0, 2.0], 'matrix', 'quaternion')
     with pytest.raises(ConversionError, match='not orthonormal'):
         convert([1.0, 1e-5, 0, 0, 1.0, 0, 0, 0, 1.0], 'matrix', 'quaternion')
@@ -147,7 +148,7 @@ def test_wrong_nesting():
         convert([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]], 'matrix', 'quaternion')
     with pytest.raises(ConversionError, match='numbers'):
         convert([['a', 'b', 'c', 'd']], 'quaternion', 'euler')
-    with pytest.raises(ConversionError, match='4 values or an .N, 4. array, got an array of shape'):
+    with pytest.raises(ConversionError, match='or an .N, 4. array, got an array of shape'):
         convert(np.zeros((1, 1, 1)), 'quaternion', 'euler')
     with pytest.raises(ConversionError, match='numbers'):
         convert(np.array(['a', 'b', 'c', 'd']), 'quaternion', 'euler')

@@ -1,0 +1,103 @@
+"""Property tests (hypothesis) over all 24 conventions and all representation pairs."""
+
+import itertools
+import math
+
+from hypothesis import given, settings, strategies as st
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from rot_convert import (
+    CONVENTIONS,
+    ConversionError,
+    convert,
+    parse_convention,
+    REPRESENTATIONS,
+    to_quaternion,
+)
+
+UNIT = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False)
+QUATS = st.tuples(UNIT, UNIT, UNIT, UNIT).filter(lambda q: math.hypot(*q) > 1e-3)
+ANGLE = st.floats(min_value=-4 * math.pi, max_value=4 * math.pi, allow_nan=False)
+SPELLINGS = st.sampled_from(CONVENTIONS)
+PAIRS = list(itertools.product(REPRESENTATIONS, REPRESENTATIONS))
+
+
+def scipy_matrix(q):
+    return Rotation.from_quat(q).as_matrix()
+
+
+def values_for(rep, q, conv, degrees):
+    # Input values produced by convert itself from a quaternion; the check below is against
+    # scipy's matrix of that quaternion, so any inconsistency between legs shows.
+    return convert(list(q), 'quaternion', rep, to_convention=conv, degrees=degrees)
+
+
+@pytest.mark.parametrize('rep_from,rep_to', PAIRS)
+@settings(max_examples=25)
+@given(q=QUATS, cin=SPELLINGS, cout=SPELLINGS, degrees=st.booleans())
+def test_any_pair_preserves_the_rotation(rep_from, rep_to, q, cin, cout, degrees):
+    try:
+        values = values_for(rep_from, q, cin, degrees)
+    except ConversionError:  # rodrigues of a half turn
+        assert rep_from == 'rodrigues'
+        return
+    try:
+        out = convert(values, rep_from, rep_to, from_convention=cin, to_convention=cout,
+                      degrees=degrees)
+    except ConversionError:
+        assert rep_to == 'rodrigues'
+        return
+    m = np.reshape(convert(out, rep_to, 'matrix', from_convention=cout, degrees=degrees), (3, 3))
+    assert np.linalg.norm(m - scipy_matrix(q)) <= 1e-12
+    assert all(type(v) is float and math.isfinite(v) for v in out)
+
+
+@settings(max_examples=300)
+@given(a=ANGLE, b=ANGLE, c=ANGLE, spelling=SPELLINGS, degrees=st.booleans())
+def test_euler_round_trip_every_convention(a, b, c, spelling, degrees):
+    conv = parse_convention(spelling)
+    angles = [math.degrees(v) for v in (a, b, c)] if degrees else [a, b, c]
+    q = to_quaternion(angles, 'euler', convention=spelling, degrees=degrees)
+    back = convert(list(q), 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+    truth = Rotation.from_euler(conv.scipy, angles, degrees=degrees).as_matrix()
+    got = Rotation.from_euler(conv.scipy, back, degrees=degrees).as_matrix()
+    assert np.linalg.norm(got - truth) <= 1e-12
+    half = 180.0 if degrees else math.pi
+    assert -half < back[0] <= half and -half < back[2] <= half
+    if conv.proper:
+        assert 0.0 <= back[1] <= half
+    else:
+        assert -half / 2 <= back[1] <= half / 2
+    again = convert(back, 'euler', 'euler', from_convention=spelling, to_convention=spelling,
+                    degrees=degrees)
+    assert np.allclose(again, back, rtol=0, atol=1e-12 * (57.3 if degrees else 1.0)) or \
+        np.linalg.norm(Rotation.from_euler(conv.scipy, again, degrees=degrees).as_matrix()
+                       - truth) <= 1e-12
+
+
+@settings(max_examples=100)
+@given(qs=st.lists(QUATS, min_size=1, max_size=6), rep=st.sampled_from(REPRESENTATIONS),
+       spelling=SPELLINGS, degrees=st.booleans())
+def test_batch_equals_row_by_row(qs, rep, spelling, degrees):
+    batch = convert(np.array(qs), 'quaternion', rep, to_convention=spelling, degrees=degrees) \
+        if rep != 'rodrigues' or all(abs(q[3]) / math.hypot(*q) >= 1e-12 for q in qs) else None
+    if batch is None:
+        return
+    rows = [convert(list(q), 'quaternion', rep, to_convention=spelling, degrees=degrees)
+            for q in qs]
+    assert np.array_equal(batch, np.array(rows))
+    back = convert(batch, rep, 'quaternion', from_convention=spelling, degrees=degrees)
+    rows_back = [convert(list(r), rep, 'quaternion', from_convention=spelling, degrees=degrees)
+                 for r in rows]
+    assert np.array_equal(back, np.array(rows_back))
+
+
+@settings(max_examples=200)
+@given(q=QUATS)
+def test_quaternion_output_is_canonical_unit(q):
+    out = convert(list(q), 'quaternion', 'quaternion')
+    assert abs(math.hypot(*out) - 1.0) <= 4.5e-16
+    assert out[3] > 0.0 or (out[3] == 0.0 and [v for v in out[:3] if v != 0.0][0] > 0.0)
+    assert np.allclose(scipy_matrix(out), scipy_matrix(q), atol=1e-15)
