@@ -50,6 +50,18 @@ LAYOUTS = {
     'axis_angle': 'ax ay az angle (unit axis, angle in [0, pi]; rad or --degrees)',
 }
 
+_EPILOG = """\
+examples:
+  rot-convert quaternion euler 0 0 0.7071068 0.7071068 --to-convention rzyx --degrees
+  rot-convert euler matrix -1.2 0 0              (negative values need no --)
+  rot-convert rotation_vector quaternion --json < vectors.txt
+  rot-convert --list
+
+exit codes: 0 all converted; 2 usage error or any rotation not converted (message on
+stderr, with the line number for standard input; --keep-going converts the other lines).
+"""
+
+
 class _UsageError(Exception):
     """A problem with the command line itself, reported like an argparse error."""
 
@@ -57,12 +69,11 @@ class _UsageError(Exception):
 def _parser():
     parser = argparse.ArgumentParser(
         prog='rot-convert',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         description='Convert 3-D rotations between representations (no ROS needed). With no '
-                    'VALUES, reads one rotation per line from standard input.',
-        epilog='Examples: rot-convert quaternion euler 0 0 0.7071068 0.7071068 '
-               '--to-convention rzyx --degrees;  rot-convert euler matrix -1.2 0 0;  '
-               'rot-convert rotation_vector quaternion < vectors.txt. '
-               'Exit code 2 when any input could not be converted. See --list.')
+                    'VALUES,\nreads one rotation per line from standard input (spaces or commas; '
+                    'blank lines\nand # comments skipped).',
+        epilog=_EPILOG)
     parser.add_argument('from_repr', metavar='FROM', nargs='?',
                         help='input representation (see --list)')
     parser.add_argument('to_repr', metavar='TO', nargs='?',
