@@ -1,0 +1,292 @@
+"""
+rot_convert accuracy: worst-case matrix error over 1e6 random rotations and hard sets.
+
+    python bench/accuracy.py [--n 1000000] [--seed 0]
+
+Reference matrices are computed in extended precision (numpy longdouble, 64-bit mantissa on
+x86-64) from the exact float64 inputs, so the reference error (~1e-19) is far below what is
+measured. Every figure is the largest Frobenius norm ||R - R_ref|| over the set, after a round
+trip through the representation (input -> representation -> matrix), rot_convert's array path.
+
+The hard sets are run through scipy's Rotation and transforms3d too (same inputs, their public
+API), so the figures sit side by side:
+
+- lock: Euler angles within 1e-3 .. 1e-12 rad of gimbal lock (and exactly at it), all 24
+  conventions, random first and third angles;
+- tiny: rotations by 1e-9 and 1e-12 rad (Euler angles of that size, and rotation vectors);
+- half turn: rotations within 0, 1e-12, 1e-9, 1e-6 rad of 180 degrees about random axes.
+"""
+
+import argparse
+import datetime
+import math
+import pathlib
+import sys
+import time
+import warnings
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / 'rot_convert'))  # the source tree
+
+import numpy as np  # noqa: E402
+
+from rot_convert import CONVENTIONS, convert, parse_convention  # noqa: E402
+
+LD = np.longdouble
+TF_SPELLINGS = [c for c in CONVENTIONS if len(c) == 4]  # sxyz ... rzyz: the 24 conventions
+
+
+# --------------------------------------------------------------------------- references
+
+def ref_matrix_from_quat(q):
+    """(N, 4) xyzw float64 -> (N, 3, 3) longdouble rotation matrices (q normalised in LD)."""
+    q = q.astype(LD)
+    q = q / np.sqrt((q * q).sum(axis=1))[:, None]
+    x, y, z, w = q.T
+    m = np.empty((len(q), 3, 3), dtype=LD)
+    m[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    m[:, 0, 1] = 2 * (x * y - z * w)
+    m[:, 0, 2] = 2 * (x * z + y * w)
+    m[:, 1, 0] = 2 * (x * y + z * w)
+    m[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    m[:, 1, 2] = 2 * (y * z - x * w)
+    m[:, 2, 0] = 2 * (x * z - y * w)
+    m[:, 2, 1] = 2 * (y * z + x * w)
+    m[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return m
+
+
+def _elementary(axis, t):
+    c, s = np.cos(t), np.sin(t)
+    one, zero = np.ones_like(t), np.zeros_like(t)
+    rows = {
+        'x': [[one, zero, zero], [zero, c, -s], [zero, s, c]],
+        'y': [[c, zero, s], [zero, one, zero], [-s, zero, c]],
+        'z': [[c, -s, zero], [s, c, zero], [zero, zero, one]],
+    }[axis]
+    return np.moveaxis(np.array(rows, dtype=LD), [0, 1], [-2, -1])
+
+
+def ref_matrix_from_euler(angles, spelling):
+    """(N, 3) float64 angles -> longdouble matrices, straight from the definition."""
+    conv = parse_convention(spelling)
+    seq = conv.name[1:]
+    a = angles.astype(LD)
+    r = [_elementary(seq[k], a[:, k]) for k in range(3)]
+    if conv.extrinsic:
+        return r[2] @ r[1] @ r[0]
+    return r[0] @ r[1] @ r[2]
+
+
+def err(m, ref):
+    d = m.reshape(-1, 3, 3).astype(LD) - ref
+    return float(np.sqrt((d * d).sum(axis=(1, 2))).max())
+
+
+# --------------------------------------------------------------------------- the three libraries
+
+def ours_euler_round_trip(angles, spelling):
+    q = convert(angles, 'euler', 'quaternion', from_convention=spelling)
+    e = convert(q, 'quaternion', 'euler', to_convention=spelling)
+    return convert(e, 'euler', 'matrix', from_convention=spelling)
+
+
+def scipy_euler_round_trip(angles, spelling):
+    from scipy.spatial.transform import Rotation
+    seq = parse_convention(spelling).scipy
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        e = Rotation.from_euler(seq, angles).as_euler(seq)
+    return Rotation.from_euler(seq, e).as_matrix()
+
+
+def t3d_euler_round_trip(angles, spelling):
+    import transforms3d.euler as t3e
+    out = []
+    for a, b, c in angles:
+        q = t3e.euler2quat(a, b, c, spelling)
+        out.append(t3e.euler2mat(*t3e.quat2euler(q, spelling), spelling))
+    return np.array(out)
+
+
+def ours_rep_round_trip(q, rep):
+    return convert(convert(q, 'quaternion', rep, to_convention='rzxz'), rep, 'matrix',
+                   from_convention='rzxz')
+
+
+def scipy_rep_round_trip(q, rep):
+    from scipy.spatial.transform import Rotation
+    r = Rotation.from_quat(q)
+    if rep == 'rotation_vector':
+        return Rotation.from_rotvec(r.as_rotvec()).as_matrix()
+    if rep == 'mrp':
+        return Rotation.from_mrp(r.as_mrp()).as_matrix()
+    if rep == 'matrix':
+        return Rotation.from_matrix(r.as_matrix()).as_matrix()
+    if rep == 'quaternion':
+        return Rotation.from_quat(r.as_quat()).as_matrix()
+    if rep == 'euler':
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore')
+            return Rotation.from_euler('ZXZ', r.as_euler('ZXZ')).as_matrix()
+    return None
+
+
+def t3d_rep_round_trip(q, rep):
+    import transforms3d.axangles as t3a
+    import transforms3d.euler as t3e
+    import transforms3d.quaternions as t3q
+    out = []
+    for x, y, z, w in q:
+        wxyz = [w, x, y, z]
+        if rep == 'matrix':
+            out.append(t3q.quat2mat(t3q.mat2quat(t3q.quat2mat(wxyz))))
+        elif rep in ('rotation_vector', 'axis_angle'):
+            axis, angle = t3q.quat2axangle(wxyz)
+            out.append(t3a.axangle2mat(axis, angle))
+        elif rep == 'euler':
+            out.append(t3e.euler2mat(*t3e.quat2euler(wxyz, 'rzxz'), 'rzxz'))
+        elif rep == 'quaternion':
+            out.append(t3q.quat2mat(wxyz))
+        else:
+            return None
+    return np.array(out)
+
+
+# --------------------------------------------------------------------------- sets
+
+def lock_set(spelling, rng, per_distance=20):
+    conv = parse_convention(spelling)
+    locks = [0.0, math.pi] if conv.proper else [math.pi / 2, -math.pi / 2]
+    rows = []
+    for lock in locks:
+        for d in [0.0] + [10.0 ** -k for k in range(3, 13)]:
+            for sign in (-1.0, 1.0):
+                b = lock + sign * d
+                if conv.proper and not 0.0 <= b <= math.pi:
+                    continue
+                if not conv.proper and abs(b) > math.pi / 2:
+                    continue
+                ac = rng.uniform(-math.pi, math.pi, (per_distance, 2))
+                rows.append(np.column_stack([ac[:, 0], np.full(per_distance, b), ac[:, 1]]))
+    return np.vstack(rows)
+
+
+def axes(rng, count):
+    a = rng.normal(size=(count, 3))
+    return a / np.linalg.norm(a, axis=1)[:, None]
+
+
+def quat_from_axis_angle(axis, angle):
+    return np.column_stack([axis * np.sin(angle / 2)[:, None], np.cos(angle / 2)])
+
+
+def half_turn_set(rng, per=200):
+    out = []
+    for d in (0.0, 1e-12, 1e-9, 1e-6):
+        out.append(quat_from_axis_angle(axes(rng, per), np.full(per, math.pi - d)))
+    return np.vstack(out)
+
+
+def tiny_set(rng, per=200):
+    out = []
+    for angle in (1e-9, 1e-12):
+        out.append(quat_from_axis_angle(axes(rng, per), np.full(per, angle)))
+    return np.vstack(out)
+
+
+# --------------------------------------------------------------------------- main
+
+REPS = ('quaternion', 'matrix', 'euler', 'rodrigues', 'rotation_vector', 'mrp', 'axis_angle')
+
+
+def fmt(value):
+    return '-' if value is None else '%.2e' % value
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--n', type=int, default=1_000_000, help='random rotations')
+    parser.add_argument('--seed', type=int, default=0)
+    args = parser.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    start = time.perf_counter()
+    rows = []
+
+    # 1. random rotations, every representation (rot_convert only: 1e6 in Python loops would
+    # take minutes for transforms3d; scipy is vectorised and shown too).
+    q = rng.normal(size=(args.n, 4))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    ref = ref_matrix_from_quat(q)
+    for rep in REPS:
+        ours = err(ours_rep_round_trip(q, rep), ref)
+        sci = scipy_rep_round_trip(q, rep)
+        rows.append(('random %.0e' % args.n, rep, ours, None if sci is None else err(sci, ref),
+                     None))
+    angles = rng.uniform(-math.pi, math.pi, (args.n, 3))
+    worst = 0.0
+    for spelling in TF_SPELLINGS:
+        part = angles[: max(1, args.n // 24)]
+        worst = max(worst, err(ours_euler_round_trip(part, spelling),
+                               ref_matrix_from_euler(part, spelling)))
+    rows.append(('random %.0e' % args.n, 'euler, all 24 (e->q->e->R)', worst, None, None))
+
+    # 2. gimbal lock, all 24 conventions
+    worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
+    for spelling in TF_SPELLINGS:
+        a = lock_set(spelling, rng)
+        ref_e = ref_matrix_from_euler(a, spelling)
+        worst['ours'] = max(worst['ours'], err(ours_euler_round_trip(a, spelling), ref_e))
+        worst['scipy'] = max(worst['scipy'], err(scipy_euler_round_trip(a, spelling), ref_e))
+        worst['t3d'] = max(worst['t3d'], err(t3d_euler_round_trip(a, spelling), ref_e))
+    rows.append(('lock 0, 1e-3..1e-12', 'euler, all 24', worst['ours'], worst['scipy'],
+                 worst['t3d']))
+
+    # 3. tiny and half-turn rotations, every representation
+    for name, qs in (('tiny 1e-9, 1e-12', tiny_set(rng)),
+                     ('180 deg - 0..1e-6', half_turn_set(rng))):
+        ref_h = ref_matrix_from_quat(qs)
+        for rep in REPS:
+            if rep == 'rodrigues' and name.startswith('180'):
+                ok = np.abs(qs[:, 3]) >= 1e-12
+                sub = qs[ok]
+                ours = err(ours_rep_round_trip(sub, rep), ref_matrix_from_quat(sub))
+                rows.append((name + ' (|w|>=1e-12)', rep, ours, None, None))
+                continue
+            sci = scipy_rep_round_trip(qs, rep)
+            t3d = t3d_rep_round_trip(qs, rep)
+            rows.append((name, rep, err(ours_rep_round_trip(qs, rep), ref_h),
+                         None if sci is None else err(sci, ref_h),
+                         None if t3d is None else err(t3d, ref_h)))
+        tiny_angles = None
+        if name.startswith('tiny'):
+            tiny_angles = rng.uniform(-1e-9, 1e-9, (400, 3))
+            worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
+            for spelling in TF_SPELLINGS:
+                a = tiny_angles.copy()
+                if parse_convention(spelling).proper:
+                    a[:, 1] += 1.0  # keep proper-Euler sets off their lock
+                ref_e = ref_matrix_from_euler(a, spelling)
+                worst['ours'] = max(worst['ours'], err(ours_euler_round_trip(a, spelling), ref_e))
+                worst['scipy'] = max(worst['scipy'],
+                                     err(scipy_euler_round_trip(a, spelling), ref_e))
+                worst['t3d'] = max(worst['t3d'], err(t3d_euler_round_trip(a, spelling), ref_e))
+            rows.append(('tiny angles ~1e-9', 'euler, all 24', worst['ours'], worst['scipy'],
+                         worst['t3d']))
+
+    print('rot_convert accuracy, %s, worst ||R - R_ref||_F (reference in longdouble), seed %d'
+          % (datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds'),
+             args.seed))
+    header = ('set', 'representation (round trip)', 'rot_convert', 'scipy', 'transforms3d')
+    widths = [max(len(str(r[k])) if k < 2 else 9 for r in rows + [header]) for k in range(5)]
+    print('  '.join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
+    print('  '.join('-' * w for w in widths))
+    for row in rows:
+        cells = [row[0], row[1]] + [fmt(v) for v in row[2:]]
+        print('  '.join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
+    overall = max(r[2] for r in rows)
+    print('worst rot_convert figure: %.2e   (%.1f s)' % (overall, time.perf_counter() - start))
+
+
+if __name__ == '__main__':
+    main()
