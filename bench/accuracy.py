@@ -275,7 +275,7 @@ def main(argv=None):
                          worst['t3d']))
 
     print('rot_convert accuracy, %s, worst ||R - R_ref||_F (reference in longdouble), seed %d'
-          % (datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds'),
+          % (datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds'),
              args.seed))
     header = ('set', 'representation (round trip)', 'rot_convert', 'scipy', 'transforms3d')
     widths = [max(len(str(r[k])) if k < 2 else 9 for r in rows + [header]) for k in range(5)]

@@ -63,8 +63,8 @@ def check_matrix(values):
         if not err <= ORTHONORMAL_TOLERANCE:
             raise ConversionError(
                 'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
-                'use matrix_nearest_rotation() to repair it explicitly' % (err, ORTHONORMAL_TOLERANCE)
-            ) from None
+                'use matrix_nearest_rotation() to repair it explicitly'
+                % (err, ORTHONORMAL_TOLERANCE)) from None
         if not det > 0.0:
             raise ConversionError('matrix has det = %.6g <= 0: a reflection, not a rotation'
                                   % det) from None
