@@ -411,11 +411,19 @@ def run_client(spec):
         return
     ok = wrong = timeouts = 0
     latencies = []
+    lost = []
     for i in range(calls):
         req, expected = good_request(spec.get('offset', 0) + i)
-        t0 = time.perf_counter()
-        future = client.call_async(req)
-        if not _wait(executor, future.done, spec.get('timeout', 10.0)):
+        # A call whose answer does not come within `timeout` is sent again, up to `attempts`
+        # times: ROS services over the default services QoS do not promise delivery.
+        for _attempt in range(spec.get('attempts', 3)):
+            t0 = time.perf_counter()
+            future = client.call_async(req)
+            if _wait(executor, future.done, spec.get('timeout', 3.0)):
+                break
+            lost.append(i)
+            client.remove_pending_request(future)
+        else:
             timeouts += 1
             continue
         latencies.append(time.perf_counter() - t0)
@@ -424,7 +432,7 @@ def run_client(spec):
             ok += 1
         else:
             wrong += 1
-    _result({'ok': ok, 'wrong': wrong, 'timeouts': timeouts,
+    _result({'ok': ok, 'wrong': wrong, 'timeouts': timeouts, 'lost': lost,
              'max_latency': max(latencies) if latencies else None})
     node.destroy_node()
     rclpy.try_shutdown()

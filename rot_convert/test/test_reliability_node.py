@@ -9,6 +9,7 @@ bounded.
 """
 
 import math
+import random
 import signal
 import time
 
@@ -314,3 +315,226 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
                   f'{len(sequence) - 1} setting changes seen of 100 applied in '
                   f'{change_seconds:.1f} s')
     assert not problems, f'{len(problems)} outputs match no single setting: {problems[:3]}'
+
+
+# -- the service -------------------------------------------------------------------------------
+
+REPR_NAMES = ('quaternion', 'matrix', 'euler', 'rodrigues', 'rotation_vector', 'mrp',
+              'axis_angle')
+COUNTS = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
+          'mrp': 3, 'axis_angle': 4}
+BAD_NAMES = ('', ' ', 'Quaternion', 'euler ', 'EULER', 'quat', 'gibbs', '\u00e9uler', '\U0001f600',
+             'x' * 1000, 'rotation vector', 'matrix3')
+CONVENTION_SPELLINGS = ('', 'sxyz', 'rzyx', 'xyz', 'ZYX', 'rpy', 'ypr', 'szxz', 'ZXZ', 'rzyz')
+BAD_CONVENTIONS = (' ', 'xyZ', 'sxyzz', 'abc', 'SXYZ', '\u00e9', 'x' * 500)
+EDGE_VALUES = (0.0, -0.0, 1.0, -1.0, 0.5, math.pi, 1e308, -1e308, 5e-324, math.nan, math.inf,
+               -math.inf, 1e-300, 180.0)
+
+
+def _random_request(rng):
+    req = ConvertRotation.Request()
+    pick = rng.random()
+    req.from_representation = rng.choice(REPR_NAMES) if pick < 0.8 else rng.choice(BAD_NAMES)
+    req.to_representation = rng.choice(REPR_NAMES) if rng.random() < 0.85 else rng.choice(
+        BAD_NAMES)
+    req.from_convention = rng.choice(CONVENTION_SPELLINGS) if rng.random() < 0.85 else \
+        rng.choice(BAD_CONVENTIONS)
+    req.to_convention = rng.choice(CONVENTION_SPELLINGS) if rng.random() < 0.85 else \
+        rng.choice(BAD_CONVENTIONS)
+    req.degrees = rng.random() < 0.5
+    count = COUNTS.get(req.from_representation, 4)
+    shape = rng.random()
+    if shape < 0.6:
+        n = count
+    elif shape < 0.9:
+        n = rng.randrange(0, 13)
+    else:
+        n = rng.choice((10000, 100, 1))
+    if rng.random() < 0.5:
+        values = [rng.uniform(-4.0, 4.0) for _ in range(n)]
+    else:
+        values = [rng.choice(EDGE_VALUES) if rng.random() < 0.5 else rng.uniform(-4, 4)
+                  for _ in range(n)]
+    if req.from_representation == 'matrix' and n == 9 and rng.random() < 0.5:
+        values = convert([rng.uniform(-3, 3) for _ in range(3)], 'euler', 'matrix')
+    req.values = [float(v) for v in values]
+    return req
+
+
+def _oracle(req, node_convention='sxyz'):
+    """The core's answer for a request: (True, values) or (False, None)."""
+    try:
+        out = convert(list(req.values), req.from_representation, req.to_representation,
+                      from_convention=req.from_convention or node_convention,
+                      to_convention=req.to_convention or node_convention, degrees=req.degrees)
+    except Exception:  # noqa: BLE001 - whatever the core refuses, the service must refuse
+        return False, None
+    return True, out
+
+
+def _check_response(req, res):
+    ok, want = _oracle(req)
+    what = (f'{req.from_representation[:20]!r}->{req.to_representation[:20]!r} '
+            f'{req.from_convention[:10]!r}/{req.to_convention[:10]!r} deg={req.degrees} '
+            f'{len(req.values)} values {list(req.values)[:9]}')
+    assert res is not None, 'no answer within 10 s: ' + what
+    assert res.success == ok, f'success {res.success} ({res.message[:200]}): {what}'
+    q = (res.quaternion.x, res.quaternion.y, res.quaternion.z, res.quaternion.w)
+    if not ok:
+        assert res.message, 'failure without a message: ' + what
+        assert q == (0.0, 0.0, 0.0, 1.0), f'quaternion {q} not identity on failure: {what}'
+        return
+    assert all(math.isfinite(v) for v in list(res.values) + list(q)), what
+    ru.check_quaternion(q)
+    to_conv = req.to_convention or 'sxyz'
+    proper = parse_convention(to_conv).proper
+    ru.check_result(req.to_representation, list(res.values), proper=proper, degrees=req.degrees)
+    assert max(abs(a - b) for a, b in zip(res.values, want, strict=True)) <= 1e-9 * max(
+        1.0, max(abs(v) for v in want)), (list(res.values), want, what)
+
+
+MALFORMED = [
+    # (from, from_conv, values, to, to_conv, degrees)
+    ('quaternion', '', [0.0, 0.0, 0.0, 1.0], 'nonsense', '', False),
+    ('nonsense', '', [0.0, 0.0, 0.0, 1.0], 'euler', '', False),
+    ('', '', [0.0, 0.0, 0.0, 1.0], 'euler', '', False),
+    ('quaternion', '', [0.0, 0.0, 0.0, 1.0], '', '', False),
+    ('euler', 'sxyzz', [0.1, 0.2, 0.3], 'quaternion', '', False),
+    ('quaternion', '', [0.0, 0.0, 0.0, 1.0], 'euler', 'XyZ', False),
+    ('quaternion', '', [0.5] * 10000, 'euler', '', False),
+    ('matrix', '', [0.5] * 10000, 'euler', '', True),
+    ('quaternion', '', [], 'euler', '', False),
+    ('quaternion', '', [0.0, 0.0, 1.0], 'euler', '', False),
+    ('euler', '', [0.1, 0.2, 0.3, 0.4], 'quaternion', '', False),
+    ('matrix', '', [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], 'quaternion', '', False),
+    ('quaternion', '', [math.nan, 0.0, 0.0, 1.0], 'euler', '', False),
+    ('euler', '', [math.inf, 0.0, 0.0], 'quaternion', '', False),
+    ('quaternion', '', [0.0, 0.0, 0.0, 0.0], 'euler', '', False),
+    ('quaternion', '', [1.0, 0.0, 0.0, 0.0], 'rodrigues', '', False),
+    ('matrix', '', [1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
+    ('matrix', '', [-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
+    ('axis_angle', '', [0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
+    ('euler', 'szxz', [1e308, 0.0, 1e308], 'quaternion', '', False),
+]
+
+
+def _request(from_repr, from_conv, values, to_repr, to_conv, degrees):
+    return ConvertRotation.Request(from_representation=from_repr, from_convention=from_conv,
+                                   values=[float(v) for v in values],
+                                   to_representation=to_repr, to_convention=to_conv,
+                                   degrees=degrees)
+
+
+def test_service_malformed_and_random_requests(ros, start_node):
+    """Each bad request: success false, a message; a good one after it is answered right."""
+    node = start_node()
+    client = ros.node.create_client(ConvertRotation, f'{ru.NODE}/convert')
+    assert ros.spin_until(client.service_is_ready, 20.0), node.output()
+    good, expected = ru.good_request(3)
+    failures = []
+    for spec in MALFORMED:
+        req = _request(*spec)
+        res = ros.call(client, req)
+        if res is None or res.success or not res.message:
+            failures.append((spec[0], spec[3], len(spec[2]), res))
+        elif res.message.startswith('internal error'):
+            print(f'\n{spec[:2]} {spec[2][:4]}: {res.message[:200]} (a core error, not the '
+                  'ConversionError; see test_reliability_core)')
+        after = ros.call(client, good)
+        assert after is not None and after.success, (spec, after)
+        assert ru.quaternions_close(after.values, expected)
+    rng = random.Random(20260713)
+    answered = succeeded = 0
+    for i in range(400):
+        req = _random_request(rng)
+        res = ros.call(client, req)
+        _check_response(req, res)
+        answered += 1
+        succeeded += res.success
+        if i % 25 == 0:
+            after = ros.call(client, good)
+            assert after is not None and after.success
+    assert node.proc.poll() is None, node.output()
+    assert 'Traceback' not in node.output()
+    print(f'\nservice: {len(MALFORMED)} malformed + 400 random requests answered '
+          f'({succeeded} succeeded, {answered - succeeded} refused)')
+    assert not failures, failures
+
+
+def _run_clients(ros, start_process, n_clients, calls, offset=0):
+    clients = [start_process(ru.child_command('client', {'calls': calls,
+                                                         'offset': offset + 100 * k}))
+               for k in range(n_clients)]
+    assert ros.spin_until(lambda: all(c.proc.poll() is not None for c in clients), 150.0), \
+        [c.output()[-500:] for c in clients]
+    results = [ru.child_result(c) for c in clients]
+    assert all(r is not None for r in results), [c.output()[-500:] for c in clients]
+    return results
+
+
+def _abandon_calls(ros, start_process, clients=3, calls=300):
+    for k in range(clients):
+        quitter = start_process(ru.child_command('client', {
+            'mode': 'abandon', 'calls': calls, 'big': k == 1}))
+        assert ros.spin_until(lambda q=quitter: 'SENT' in q.output(), 30.0), quitter.output()
+        quitter.stop(signal.SIGKILL)
+
+
+@pytest.mark.parametrize('abandon', [False, True], ids=['concurrent', 'after_abandoned'])
+def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, abandon):
+    """
+    8 client processes x 50 calls at once while ~/in/pose flows at 200 Hz (after_abandoned:
+    first, three clients fire 300 calls each and are SIGKILLed with the calls pending). Every
+    call is answered correctly, no pose message is lost, and a fresh client is served after.
+    """
+    node = _start_reliable_node(start_node)
+    received = ros.collect(PoseStamped, f'{ru.NODE}/out/pose', ru.reliable_qos(10000))
+    _wait_node_ready(ros, node, ('pose',))
+    count = 2400
+    pub = start_process(ru.child_command('publish', {
+        'topics': ['pose'], 'kind': 'good', 'count': count, 'rate': 200.0, 'prefix': 'svc',
+        'linger': 2.0}))
+    assert ros.spin_until(lambda: len(received) >= 50, 30.0), pub.output()
+    if abandon:
+        _abandon_calls(ros, start_process)
+    results = _run_clients(ros, start_process, 8, 50)
+    assert ros.spin_until(lambda: pub.proc.poll() is not None, 60.0)
+    ros.spin_until(lambda: len(received) >= count, 20.0)
+    ros.spin_for(0.5)
+    ids = sorted(int(m.header.frame_id.rsplit('/', 1)[1]) for m in received)
+    client = ros.node.create_client(ConvertRotation, f'{ru.NODE}/convert')
+    req, expected = ru.good_request(5)
+    res = ros.call(client, req)
+    assert node.proc.poll() is None and 'Traceback' not in node.output()
+    ok = sum(r['ok'] for r in results)
+    unanswered = sum(len(r['lost']) for r in results)
+    latencies = [r['max_latency'] for r in results if r['max_latency'] is not None]
+    print(f'\nservice load (abandon={abandon}): {ok}/400 calls answered right; {unanswered} '
+          f'attempts unanswered in 3 s and sent again; max latency '
+          f'{max(latencies) * 1000:.0f} ms; {len(set(ids))}/{count} pose outputs')
+    assert ids == list(range(count)), f'{count - len(set(ids))} pose messages lost'
+    assert res is not None and res.success and ru.quaternions_close(res.values, expected)
+    assert ok == 8 * 50, results
+    # Every client kept being served: none lost more than a few answers.
+    assert all(len(r['lost']) <= 5 for r in results), [r['lost'] for r in results]
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_clean_exit_under_load(ros, start_node, start_process, sig):
+    """Eight topics with hostile input at 8 x 100 Hz and a busy service client: exit 0 in 2 s."""
+    node = _start_reliable_node(start_node)
+    received = ros.collect(PoseStamped, f'{ru.NODE}/out/pose', ru.reliable_qos(10000))
+    _wait_node_ready(ros, node, ('pose',))
+    pub = start_process(ru.child_command('publish', {
+        'topics': list(ru.INPUT_NAMES), 'kind': 'hostile', 'count': 3000, 'rate': 100.0,
+        'prefix': 'load'}))
+    client = start_process(ru.child_command('client', {'calls': 100000, 'timeout': 1.0}))
+    assert ros.spin_until(lambda: len(received) >= 200, 30.0), pub.output()
+    assert ros.spin_until(lambda: 'READY' in client.output(), 20.0), client.output()
+    ros.spin_for(0.5)
+    code, elapsed = node.stop(sig)
+    text = node.output()
+    assert code == 0, f'exit code {code}:\n{text[-3000:]}'
+    assert elapsed < 2.0, f'took {elapsed:.2f} s to exit'
+    assert 'Traceback' not in text, text[-3000:]
+    print(f'\n{signal.Signals(sig).name} under load: exit {code} in {elapsed:.2f} s')
