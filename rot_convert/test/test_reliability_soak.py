@@ -1,0 +1,92 @@
+"""
+Soak (issue 7): ~/in/pose at 1 kHz, reliable, for 10 s (default suite) or 60 s (-m slow).
+
+A publisher process holds the rate; a counter process counts ~/out/pose by frame id; this process
+samples the node's CPU and memory with psutil. Passes when every message published came out once
+(nothing lost, no duplicates, all finite unit quaternions) and RSS grew by less than 50 MB. The
+figures are printed, and written as JSON to $ROT_CONVERT_SOAK_REPORT when it is set.
+"""
+
+import datetime
+import json
+import os
+import time
+
+import psutil
+import pytest
+import reliability_util as ru
+
+pytestmark = pytest.mark.ros
+
+RATE = 1000.0
+MEMORY_GROWTH_LIMIT = 50 * 1024 * 1024
+
+
+def _soak(ros, start_node, start_process, seconds, rate=RATE):
+    node = start_node(*ru.node_args_reliable(inputs=('pose',)))
+    proc = psutil.Process(node.proc.pid)
+    count = int(rate * seconds)
+    counter = start_process(ru.child_command('count', {
+        'topic': f'{ru.NODE}/out/pose', 'expect': count, 'idle': 10.0,
+        'timeout': seconds + 60.0}))
+    assert ru.wait_output(counter, 'READY', 30.0), counter.output() + node.output()
+    proc.cpu_percent(None)
+    rss_start = proc.memory_info().rss
+    cpu_start = proc.cpu_times()
+    pub = start_process(ru.child_command('publish', {
+        'topics': ['pose'], 'kind': 'good', 'count': count, 'rate': rate, 'prefix': 'soak',
+        'duration': seconds * 3 + 10, 'linger': 3.0}))
+    assert ru.wait_output(pub, 'READY', 30.0), pub.output()
+    samples = []
+    t0 = time.monotonic()
+    deadline = t0 + seconds * 3 + 60
+    while time.monotonic() < deadline and counter.proc.poll() is None:
+        time.sleep(0.5)
+        try:
+            samples.append((time.monotonic() - t0, proc.cpu_percent(None),
+                            proc.memory_info().rss))
+        except psutil.NoSuchProcess:
+            break
+    assert counter.wait(30.0) == 0, counter.output()
+    assert pub.wait(30.0) == 0, pub.output()
+    cpu_end = proc.cpu_times()
+    rss_end = proc.memory_info().rss
+    published = ru.child_result(pub)
+    counted = ru.child_result(counter)
+    assert node.proc.poll() is None, node.output()
+    busy = [c for t, c, _ in samples if t <= published['elapsed']]
+    report = {
+        'date': datetime.datetime.now().astimezone().isoformat(timespec='seconds'),
+        'seconds': seconds, 'rate_asked': rate, 'rate_held': round(published['rate'], 1),
+        'published': published['published'], 'received': counted['received'],
+        'unique': counted['unique'], 'duplicates': counted['duplicates'],
+        'nonfinite': counted['nonfinite'], 'nonunit': counted['nonunit'],
+        'node_cpu_seconds': round((cpu_end.user + cpu_end.system)
+                                  - (cpu_start.user + cpu_start.system), 2),
+        'node_cpu_percent_mean': round(sum(busy) / len(busy), 1) if busy else None,
+        'node_cpu_percent_max': round(max(busy), 1) if busy else None,
+        'node_rss_start_mb': round(rss_start / 2 ** 20, 1),
+        'node_rss_end_mb': round(rss_end / 2 ** 20, 1),
+        'node_rss_max_mb': round(max([rss_end] + [m for _, _, m in samples]) / 2 ** 20, 1),
+        'cpus': psutil.cpu_count(),
+    }
+    print('\nsoak: ' + json.dumps(report))
+    path = os.environ.get('ROT_CONVERT_SOAK_REPORT')
+    if path:
+        with open(path, 'a') as f:
+            f.write(json.dumps(report) + '\n')
+    node_code, _ = node.stop()
+    assert published['published'] == count, published
+    assert counted['unique'] == count, f'{count - counted["unique"]} of {count} lost'
+    assert counted['duplicates'] == 0 and counted['nonfinite'] == 0 and counted['nonunit'] == 0
+    assert rss_end - rss_start < MEMORY_GROWTH_LIMIT, report
+    assert node_code == 0, node.output()[-2000:]
+
+
+def test_soak_10_seconds_at_1khz(ros, start_node, start_process):
+    _soak(ros, start_node, start_process, 10.0)
+
+
+@pytest.mark.slow
+def test_soak_60_seconds_at_1khz(ros, start_node, start_process):
+    _soak(ros, start_node, start_process, 60.0)
