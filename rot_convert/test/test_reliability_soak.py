@@ -12,18 +12,31 @@ import json
 import os
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 import psutil
 import pytest
 import reliability_util as ru
 
 pytestmark = pytest.mark.ros
 
-RATE = 1000.0
+RATE = float(os.environ.get('ROT_CONVERT_SOAK_RATE', 1000.0))
 MEMORY_GROWTH_LIMIT = 50 * 1024 * 1024
+
+
+def _node_counts(diagnostics):
+    """(received, converted, published on out/pose) from the node's last /diagnostics report."""
+    for array in reversed(diagnostics):
+        for status in array.status:
+            if status.name.startswith('rot_convert'):
+                kv = {v.key: v.value for v in status.values}
+                return (int(kv.get('in/pose received', -1)), int(kv.get('in/pose converted', -1)),
+                        int(kv.get('out/pose published', -1)))
+    return None
 
 
 def _soak(ros, start_node, start_process, seconds, rate=RATE):
     node = start_node(*ru.node_args_reliable(inputs=('pose',)))
+    diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
     proc = psutil.Process(node.proc.pid)
     count = int(rate * seconds)
     counter = start_process(ru.child_command('count', {
@@ -35,16 +48,17 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
     cpu_start = proc.cpu_times()
     pub = start_process(ru.child_command('publish', {
         'topics': ['pose'], 'kind': 'good', 'count': count, 'rate': rate, 'prefix': 'soak',
+        'depth': 10000,
         'duration': seconds * 3 + 10, 'linger': 3.0}))
     assert ru.wait_output(pub, 'READY', 30.0), pub.output()
     samples = []
     t0 = time.monotonic()
     deadline = t0 + seconds * 3 + 60
     while time.monotonic() < deadline and counter.proc.poll() is None:
-        time.sleep(0.5)
+        ros.spin_for(0.5)
         try:
             samples.append((time.monotonic() - t0, proc.cpu_percent(None),
-                            proc.memory_info().rss))
+                            proc.memory_info().rss, _node_counts(diagnostics)))
         except psutil.NoSuchProcess:
             break
     assert counter.wait(30.0) == 0, counter.output()
@@ -54,7 +68,7 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
     published = ru.child_result(pub)
     counted = ru.child_result(counter)
     assert node.proc.poll() is None, node.output()
-    busy = [c for t, c, _ in samples if t <= published['elapsed']]
+    busy = [c for t, c, _, _ in samples if t <= published['elapsed']]
     report = {
         'date': datetime.datetime.now().astimezone().isoformat(timespec='seconds'),
         'seconds': seconds, 'rate_asked': rate, 'rate_held': round(published['rate'], 1),
@@ -67,8 +81,10 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
         'node_cpu_percent_max': round(max(busy), 1) if busy else None,
         'node_rss_start_mb': round(rss_start / 2 ** 20, 1),
         'node_rss_end_mb': round(rss_end / 2 ** 20, 1),
-        'node_rss_max_mb': round(max([rss_end] + [m for _, _, m in samples]) / 2 ** 20, 1),
+        'node_rss_max_mb': round(max([rss_end] + [m for _, _, m, _ in samples]) / 2 ** 20, 1),
         'cpus': psutil.cpu_count(),
+        'node_counts_last': _node_counts(diagnostics),
+        'node_counts_every_5s': [(round(t), c) for t, _, _, c in samples[::10]],
     }
     print('\nsoak: ' + json.dumps(report))
     path = os.environ.get('ROT_CONVERT_SOAK_REPORT')
@@ -89,4 +105,4 @@ def test_soak_10_seconds_at_1khz(ros, start_node, start_process):
 
 @pytest.mark.slow
 def test_soak_60_seconds_at_1khz(ros, start_node, start_process):
-    _soak(ros, start_node, start_process, 60.0)
+    _soak(ros, start_node, start_process, float(os.environ.get('ROT_CONVERT_SOAK_SECONDS', 60)))
