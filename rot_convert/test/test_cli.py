@@ -342,3 +342,21 @@ def test_installed_console_script_runs():
                           capture_output=True, text=True, env=process_env(), timeout=TIMEOUT)
     assert done.returncode == 0, done.stderr
     assert numbers(done.stdout) == [pytest.approx([-S, 0, 0, S], abs=1e-6)]
+
+
+def test_closed_stdout_stops_quietly_with_141(tmp_path):
+    source = tmp_path / 'many.txt'
+    source.write_text('0 0 0 1\n' * 200000)
+    with open(source) as stdin:
+        proc = subprocess.Popen([sys.executable, '-m', 'rot_convert.cli', 'quaternion', 'euler'],
+                                stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                env=process_env(), text=True)
+    try:
+        assert proc.stdout.readline() == '0.000000 0.000000 0.000000\n'
+        proc.stdout.close()  # like `| head -1`
+        assert proc.wait(timeout=TIMEOUT) == 141
+        assert 'Traceback' not in proc.stderr.read()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
