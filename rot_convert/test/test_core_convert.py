@@ -320,6 +320,19 @@ def test_single_inputs_of_every_kind():
         assert isinstance(out, list)
         assert all(type(v) is float for v in out)
         assert out == pytest.approx(expected, abs=1e-8)
+    # Mixed numpy scalars anywhere: computed in double precision from the exact values.
+    for values in ([0.1, np.float32(0.2), 0.3, 0.9], [0.1, 0.2, np.float64(0.3), np.float32(0.9)],
+                   [1, 0, 0, 1], [0.25, True, 0, 1]):
+        plain = [float(v) for v in values]
+        for rep_to in ('euler', 'matrix', 'quaternion'):
+            got = convert(values, 'quaternion', rep_to)
+            assert got == convert(plain, 'quaternion', rep_to)
+            assert all(type(v) is float for v in got)
+        for rep_from, count in (('euler', 3), ('rotation_vector', 3), ('mrp', 3),
+                                ('rodrigues', 3), ('axis_angle', 4)):
+            got = convert(values[:count], rep_from, 'quaternion', degrees=True)
+            assert got == convert(plain[:count], rep_from, 'quaternion', degrees=True)
+            assert all(type(v) is float for v in got)
     out = convert([0, 0, 1, 1], 'quaternion', 'quaternion')
     assert all(type(v) is float for v in out)
     assert convert([0, 0, 0], 'euler', 'quaternion') == [0.0, 0.0, 0.0, 1.0]

@@ -119,7 +119,7 @@ def test_unknown_convention(bad):
 
 
 @pytest.mark.parametrize('bad', [['a', 0.0, 0.0, 1.0], [0.0, None, 0.0, 1.0], [0, 0, 1j, 1],
-                                 [0.0, 0.0, 0.0, '1'], [True, 0.0, 0.0, 1.0], [{}, 0, 0, 1],
+                                 [0.0, 0.0, 0.0, '1'], [{}, 0, 0, 1],
                                  [0.0, 0.0, 0.0, b'1']])
 def test_non_numeric(bad):
     with pytest.raises(ConversionError, match='is not a real number'):

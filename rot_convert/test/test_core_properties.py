@@ -3,17 +3,18 @@
 import itertools
 import math
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from rot_convert import (
     CONVENTIONS,
+    REPRESENTATIONS,
     ConversionError,
     convert,
     parse_convention,
-    REPRESENTATIONS,
     to_quaternion,
 )
 

@@ -31,7 +31,8 @@ def to_quat(values, conv, degrees):
     try:
         ax, ay, az, angle = values
         n2 = ax * ax + ay * ay + az * az
-        if n2 * 0.0 + angle * 0.0 != 0.0:
+        zero = n2 * 0.0 + angle * 0.0
+        if zero != 0.0 or type(zero) is not float:
             raise ValueError
     except (TypeError, ValueError):
         ax, ay, az, angle = clean(values, 4, 'axis_angle')

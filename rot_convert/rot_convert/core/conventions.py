@@ -57,6 +57,8 @@ class Convention:
         The axis not among (i, j); for Tait-Bryan it equals k.
     eps : float
         Sign (+1.0 or -1.0) of the permutation (i, j, m) of (0, 1, 2).
+    index : int
+        Position 0..23 in the table; indexes per-convention function tables.
     plan : tuple
         (proper, extrinsic, i, j, m, eps), unpacked in one step by the fast single-rotation code.
 
@@ -71,11 +73,13 @@ class Convention:
     k: int
     m: int
     eps: float
+    index: int = field(default=0, repr=False, compare=False)
     plan: tuple = field(default=(), repr=False, compare=False)
 
 
 def _build():
     table = {}
+    count = 0
     for seq in SEQUENCES:
         for extrinsic in (True, False):
             axes = [_AXIS[ch] for ch in seq]
@@ -90,7 +94,9 @@ def _build():
                 proper=(i == k),
                 i=i, j=j, k=k, m=m,
                 eps=1.0 if (j - i) % 3 == 1 else -1.0,
+                index=count,
             )
+            count += 1
             object.__setattr__(conv, 'plan', (conv.proper, extrinsic, i, j, m, conv.eps))
             table[conv.name] = conv
             table[conv.scipy] = conv
@@ -105,6 +111,9 @@ _TABLE = _build()
 CONVENTIONS = tuple(_TABLE)
 
 _DEFAULT = _TABLE[DEFAULT_CONVENTION]
+
+#: The 24 records, in index order.
+RECORDS = tuple(sorted(set(_TABLE.values()), key=lambda conv: conv.index))
 
 
 def parse_convention(spelling):

@@ -30,6 +30,13 @@ _REPR = {
 _TO_Q = {name: mod.to_quat for name, (_, mod) in _REPR.items()}
 _FROM_Q = {name: mod.from_quat for name, (_, mod) in _REPR.items()}
 _COUNT = {name: count for name, (count, _) in _REPR.items()}
+_QUAT_IN = quaternion.to_quat
+_EULER_OUT = euler.from_quat
+_FROM_RAW = euler.FROM_RAW
+_FROM_UNIT = euler.FROM_UNIT
+# spelling -> the specialised raw quaternion -> Euler function (None and '' = the default).
+_RAW_BY_SPELLING = {spelling: _FROM_RAW[conv.index] for spelling, conv in _TABLE.items()}
+_RAW_BY_SPELLING[''] = _RAW_DEFAULT = _FROM_RAW[_DEFAULT.index]
 
 
 def _representation(name, table):
@@ -117,6 +124,20 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
 
     """
     try:
+        # Hot pair first: one quaternion of plain floats -> Euler, fused and specialised. Any
+        # surprise (odd values, spelling, a norm needing rescaling) falls through to the
+        # general path below, which gives the same result or the right error.
+        if (from_convention is None and (degrees is False or degrees is True)
+                and to_repr == 'euler' and from_repr == 'quaternion'
+                and (type(values) is list or type(values) is tuple)):
+            if to_convention is None:
+                return _RAW_DEFAULT(values, degrees)
+            fused = _RAW_BY_SPELLING.get(to_convention)
+            if fused is not None:
+                return fused(values, degrees)
+    except Exception:  # noqa: BLE001 - see above
+        pass
+    try:
         to_q = _TO_Q[from_repr]
         from_q = _FROM_Q[to_repr]
     except Exception:  # noqa: BLE001 - KeyError, unhashable, hostile objects
@@ -139,6 +160,10 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
     try:
         # Fast path: one rotation as a list or tuple of plain floats.
         if type(values[0]) is float and (type(values) is list or type(values) is tuple):
+            if from_q is _EULER_OUT:
+                if to_q is _QUAT_IN:  # the hot pair, fused (bit for bit the same result)
+                    return _FROM_RAW[cout.index](values, degrees)
+                return _FROM_UNIT[cout.index](to_q(values, cin, degrees), degrees)
             return from_q(to_q(values, cin, degrees), cout, degrees)
     except ConversionError:
         raise

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from rot_convert.core.conventions import _DEFAULT, parse_convention
+from rot_convert.core.conventions import _DEFAULT, RECORDS, parse_convention
 from rot_convert.core.errors import ConversionError
 from rot_convert.core.quaternion import canonical, canonical_rows, clean
 
@@ -62,7 +62,8 @@ def to_quat(values, conv, degrees):
     """Convert Euler angles (a, b, c) to a canonical unit quaternion (x, y, z, w)."""
     try:
         a, b, c = values
-        if a * 0.0 + b * 0.0 + c * 0.0 != 0.0:
+        zero = a * 0.0 + b * 0.0 + c * 0.0  # 0.0 for finite numbers, nan otherwise
+        if zero != 0.0 or type(zero) is not float:  # numpy scalars: take the careful path
             raise ValueError
     except (TypeError, ValueError):
         a, b, c = clean(values, 3, 'euler')
@@ -107,60 +108,120 @@ def to_quat(values, conv, degrees):
     return canonical(q[0], q[1], q[2], w)
 
 
-def from_quat(q, conv, degrees):
-    """Convert a unit quaternion (x, y, z, w) to [a, b, c] in range (Bernardes-Viollet)."""
-    proper, extrinsic, i, j, m, e = conv.plan
-    w = q[3]
-    qi = q[i]
-    qj = q[j]
-    qm = e * q[m]
-    if proper:
-        hp = _sqrt(w * w + qi * qi)
-        hm = _sqrt(qj * qj + qm * qm)
-        b = 2.0 * _atan2(hm, hp)
-        plus = _atan2(qi, w)
-        minus = _atan2(qm, qj)
-    else:
-        pr = w + qj
-        pi_ = qi + qm
-        mr = w - qj
-        mi = qi - qm
-        hp = _sqrt(pr * pr + pi_ * pi_)
-        hm = _sqrt(mr * mr + mi * mi)
-        b = 2.0 * _atan2(hp, hm) - HALF_PI
-        plus = _atan2(pi_, pr)
-        minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
-        minus = -plus if extrinsic else plus
-    elif hp <= EXACT_LOCK:
-        plus = -minus if extrinsic else minus
-    if extrinsic:
-        c = plus + minus
-        a = plus - minus
-        if not proper:
-            a *= e
-    else:
-        a = plus + minus
-        c = plus - minus
-        if not proper:
-            c *= e
-    if a > PI:
-        a -= TAU
-    elif a <= -PI:
-        a += TAU
-    if c > PI:
-        c -= TAU
-    elif c <= -PI:
-        c += TAU
+# Quaternion -> Euler, written once as a template and specialised for each of the 24
+# conventions at import time: the axis indices, the sign eps and the intrinsic/extrinsic and
+# proper/Tait-Bryan branches become constants, which makes the single-rotation path about 1.6x
+# faster than one generic function. The array code in from_quat_batch() evaluates the same
+# expressions in the same order (tests compare both bit for bit).
+_BV_TEMPLATE = """
+def {fname}({args}):
+{prologue}
+{core}
+    if hm <= _lock:
+        minus = {lock_minus}
+    elif hp <= _lock:
+        plus = {lock_plus}
+{combine}
+    if a > _pi:
+        a -= _tau
+    elif a <= _npi:
+        a += _tau
+    if c > _pi:
+        c -= _tau
+    elif c <= _npi:
+        c += _tau
     if degrees:
-        a *= R2D
-        b *= R2D
-        c *= R2D
+        a *= _r2d
+        b *= _r2d
+        c *= _r2d
         if a == -180.0:
             a = 180.0
         if c == -180.0:
             c = 180.0
     return [a, b, c]
+"""
+
+# From a canonical unit quaternion (any indexable of 4 floats).
+_PROLOGUE_UNIT = """    w = q[3]
+    x = q[0]
+    y = q[1]
+    z = q[2]"""
+
+# From raw values: exactly quaternion.to_quat()'s normalisation and canonical sign, so the result
+# is bit for bit that of the hub path. Anything unusual (wrong count, not plain floats -- numpy
+# scalars would make n2 a numpy type --, a norm needing rescaling, zero, inf, nan) raises
+# _NeedsCarefulPathError and convert() takes the careful path instead.
+_PROLOGUE_RAW = """    x, y, z, w = q
+    n2 = x * x + y * y + z * z + w * w
+    if type(n2) is not float or not 1e-300 < n2 < 1e300:
+        raise _NeedsCarefulPathError
+    n = _sqrt(n2)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = _canonical(x, y, z, w)"""
+
+_CORE_PROPER = """    qm = {qm}
+    hp = _sqrt(w * w + {qi} * {qi})
+    hm = _sqrt({qj} * {qj} + qm * qm)
+    b = 2.0 * _atan2(hm, hp)
+    plus = _atan2({qi}, w)
+    minus = _atan2(qm, {qj})"""
+
+_CORE_TAIT_BRYAN = """    qm = {qm}
+    pr = w + {qj}
+    pi_ = {qi} + qm
+    mr = w - {qj}
+    mi = {qi} - qm
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan2(hp, hm) - _half_pi
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)"""
+
+
+class _NeedsCarefulPathError(Exception):
+    """Raised by the fast raw-quaternion path when the input needs the careful path."""
+
+
+def _specialise(conv):
+    proper, extrinsic, i, j, m, e = conv.plan
+    names = 'xyz'
+    sign = '' if e > 0 else '-'
+    # c (intrinsic form) carries the factor eps for Tait-Bryan: c = eps * (plus - minus).
+    third = '(plus - minus)' if proper or e > 0 else '-(plus - minus)'
+    if extrinsic:
+        combine = '    c = plus + minus\n    a = %s' % third
+    else:
+        combine = '    a = plus + minus\n    c = %s' % third
+    core = _CORE_PROPER if proper else _CORE_TAIT_BRYAN
+    fields = dict(core=core.format(qi=names[i], qj=names[j], qm=sign + names[m]),
+                  lock_minus='-plus' if extrinsic else 'plus',
+                  lock_plus='-minus' if extrinsic else 'minus', combine=combine)
+    env = dict(_sqrt=_sqrt, _atan2=_atan2, _lock=EXACT_LOCK, _pi=PI, _npi=-PI, _tau=TAU,
+               _half_pi=HALF_PI, _r2d=R2D, _NeedsCarefulPathError=_NeedsCarefulPathError, _canonical=canonical)
+    out = []
+    for kind, prologue in (('unit', _PROLOGUE_UNIT), ('raw', _PROLOGUE_RAW)):
+        fname = 'from_%s_quat_%s' % (kind, conv.name)
+        source = _BV_TEMPLATE.format(fname=fname, args='q, degrees', prologue=prologue,
+                                     **fields)
+        exec(compile(source, '<rot_convert.core.euler %s>' % fname, 'exec'), env)  # noqa: S102
+        out.append(env[fname])
+    return out
+
+
+_SPECIAL = [_specialise(conv) for conv in RECORDS]
+#: Per convention index: quaternion (canonical unit) -> [a, b, c].
+FROM_UNIT = tuple(pair[0] for pair in _SPECIAL)
+#: Per convention index: raw quaternion values -> [a, b, c], or raises _NeedsCarefulPathError.
+FROM_RAW = tuple(pair[1] for pair in _SPECIAL)
+
+
+def from_quat(q, conv, degrees):
+    """Convert a canonical unit quaternion (x, y, z, w) to [a, b, c] (Bernardes-Viollet)."""
+    return FROM_UNIT[conv.index](q, degrees)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -55,7 +55,7 @@ def check_matrix(values):
     try:
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
         err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
-        if not (err <= ORTHONORMAL_TOLERANCE and det > 0.0):
+        if not (err <= ORTHONORMAL_TOLERANCE and det > 0.0) or type(det) is not float:
             raise ValueError
     except (TypeError, ValueError):
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')

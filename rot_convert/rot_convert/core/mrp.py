@@ -30,11 +30,11 @@ def to_quat(values, conv, degrees):
     try:
         x, y, z = values
         n2 = x * x + y * y + z * z
-        if n2 * 0.0 != 0.0:
+        if n2 * 0.0 != 0.0 or type(n2) is not float:
             raise ValueError
     except (TypeError, ValueError, OverflowError):
         x, y, z = clean(values, 3, 'mrp')
-        n2 = math.inf
+        n2 = x * x + y * y + z * z  # inf when huge: the shadow set below handles it
     if not n2 <= 1.0:
         x, y, z = _shadow(x, y, z)
         n2 = x * x + y * y + z * z

@@ -61,7 +61,7 @@ def clean(values, count, what):
     except Exception:  # noqa: BLE001
         raise ConversionError('%s values are not iterable: %s' % (what, _show(values))) from None
     for index, item in enumerate(items):
-        if isinstance(item, bool) or not isinstance(item, numbers.Real):
+        if not isinstance(item, numbers.Real):  # bool is an int: accepted, as numpy does
             raise ConversionError('%s value %d is not a real number: %s'
                                   % (what, index, _show(item)))
         try:
@@ -113,6 +113,8 @@ def to_quat(values, conv, degrees):
     try:
         x, y, z, w = values
         n2 = x * x + y * y + z * z + w * w
+        if type(n2) is not float:  # ints, numpy scalars: clean them into plain floats
+            raise ValueError
     except (TypeError, ValueError):
         x, y, z, w = clean(values, 4, 'quaternion')
         n2 = x * x + y * y + z * z + w * w

@@ -30,7 +30,8 @@ def to_quat(values, conv, degrees):
     """Convert a rotation vector (3 values) to a canonical unit quaternion (x, y, z, w)."""
     try:
         x, y, z = values
-        if x * 0.0 + y * 0.0 + z * 0.0 != 0.0:
+        zero = x * 0.0 + y * 0.0 + z * 0.0  # 0.0 for finite numbers, nan otherwise
+        if zero != 0.0 or type(zero) is not float:  # numpy scalars: take the careful path
             raise ValueError
     except (TypeError, ValueError):
         x, y, z = clean(values, 3, 'rotation_vector')
