@@ -150,11 +150,11 @@ _PROLOGUE_UNIT = """    w = q[3]
 # From raw values: exactly quaternion.to_quat()'s normalisation and canonical sign, so the result
 # is bit for bit that of the hub path. Anything unusual (wrong count, not plain floats -- numpy
 # scalars would make n2 a numpy type --, a norm needing rescaling, zero, inf, nan) raises
-# _NeedsCarefulPathError and convert() takes the careful path instead.
+# _CarefulPathError and convert() takes the careful path instead.
 _PROLOGUE_RAW = """    x, y, z, w = q
     n2 = x * x + y * y + z * z + w * w
     if type(n2) is not float or not 1e-300 < n2 < 1e300:
-        raise _NeedsCarefulPathError
+        raise _CarefulPathError
     n = _sqrt(n2)
     x = x / n
     y = y / n
@@ -182,7 +182,7 @@ _CORE_TAIT_BRYAN = """    qm = {qm}
     minus = _atan2(mi, mr)"""
 
 
-class _NeedsCarefulPathError(Exception):
+class _CarefulPathError(Exception):
     """Raised by the fast raw-quaternion path when the input needs the careful path."""
 
 
@@ -201,7 +201,8 @@ def _specialise(conv):
                   lock_minus='-plus' if extrinsic else 'plus',
                   lock_plus='-minus' if extrinsic else 'minus', combine=combine)
     env = dict(_sqrt=_sqrt, _atan2=_atan2, _lock=EXACT_LOCK, _pi=PI, _npi=-PI, _tau=TAU,
-               _half_pi=HALF_PI, _r2d=R2D, _NeedsCarefulPathError=_NeedsCarefulPathError, _canonical=canonical)
+               _half_pi=HALF_PI, _r2d=R2D, _CarefulPathError=_CarefulPathError,
+               _canonical=canonical)
     out = []
     for kind, prologue in (('unit', _PROLOGUE_UNIT), ('raw', _PROLOGUE_RAW)):
         fname = 'from_%s_quat_%s' % (kind, conv.name)
@@ -215,7 +216,7 @@ def _specialise(conv):
 _SPECIAL = [_specialise(conv) for conv in RECORDS]
 #: Per convention index: quaternion (canonical unit) -> [a, b, c].
 FROM_UNIT = tuple(pair[0] for pair in _SPECIAL)
-#: Per convention index: raw quaternion values -> [a, b, c], or raises _NeedsCarefulPathError.
+#: Per convention index: raw quaternion values -> [a, b, c], or raises _CarefulPathError.
 FROM_RAW = tuple(pair[1] for pair in _SPECIAL)
 
 
