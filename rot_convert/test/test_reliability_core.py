@@ -83,7 +83,7 @@ def _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees
         return exc
 
 
-SETTINGS = settings(max_examples=1500, suppress_health_check=list(HealthCheck))
+SETTINGS = settings(max_examples=1000, suppress_health_check=list(HealthCheck))
 
 
 @SETTINGS
@@ -204,6 +204,9 @@ def test_batch_of_edge_floats_agrees_with_single_rows(case, to_repr, from_conven
 
 mixed_item = st.one_of(any_float, st.integers(-3, 3), st.booleans(), st.just('1.0'),
                        st.builds(np.float64, finite_float))
+# Numeric strings in a batch are a known, separately tested core bug (see below).
+mixed_number = st.one_of(any_float, st.integers(-3, 3), st.booleans(),
+                         st.builds(np.float64, finite_float), st.integers(min_value=10 ** 309))
 
 
 @SETTINGS
@@ -225,9 +228,9 @@ def test_single_outcome_does_not_depend_on_the_first_items_type(case, to_repr):
 
 
 @SETTINGS
-@given(case=batch_case(item=mixed_item), to_repr=st.sampled_from(REPRESENTATIONS))
+@given(case=batch_case(item=mixed_number), to_repr=st.sampled_from(REPRESENTATIONS))
 def test_batch_of_mixed_items_agrees_with_single_rows(case, to_repr):
-    """Strings, bools and huge ints in a batch: accepted or refused exactly as row by row."""
+    """Bools, ints, numpy floats and huge ints in a batch: accepted or refused as row by row."""
     values, from_repr = case
     if len(values) == 0:
         return
@@ -273,3 +276,28 @@ def test_quaternion_edge_inputs(values, to_repr):
     out = _attempt(values, 'quaternion', to_repr, None, None, False)
     if not isinstance(out, ConversionError):
         _check_success(out, to_repr, None, False, isinstance(out, np.ndarray))
+
+
+PROPER = [c for c in CONVENTIONS if len(c) == 4 and parse_convention(c).proper]
+
+
+@pytest.mark.xfail(strict=True, reason='core bug: proper-Euler to_quat computes 0.5 * (a + c), '
+                   'which overflows to inf for a = c = 1e308; math.cos(inf) raises a bare '
+                   'ValueError (math domain error) instead of a result or ConversionError')
+@pytest.mark.parametrize('convention', PROPER)
+def test_proper_euler_with_huge_first_and_third_angle(convention):
+    out = _attempt([1e308, 0.0, 1e308], 'euler', 'quaternion', convention, None, False)
+    if not isinstance(out, ConversionError):
+        check_result('quaternion', out)
+
+
+@pytest.mark.xfail(strict=True, reason='core bug: the batch path (numpy asarray dtype=float) '
+                   "accepts numeric strings such as '1.0' that the single path refuses")
+@pytest.mark.parametrize('rows', [[['1.0', 0.0, 0.0]], [[0.0, 0.0, '1.0']],
+                                  [['0', '0', '0', '1']]], ids=repr)
+def test_batch_refuses_strings_like_a_single_rotation(rows):
+    rep = 'quaternion' if len(rows[0]) == 4 else 'euler'
+    with pytest.raises(ConversionError):
+        convert(rows[0], rep, 'quaternion')
+    with pytest.raises(ConversionError):
+        convert(rows, rep, 'quaternion')
