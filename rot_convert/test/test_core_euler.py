@@ -89,6 +89,27 @@ def test_agrees_with_scipy_away_from_lock(spelling):
 
 
 @pytest.mark.parametrize('spelling', ALL)
+def test_agrees_with_scipy_near_lock(spelling):
+    # 1e-6 .. 1e-3 rad from the lock: still well defined, scipy and we must agree to 1e-9 rad.
+    rng = np.random.default_rng(seed(spelling) + 13)
+    conv = parse_convention(spelling)
+    rows = []
+    for lock in locks(spelling):
+        for d in (1e-3, 1e-4, 1e-5, 1e-6):
+            b = lock + d if (lock <= 0.0) else lock - d
+            for a, c in rng.uniform(-3.0, 3.0, (5, 2)):
+                rows.append([a, b, c])
+    rows = np.array(rows)
+    q = Rotation.from_euler(conv.scipy, rows).as_quat()
+    ours = convert(q, 'quaternion', 'euler', to_convention=spelling)
+    theirs = Rotation.from_quat(q).as_euler(conv.scipy)
+    diff = np.abs(ours - theirs)
+    diff = np.minimum(diff, 2 * math.pi - diff)
+    assert diff.max() <= 1e-9
+    assert np.abs(ours - rows).max() <= 1e-9
+
+
+@pytest.mark.parametrize('spelling', ALL)
 def test_near_gimbal_lock_reproduces_rotation(spelling):
     rng = np.random.default_rng(seed(spelling) + 3)
     conv = parse_convention(spelling)
