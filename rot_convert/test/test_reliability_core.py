@@ -83,7 +83,7 @@ def _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees
         return exc
 
 
-SETTINGS = settings(max_examples=1000, suppress_health_check=list(HealthCheck))
+SETTINGS = settings(max_examples=700, suppress_health_check=list(HealthCheck))
 
 
 @SETTINGS

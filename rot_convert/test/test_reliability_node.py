@@ -480,7 +480,9 @@ def _abandon_calls(ros, start_process, clients=3, calls=300):
         quitter.stop(signal.SIGKILL)
 
 
-@pytest.mark.parametrize('abandon', [False, True], ids=['concurrent', 'after_abandoned'])
+# Only concurrent clients (no abandoned calls first) is the same run minus the quitters: slow.
+@pytest.mark.parametrize('abandon', [pytest.param(False, marks=pytest.mark.slow), True],
+                         ids=['concurrent', 'after_abandoned'])
 def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, abandon):
     """
     8 client processes x 50 calls at once while ~/in/pose flows at 200 Hz (after_abandoned:
