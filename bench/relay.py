@@ -52,12 +52,15 @@ def main(argv=None):
     pub_qos = QoSProfile(depth=args.pub_depth, reliability=ReliabilityPolicy.RELIABLE)
     rclpy.init(args=argv)
     node = None
-    executor = make_executor()
+    executor = make_executor()  # after init: EventsExecutor binds the context it finds
     try:
         node = Relay(args.topic_in, args.topic_out, sub_qos, pub_qos)
         executor.add_node(node)
         print('relay ready: %s' % type(executor).__name__, flush=True)
-        executor.spin()
+        # A spin_once loop, not spin(): EventsExecutor.spin() of this rclpy delivers nothing from
+        # other processes (see bench/node_events.py); the same loop for both executors.
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.5)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

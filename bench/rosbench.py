@@ -97,7 +97,9 @@ def start_relay(executor):
 def start_node(executor, outputs):
     # The relay's QoS: reliable subscription and publishers, depth DEPTH on every queue.
     over = 'qos_overrides.%s.subscription.' % NODE_IN
-    cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
+    # events: through bench/node_events.py (EventsExecutor.spin() is broken here, see there)
+    launch = [str(HERE / 'node_events.py')] if executor == 'events' else ['-m', 'rot_convert']
+    cmd = [sys.executable, *launch, '--ros-args',
            '-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs),
            '-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
     for name in outputs:
@@ -464,10 +466,16 @@ def run(quick, executors, node=True, memory=True):
         if node:
             out['node'] = []
             for executor in executors:
-                out['node'] += node_vs_relay(driver, executor, quick, notes)
+                try:
+                    out['node'] += node_vs_relay(driver, executor, quick, notes)
+                except RuntimeError as exc:  # a process that never answered: say so, go on
+                    notes.append('section 3 [%s] failed: %s' % (executor, str(exc)[-1500:]))
             out['executors'] = _compare_executors(out['node'])
         if memory:
-            out['memory'] = measure_memory(driver, executors[0], quick)
+            try:
+                out['memory'] = measure_memory(driver, executors[0], quick)
+            except RuntimeError as exc:
+                notes.append('section 4 failed: %s' % str(exc)[-1500:])
     finally:
         driver.close()
     return out

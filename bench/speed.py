@@ -372,6 +372,16 @@ def render(rows):
     return '\n'.join(out)
 
 
+def render_markdown(rows):
+    header = ['section', 'measurement', 'unit', *COLUMNS, 'ratio', 'target', 'met']
+    out = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+    for r in rows:
+        cells = [r['section'], r['what'], r['unit'], *[_fmt(r['values'].get(c)) for c in COLUMNS],
+                 r['ratio'], r['target'], _met(r['met'])]
+        out.append('| ' + ' | '.join(c.replace('|', '/') for c in cells) + ' |')
+    return '\n'.join(out)
+
+
 # --------------------------------------------------------------------------- main
 
 def machine():
@@ -418,6 +428,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--json', help='also write every figure to this JSON file')
     parser.add_argument('--quick', action='store_true', help='tiny sizes (smoke test)')
+    parser.add_argument('--markdown', help='also write the table as Markdown to this file')
+    parser.add_argument('--from-json', help='print the table of an earlier --json run, no run')
     parser.add_argument('--only', default=','.join(SECTIONS),
                         help='comma-separated sections to run (default: all)')
     parser.add_argument('--executors', default='default,events',
@@ -428,6 +440,12 @@ def main(argv=None):
     if unknown:
         parser.error('unknown section(s): %s' % ', '.join(sorted(unknown)))
 
+    if args.from_json:
+        results = json.loads(pathlib.Path(args.from_json).read_text())
+        print(render(results['rows']))
+        if args.markdown:
+            pathlib.Path(args.markdown).write_text(render_markdown(results['rows']) + '\n')
+        return 0
     started = time.monotonic()
     results = {'meta': {**machine(), 'quick': args.quick,
                         'command': ' '.join(['python', 'bench/speed.py'] + sys.argv[1:])}}
@@ -462,6 +480,8 @@ def main(argv=None):
     print('total %.1f s' % meta['seconds'])
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(results, indent=1, default=float))
+    if args.markdown:
+        pathlib.Path(args.markdown).write_text(render_markdown(rows) + '\n')
     return 0
 
 
