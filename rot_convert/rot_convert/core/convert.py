@@ -197,11 +197,27 @@ def _is_batch(values, rep):
     return False
 
 
+#: Rows per chunk on the array path: keeps every temporary in the CPU cache (the elementwise
+#: passes are memory-bound otherwise); results do not depend on it.
+CHUNK = 8192
+
+
 def _convert_batch(values, from_repr, to_repr, cin, cout, degrees):
     arr = _to_array(values, _COUNT[from_repr], from_repr)
-    q = _REPR[from_repr][1].to_quat_batch(arr, cin, degrees)
-    out = _REPR[to_repr][1].from_quat_batch(q, cout, degrees)
-    return np.ascontiguousarray(out, dtype=float)
+    to_b = _REPR[from_repr][1].to_quat_batch
+    from_b = _REPR[to_repr][1].from_quat_batch
+    count = len(arr)
+    if count <= CHUNK:
+        return np.ascontiguousarray(from_b(to_b(arr, cin, degrees), cout, degrees), dtype=float)
+    out = np.empty((count, _COUNT[to_repr]))
+    try:
+        for start in range(0, count, CHUNK):
+            stop = start + CHUNK
+            out[start:stop] = from_b(to_b(arr[start:stop], cin, degrees), cout, degrees)
+    except ConversionError:
+        from_b(to_b(arr, cin, degrees), cout, degrees)  # again, whole: global row numbers
+        raise
+    return out
 
 
 def to_quaternion(values, from_repr, *, convention=None, degrees=False):

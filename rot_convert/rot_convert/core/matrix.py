@@ -23,8 +23,14 @@ _sqrt = math.sqrt
 ORTHONORMAL_TOLERANCE = 1e-6
 
 
-def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22):
-    """Return (||R^T R - I||_F, det R) for one matrix."""
+def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22, sqrt=_sqrt):
+    """
+    Return (||R^T R - I||_F, det R).
+
+    Plain arithmetic: the same function serves one matrix (floats, math.sqrt) and arrays of
+    matrices (columns, numpy.sqrt).
+
+    """
     # Columns dot products.
     c00 = r00 * r00 + r10 * r10 + r20 * r20 - 1.0
     c11 = r01 * r01 + r11 * r11 + r21 * r21 - 1.0
@@ -32,7 +38,7 @@ def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22):
     c01 = r00 * r01 + r10 * r11 + r20 * r21
     c02 = r00 * r02 + r10 * r12 + r20 * r22
     c12 = r01 * r02 + r11 * r12 + r21 * r22
-    err = _sqrt(c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12))
+    err = sqrt(c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12))
     det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
            + r02 * (r10 * r21 - r11 * r20))
     return err, det
@@ -98,18 +104,15 @@ def from_quat(q, conv, degrees):
 
 def check_matrix_rows(arr):
     """Validate an (N, 9) array of row-major matrices; raise naming the first bad row."""
-    m = arr.reshape(-1, 3, 3)
     with np.errstate(over='ignore', invalid='ignore'):
-        gram = np.einsum('nki,nkj->nij', m, m) - np.eye(3)
-        err = np.sqrt(np.einsum('nij,nij->n', gram, gram))
-        det = np.linalg.det(m) if len(m) else np.zeros(0)
+        err, det = _orthonormality(*(arr[:, k] for k in range(9)), sqrt=np.sqrt)
     bad = ~(err <= ORTHONORMAL_TOLERANCE)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
         raise ConversionError(
             'matrix in row %d is not orthonormal: ||R^T R - I|| = %.3g > %.3g '
             '(ORTHONORMAL_TOLERANCE); %d of %d rows fail'
-            % (row, err[row], ORTHONORMAL_TOLERANCE, int(bad.sum()), len(m)))
+            % (row, err[row], ORTHONORMAL_TOLERANCE, int(bad.sum()), len(arr)))
     bad = ~(det > 0.0)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
@@ -118,23 +121,20 @@ def check_matrix_rows(arr):
 
 
 def shepperd_rows(arr):
-    """Unnormalised quaternions (N, 4) of (N, 9) matrices, Shepperd pivot per row."""
-    r00, r01, r02 = arr[:, 0], arr[:, 1], arr[:, 2]
-    r10, r11, r12 = arr[:, 3], arr[:, 4], arr[:, 5]
-    r20, r21, r22 = arr[:, 6], arr[:, 7], arr[:, 8]
+    """Unnormalised quaternions (N, 4) of (N, 9) matrices: shepperd() row by row, vectorised."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (arr[:, k] for k in range(9))
     trace = r00 + r11 + r22
-    pivot = np.argmax(np.stack([trace, r00, r11, r22], axis=1), axis=1)
+    # The pivot decided by the same comparisons, in the same order, as shepperd().
+    c0 = (trace >= r00) & (trace >= r11) & (trace >= r22)
+    c1 = (r00 >= r11) & (r00 >= r22)
+    c2 = r11 >= r22
+    sxw, syw, szw = r21 - r12, r02 - r20, r10 - r01
+    sxy, sxz, syz = r01 + r10, r02 + r20, r12 + r21
     q = np.empty((arr.shape[0], 4))
-    for case, cols in (
-        (0, (r21 - r12, r02 - r20, r10 - r01, 1.0 + trace)),
-        (1, (1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12)),
-        (2, (r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20)),
-        (3, (r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01)),
-    ):
-        sel = pivot == case
-        if sel.any():
-            for col in range(4):
-                q[sel, col] = cols[col][sel]
+    q[:, 0] = np.where(c0, sxw, np.where(c1, 1.0 + r00 - r11 - r22, np.where(c2, sxy, sxz)))
+    q[:, 1] = np.where(c0, syw, np.where(c1, sxy, np.where(c2, 1.0 - r00 + r11 - r22, syz)))
+    q[:, 2] = np.where(c0, szw, np.where(c1, sxz, np.where(c2, syz, 1.0 - r00 - r11 + r22)))
+    q[:, 3] = np.where(c0, 1.0 + trace, np.where(c1, sxw, np.where(c2, syw, szw)))
     return q
 
 

@@ -136,13 +136,25 @@ def from_quat(q, conv, degrees):
 # Arrays: (N, 4) float arrays, columns x, y, z, w.
 
 def canonical_rows(q):
-    """Canonical sign for every row of an (N, 4) array of quaternions (returns a new array)."""
-    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    first = np.where(x != 0.0, x, np.where(y != 0.0, y, z))
-    flip = (w < 0.0) | ((w == 0.0) & (first < 0.0))
-    sign = np.where(flip, -1.0, 1.0)
+    """
+    Canonical sign for every row of an (N, 4) array of quaternions (returns a new array).
+
+    Row for row the same values, signed zeros included, as :func:`canonical`.
+
+    """
+    w = q[:, 3]
+    sign = np.where(w < 0.0, -1.0, 1.0)
+    zero = w == 0.0
+    has_zero = zero.any()
+    if has_zero:
+        sub = q[zero]
+        x, y, z = sub[:, 0], sub[:, 1], sub[:, 2]
+        first = np.where(x != 0.0, x, np.where(y != 0.0, y, z))
+        sign[zero] = np.where(first < 0.0, -1.0, 1.0)
     out = q * sign[:, None]
-    out += 0.0  # turn -0.0 into 0.0
+    if has_zero:
+        out[zero] += 0.0  # -0.0 -> 0.0, as canonical() does for w == 0
+        out[zero, 3] = 0.0
     return out
 
 
