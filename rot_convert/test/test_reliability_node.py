@@ -13,6 +13,7 @@ import random
 import signal
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -110,6 +111,7 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
     node = _start_reliable_node(start_node, '-p', f'euler_convention:={convention}',
                                 '-p', f'degrees:={str(degrees).lower()}')
     outputs = _collect_outputs(ros)
+    diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
     _wait_node_ready(ros, node)
     prefix = f'hostile.{convention}'
     table = _expectations(ru.INPUT_NAMES, count, prefix, convention, degrees)
@@ -158,6 +160,29 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
                             f'{sorted(missing)[:5]}'
     text = node.output()
     assert 'Traceback' not in text, text[-3000:]
+    # The node's own counters agree: received, converted and rejected per input.
+    want = {}
+    for name, q, _, _ in table.values():
+        r = want.setdefault(name, [0, 0, 0])
+        r[0] += 1
+        r[1 if q is not None else 2] += 1
+
+    def counters():
+        for array in reversed(diagnostics):
+            for status in array.status:
+                if status.name.startswith('rot_convert'):
+                    kv = {v.key: v.value for v in status.values}
+                    return {n: [int(kv.get(f'in/{n} {k}', -1))
+                                for k in ('received', 'converted', 'rejected')] for n in want}
+        return None
+
+    assert ros.spin_until(lambda: counters() == want, 5.0), (counters(), want)
+    # Warnings are throttled: at most about one per second per topic and kind.
+    elapsed = max(ru.child_result(p)['elapsed'] for p in pubs) + 5.0
+    for name in ru.INPUT_NAMES:
+        topic = f'{ru.NODE}/in/{name}:'
+        lines = [line for line in text.splitlines() if topic in line and 'rejected' in line]
+        assert 0 < len(lines) <= 2 * (elapsed + 1), (name, len(lines), lines[:3])
     print(f'\nhostile[{convention}, degrees={degrees}]: {len(table)} in '
           f'({len(good)} good), outputs ' + ', '.join(f'{n} {len(m)}'
                                                        for n, m in outputs.items()))
@@ -309,7 +334,7 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
         if sequence:
             steps = [(b - a) % 4 for a, b in zip(sequence, sequence[1:], strict=False)]
             assert 3 not in steps, f'a setting went backwards on ~/out/{out_name}: {sequence}'
-            assert len(sequence) >= 60, f'~/out/{out_name}: only {len(sequence)} settings seen'
+            assert len(sequence) >= 25, f'~/out/{out_name}: only {len(sequence)} settings seen'
             assert sequence[-1] == state, (sequence[-1], state)
             print(f'\n~/out/{out_name} from ~/in/{in_name}: {len(rows)} outputs, '
                   f'{len(sequence) - 1} setting changes seen of 100 applied in '

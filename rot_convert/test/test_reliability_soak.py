@@ -61,6 +61,7 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
                             proc.memory_info().rss, _node_counts(diagnostics)))
         except psutil.NoSuchProcess:
             break
+    done_at = time.monotonic() - t0  # when the counter had everything (or gave up), +- 0.5 s
     assert counter.wait(30.0) == 0, counter.output()
     assert pub.wait(30.0) == 0, pub.output()
     cpu_end = proc.cpu_times()
@@ -84,6 +85,8 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
         'node_rss_max_mb': round(max([rss_end] + [m for _, _, m, _ in samples]) / 2 ** 20, 1),
         'cpus': psutil.cpu_count(),
         'node_counts_last': _node_counts(diagnostics),
+        # Seconds the last output came after the last input (the node's backlog), +- 0.5 s.
+        'lag_after_last_input_s': round(done_at - published['elapsed'], 1),
         'node_counts_every_5s': [(round(t), c) for t, _, _, c in samples[::10]],
     }
     print('\nsoak: ' + json.dumps(report))
