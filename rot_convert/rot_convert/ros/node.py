@@ -37,6 +37,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 from rclpy.qos_overriding_options import QoSOverridingOptions, QoSPolicyKind
+from rclpy.task import Future
 
 from rot_convert import ConversionError, convert, from_quaternion, is_gimbal_lock, to_quaternion
 from rot_convert.ros.messages import (
@@ -432,17 +433,39 @@ class ConverterNode(Node):
         self._diagnostics.publish(array)
 
 
-def _make_executor(executor):
-    """Return an executor instance for a name in EXECUTORS, an executor class or a factory."""
+def _spin_in_slices(executor, context):
+    """
+    Spin `executor` until `context` shuts down, in bounded slices.
+
+    rclpy's experimental EventsExecutor (rclpy 7.1 here) never runs a callback in ``spin()`` or
+    in ``spin_until_future_complete()`` without a timeout; with a timeout it works, and the
+    dispatch stays in C++ between slices.
+
+    """
+    never = Future()
+    while context.ok():
+        executor.spin_until_future_complete(never, timeout_sec=1.0)
+
+
+def _make_executor(executor, context):
+    """
+    Return (executor, spin) for a name in EXECUTORS, an executor class or a factory.
+
+    ``spin()`` runs the executor until the context shuts down.
+
+    """
     if executor is None:
         executor = os.environ.get('ROT_CONVERT_EXECUTOR', '') or 'single'
     if callable(executor):
-        return executor()
+        instance = executor()
+        return instance, instance.spin
     if executor == 'single':
-        return SingleThreadedExecutor()
+        instance = SingleThreadedExecutor(context=context)
+        return instance, instance.spin
     if executor == 'events':
         from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
+        instance = EventsExecutor(context=context)
+        return instance, lambda: _spin_in_slices(instance, context)
     raise StartupError(f'unknown executor {executor!r} (ROT_CONVERT_EXECUTOR); accepted: '
                        f'{", ".join(EXECUTORS)}')
 
@@ -461,10 +484,10 @@ def main(args=None, *, executor=None):
     node = None
     spinner = None
     try:
-        spinner = _make_executor(executor)
+        spinner, spin = _make_executor(executor, rclpy.get_default_context())
         node = ConverterNode()
         spinner.add_node(node)
-        spinner.spin()
+        spin()
     except StartupError as exc:
         rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
         return 2

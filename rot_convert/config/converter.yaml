@@ -1,0 +1,24 @@
+# Parameters of the rot_convert converter node (ros2 run rot_convert converter
+# --ros-args --params-file converter.yaml). `/**` matches the node under any name and namespace.
+# The values below are the defaults; docs/node.md is the reference.
+/**:
+  ros__parameters:
+    # Euler convention of ~/in/euler, ~/out/euler and of service requests that leave theirs empty.
+    # sxyz = ROS roll, pitch, yaw (REP 103); also rzyx, szxz, ... or scipy's xyz / ZYX, rpy, ypr.
+    euler_convention: sxyz
+    # Angles of the euler and rotation_vector topics in degrees instead of radians.
+    degrees: false
+    # Topics ~/in/<name> to subscribe to and ~/out/<name> to publish on (read-only: restart to
+    # change them).
+    inputs: [pose, quaternion, euler, rodrigues, rotation_vector, imu, odom, transform]
+    outputs: [quaternion, euler, rodrigues, rotation_vector, pose]
+    # Per-topic QoS overrides (defaults: subscriptions best_effort, publishers reliable, depth
+    # 10, volatile). The topic is the resolved name, including any namespace and remap, e.g.:
+    # qos_overrides:
+    #   /rot_convert/in/imu:
+    #     subscription:
+    #       reliability: reliable
+    #       depth: 50
+    #   /rot_convert/out/euler:
+    #     publisher:
+    #       durability: transient_local

@@ -1,0 +1,179 @@
+"""
+Start-up and shut-down of the converter node: parameters, params files, QoS overrides, names.
+
+Each test starts its own node process with its own --ros-args.
+"""
+
+import signal
+import textwrap
+
+from conftest import (
+    PACKAGE_SOURCE,
+    process_env,
+    publish_until,
+    stamp,
+    wait_for_service,
+    with_stamp,
+)
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu
+
+from rot_convert_interfaces.srv import ConvertRotation
+
+pytestmark = pytest.mark.ros
+
+CONFIG = PACKAGE_SOURCE / 'config' / 'converter.yaml'
+
+
+def convert_one(ros, in_topic, out_topic, msg_type=QuaternionStamped, timeout=15.0):
+    """Publish an identity rotation on in_topic until out_topic (Vector3Stamped) answers."""
+    received = ros.collect(Vector3Stamped, out_topic)
+    publisher = ros.node.create_publisher(msg_type, in_topic, 10)
+    msg = msg_type()
+    if msg_type is Imu:
+        msg.orientation.w = 1.0
+    else:
+        msg.quaternion.w = 1.0
+    sec = stamp(msg)
+    return publish_until(ros, publisher, msg, lambda: with_stamp(received, sec), timeout)
+
+
+@pytest.mark.parametrize('args,words', [
+    (('-p', 'euler_convention:=xyzzy'), ("'euler_convention'", "'xyzzy'", 'accepted', 'rzyx')),
+    (('-p', 'degrees:=maybe'), ("'degrees'", 'true or false')),
+    (('-p', 'inputs:=[pose, gyro]'), ("'inputs'", "'gyro'", 'accepted', 'transform')),
+    (('-p', 'outputs:=[euler, matrix]'), ("'outputs'", "'matrix'", 'rotation_vector')),
+    (('-p', 'inputs:=imu'), ("'inputs'", 'a list of names from')),
+    (('-p', 'qos_overrides./rot_convert/in/imu.subscription.reliability:=sometimes'),
+     ('/rot_convert/in/imu', 'reliability', 'best_effort')),
+])
+def test_bad_start_up_parameter_exits_non_zero_naming_it_and_the_accepted_values(
+        start_node, args, words):
+    node = start_node(*args)
+    code = node.wait(20.0)
+    output = node.output()
+    assert code not in (None, 0), output
+    for word in words:
+        assert word in output, output
+    assert 'Traceback' not in output
+    assert 'converting' not in output  # logged only once the subscriptions exist
+
+
+def test_bad_value_in_a_params_file_exits_non_zero(start_node, tmp_path):
+    params = tmp_path / 'bad.yaml'
+    params.write_text('/**:\n  ros__parameters:\n    euler_convention: zyz_please\n')
+    node = start_node('--params-file', str(params))
+    assert node.wait(20.0) not in (None, 0), node.output()
+    assert "'euler_convention'" in node.output() and 'szyz' in node.output()
+
+
+def test_unknown_executor_exits_non_zero(start_node):
+    node = start_node(env=process_env(ROT_CONVERT_EXECUTOR='threads'))
+    assert node.wait(20.0) not in (None, 0), node.output()
+    assert 'single, events' in node.output()
+
+
+def test_shipped_params_file_starts_the_node_with_its_values(ros, start_node):
+    from rcl_interfaces.srv import GetParameters
+
+    node = start_node('--params-file', str(CONFIG), '-p', 'euler_convention:=rzyx')
+    client = ros.node.create_client(GetParameters, '/rot_convert/get_parameters')
+    wait_for_service(ros, client, node)
+    names = ['euler_convention', 'degrees', 'inputs', 'outputs']
+    response = ros.call(client, GetParameters.Request(names=names))
+    assert response.values[0].string_value == 'rzyx'  # -p after the file wins
+    assert response.values[1].bool_value is False
+    assert list(response.values[2].string_array_value) == [
+        'pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
+        'transform']
+    assert list(response.values[3].string_array_value) == [
+        'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']
+    assert convert_one(ros, '/rot_convert/in/quaternion', '/rot_convert/out/euler'), node.output()
+
+
+def _endpoint_qos(ros, topic, kind, timeout=15.0):
+    getter = (ros.node.get_publishers_info_by_topic if kind == 'publisher'
+              else ros.node.get_subscriptions_info_by_topic)
+    found = []
+
+    def seen():
+        found[:] = [i.qos_profile for i in getter(topic) if i.node_name == 'rot_convert']
+        return bool(found)
+
+    assert ros.spin_until(seen, timeout), f'no {kind} of rot_convert on {topic}'
+    return found[0]
+
+
+QOS_FILE = textwrap.dedent("""\
+    /**:
+      ros__parameters:
+        qos_overrides:
+          /rot_convert/in/imu:
+            subscription:
+              reliability: reliable
+              depth: 50
+          /rot_convert/out/euler:
+            publisher:
+              durability: transient_local
+        # The flat spelling of the same kind of key works too.
+        qos_overrides./rot_convert/in/euler.subscription.reliability: reliable
+    """)
+
+
+def test_qos_defaults_and_overrides_from_a_params_file(ros, start_node, tmp_path):
+    params = tmp_path / 'qos.yaml'
+    params.write_text(QOS_FILE)
+    node = start_node('--params-file', str(params))
+    # Defaults where nothing is overridden: subscriptions best effort, publishers reliable.
+    default_sub = _endpoint_qos(ros, '/rot_convert/in/pose', 'subscription')
+    assert default_sub.reliability == ReliabilityPolicy.BEST_EFFORT
+    assert default_sub.durability == DurabilityPolicy.VOLATILE
+    default_pub = _endpoint_qos(ros, '/rot_convert/out/quaternion', 'publisher')
+    assert default_pub.reliability == ReliabilityPolicy.RELIABLE
+    assert default_pub.durability == DurabilityPolicy.VOLATILE
+    # The overrides, as DDS discovery reports them.
+    imu = _endpoint_qos(ros, '/rot_convert/in/imu', 'subscription')
+    assert imu.reliability == ReliabilityPolicy.RELIABLE, node.output()
+    assert _endpoint_qos(ros, '/rot_convert/in/euler', 'subscription').reliability == \
+        ReliabilityPolicy.RELIABLE
+    euler = _endpoint_qos(ros, '/rot_convert/out/euler', 'publisher')
+    assert euler.durability == DurabilityPolicy.TRANSIENT_LOCAL
+    # And in behaviour: a transient-local subscriber that joins late still gets the last euler.
+    assert convert_one(ros, '/rot_convert/in/imu', '/rot_convert/out/quaternion', Imu) or \
+        convert_one(ros, '/rot_convert/in/imu', '/rot_convert/out/euler', Imu)
+    late = ros.collect(Vector3Stamped, '/rot_convert/out/euler',
+                       QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                  durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    assert ros.spin_until(lambda: late, 10.0), node.output()
+    from rcl_interfaces.srv import GetParameters
+
+    client = ros.node.create_client(GetParameters, '/rot_convert/get_parameters')
+    response = ros.call(client, GetParameters.Request(
+        names=['qos_overrides./rot_convert/in/imu.subscription.depth']))
+    assert response.values[0].integer_value == 50
+
+
+def test_namespace_node_name_and_remap(ros, start_node):
+    node = start_node('-r', '__ns:=/robot1', '-r', '__node:=converter1',
+                      '-r', '~/in/imu:=/imu/data', '-p', 'outputs:=[euler]')
+    assert convert_one(ros, '/imu/data', '/robot1/converter1/out/euler', Imu), node.output()
+    client = ros.node.create_client(ConvertRotation, '/robot1/converter1/convert')
+    response = ros.call(client, ConvertRotation.Request(
+        from_representation='euler', values=[0.0, 0.0, 90.0], to_representation='quaternion',
+        degrees=True), timeout=15.0)
+    assert response is not None and response.success, node.output()
+    assert ros.node.count_publishers('/robot1/converter1/out/quaternion') == 0
+
+
+@pytest.mark.parametrize('executor', ['single', 'events'])
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_clean_exit_on_signal(ros, start_node, sig, executor):
+    node = start_node(env=process_env(ROT_CONVERT_EXECUTOR=executor))
+    assert convert_one(ros, '/rot_convert/in/quaternion', '/rot_convert/out/euler'), node.output()
+    code, elapsed = node.stop(sig)
+    output = node.output()
+    assert code == 0, output
+    assert elapsed < 2.0, output
+    assert 'Traceback' not in output
