@@ -15,8 +15,10 @@ A, B, C and e_i e_j = eps e_m:
   q_i + eps q_k = (cos B + sin B) sin(A+C'), w - q_j = (cos B - sin B) cos(A-C'),
   q_i - eps q_k = (cos B - sin B) sin(A-C').
 
-So b comes from atan2 of two hypots (never asin) and A +- C from two atan2 calls; all are
-well conditioned. At gimbal lock one of the two hypots vanishes and only A + C or A - C is
+So b comes from the two hypots (never asin): Tait-Bryan tan(B) = (h+ - h-) / (h+ + h-), whose
+denominator is >= sqrt(2); proper tan(B) = h- / h+, taken as the ratio of the smaller to the
+larger (atan is about 3x cheaper than atan2 on arrays). A +- C come from two atan2 calls; all
+are well conditioned. At gimbal lock one of the two hypots vanishes and only A + C or A - C is
 defined. Only at an *exact* lock (the vanishing hypot <= :data:`EXACT_LOCK`, i.e. b within about
 1e-15 rad of the lock) the undefined half is chosen so that the third angle is 0 and the whole
 angle goes into the first; anywhere else nothing is snapped: the angles are computed as they
@@ -33,6 +35,7 @@ from rot_convert.core.errors import ConversionError
 from rot_convert.core.quaternion import canonical, canonical_rows, clean
 
 _atan2 = math.atan2
+_atan = math.atan
 _sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
@@ -166,7 +169,10 @@ _PROLOGUE_RAW = """    x, y, z, w = q
 _CORE_PROPER = """    qm = {qm}
     hp = _sqrt(w * w + {qi} * {qi})
     hm = _sqrt({qj} * {qj} + qm * qm)
-    b = 2.0 * _atan2(hm, hp)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_half_pi - _atan(hp / hm))
     plus = _atan2({qi}, w)
     minus = _atan2(qm, {qj})"""
 
@@ -177,7 +183,7 @@ _CORE_TAIT_BRYAN = """    qm = {qm}
     mi = {qi} - qm
     hp = _sqrt(pr * pr + pi_ * pi_)
     hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan2(hp, hm) - _half_pi
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)"""
 
@@ -200,8 +206,8 @@ def _specialise(conv):
     fields = dict(core=core.format(qi=names[i], qj=names[j], qm=sign + names[m]),
                   lock_minus='-plus' if extrinsic else 'plus',
                   lock_plus='-minus' if extrinsic else 'minus', combine=combine)
-    env = dict(_sqrt=_sqrt, _atan2=_atan2, _lock=EXACT_LOCK, _pi=PI, _npi=-PI, _tau=TAU,
-               _half_pi=HALF_PI, _r2d=R2D, _CarefulPathError=_CarefulPathError,
+    env = dict(_sqrt=_sqrt, _atan2=_atan2, _atan=_atan, _lock=EXACT_LOCK, _pi=PI, _npi=-PI,
+               _tau=TAU, _half_pi=HALF_PI, _r2d=R2D, _CarefulPathError=_CarefulPathError,
                _canonical=canonical)
     out = []
     for kind, prologue in (('unit', _PROLOGUE_UNIT), ('raw', _PROLOGUE_RAW)):
@@ -227,11 +233,6 @@ def from_quat(q, conv, degrees):
 
 # ---------------------------------------------------------------------------------------------
 # Arrays. The same formulas as above, vectorised; tests compare both on the same inputs.
-
-def _wrap_rows(a):
-    a = np.where(a > PI, a - TAU, a)
-    return np.where(a <= -PI, a + TAU, a)
-
 
 def to_quat_batch(arr, conv, degrees):
     """(N, 3) Euler angles -> (N, 4) canonical unit quaternions."""
@@ -275,43 +276,46 @@ def to_quat_batch(arr, conv, degrees):
 
 
 def from_quat_batch(q, conv, degrees):
-    """(N, 4) unit quaternions -> (N, 3) Euler angles in range."""
+    """(N, 4) unit quaternions -> (N, 3) Euler angles in range (the template's expressions)."""
+    proper, extrinsic, i, j, m, e = conv.plan
     w = q[:, 3]
-    qi = q[:, conv.i]
-    qj = q[:, conv.j]
-    if conv.proper:
-        qm = conv.eps * q[:, conv.m]
+    qi = q[:, i]
+    qj = q[:, j]
+    qm = q[:, m] if e > 0 else -q[:, m]
+    if proper:
         hp = np.sqrt(w * w + qi * qi)
         hm = np.sqrt(qj * qj + qm * qm)
-        b = 2.0 * np.arctan2(hm, hp)
+        t = np.arctan(np.minimum(hm, hp) / np.maximum(hm, hp))
+        b = np.where(hm <= hp, 2.0 * t, 2.0 * (HALF_PI - t))
         plus = np.arctan2(qi, w)
         minus = np.arctan2(qm, qj)
-        ec = 1.0
     else:
-        ec = conv.eps
-        qk = ec * q[:, conv.k]
-        pr, pi_, mr, mi = w + qj, qi + qk, w - qj, qi - qk
+        pr, pi_, mr, mi = w + qj, qi + qm, w - qj, qi - qm
         hp = np.sqrt(pr * pr + pi_ * pi_)
         hm = np.sqrt(mr * mr + mi * mi)
-        b = 2.0 * np.arctan2(hp, hm) - HALF_PI
+        b = 2.0 * np.arctan((hp - hm) / (hp + hm))
         plus = np.arctan2(pi_, pr)
         minus = np.arctan2(mi, mr)
-    lock_m = hm <= EXACT_LOCK
-    lock_p = (hp <= EXACT_LOCK) & ~lock_m
-    sgn = -1.0 if conv.extrinsic else 1.0
-    minus = np.where(lock_m, sgn * plus, minus)
-    plus = np.where(lock_p, sgn * minus, plus)
-    a = plus + minus
-    c = ec * (plus - minus)
-    if conv.extrinsic:
-        a, c = c, a
+    if (np.minimum(hp, hm) <= EXACT_LOCK).any():  # rare: exact locks present
+        lock_m = hm <= EXACT_LOCK
+        lock_p = (hp <= EXACT_LOCK) & ~lock_m
+        sgn = -1.0 if extrinsic else 1.0
+        minus = np.where(lock_m, sgn * plus, minus)
+        plus = np.where(lock_p, sgn * minus, plus)
     out = np.empty((q.shape[0], 3))
-    out[:, 0] = _wrap_rows(a)
+    first, third = (out[:, 2], out[:, 0]) if extrinsic else (out[:, 0], out[:, 2])
+    np.add(plus, minus, out=first)
+    np.subtract(plus, minus, out=third)
+    if not proper and e < 0:
+        np.negative(third, out=third)
+    for angle in (out[:, 0], out[:, 2]):
+        np.subtract(angle, TAU, out=angle, where=angle > PI)
+        np.add(angle, TAU, out=angle, where=angle <= -PI)
     out[:, 1] = b
-    out[:, 2] = _wrap_rows(c)
     if degrees:
         out *= R2D
-        out[:, 0::2][out[:, 0::2] == -180.0] = 180.0
+        ends = out[:, 0::2]
+        ends[ends == -180.0] = 180.0
     return out
 
 

@@ -171,7 +171,15 @@ def normalize_rows(q, what='quaternion'):
         q = q.copy()
         q[bad] /= big[:, None]
         n2 = sumsq_rows(q)
-    return canonical_rows(q / np.sqrt(n2)[:, None])
+    n = np.sqrt(n2)
+    w = q[:, 3]
+    # Divide by the norm carrying w's sign: x / -n == -(x / n) exactly, which is what
+    # canonical(x / n, ...) gives. Rows with w == 0 follow the full rule separately.
+    out = q / np.copysign(n, w)[:, None]
+    zero = w == 0.0
+    if zero.any():
+        out[zero] = canonical_rows(q[zero] / n[zero, None])
+    return out
 
 
 def sumsq_rows(a):
