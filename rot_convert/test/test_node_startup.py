@@ -141,8 +141,7 @@ def test_qos_defaults_and_overrides_from_a_params_file(ros, start_node, tmp_path
     euler = _endpoint_qos(ros, '/rot_convert/out/euler', 'publisher')
     assert euler.durability == DurabilityPolicy.TRANSIENT_LOCAL
     # And in behaviour: a transient-local subscriber that joins late still gets the last euler.
-    assert convert_one(ros, '/rot_convert/in/imu', '/rot_convert/out/quaternion', Imu) or \
-        convert_one(ros, '/rot_convert/in/imu', '/rot_convert/out/euler', Imu)
+    assert convert_one(ros, '/rot_convert/in/imu', '/rot_convert/out/euler', Imu), node.output()
     late = ros.collect(Vector3Stamped, '/rot_convert/out/euler',
                        QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                   durability=DurabilityPolicy.TRANSIENT_LOCAL))
