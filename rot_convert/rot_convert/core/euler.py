@@ -176,11 +176,12 @@ _CORE_PROPER = """    qm = {qm}
     plus = _atan2({qi}, w)
     minus = _atan2(qm, {qj})"""
 
-_CORE_TAIT_BRYAN = """    qm = {qm}
-    pr = w + {qj}
-    pi_ = {qi} + qm
+# eps q_m enters only as q_i +- eps q_m: the sign is folded into the operators (a + (-b) and
+# a - b round identically), saving a negation.
+_CORE_TAIT_BRYAN = """    pr = w + {qj}
+    pi_ = {qi} {add} {m}
     mr = w - {qj}
-    mi = {qi} - qm
+    mi = {qi} {sub} {m}
     hp = _sqrt(pr * pr + pi_ * pi_)
     hm = _sqrt(mr * mr + mi * mi)
     b = 2.0 * _atan((hp - hm) / (hp + hm))
@@ -203,7 +204,8 @@ def _specialise(conv):
     else:
         combine = '    a = plus + minus\n    c = %s' % third
     core = _CORE_PROPER if proper else _CORE_TAIT_BRYAN
-    fields = dict(core=core.format(qi=names[i], qj=names[j], qm=sign + names[m]),
+    fields = dict(core=core.format(qi=names[i], qj=names[j], qm=sign + names[m], m=names[m],
+                                   add='+' if e > 0 else '-', sub='-' if e > 0 else '+'),
                   lock_minus='-plus' if extrinsic else 'plus',
                   lock_plus='-minus' if extrinsic else 'minus', combine=combine)
     env = dict(_sqrt=_sqrt, _atan2=_atan2, _atan=_atan, _lock=EXACT_LOCK, _pi=PI, _npi=-PI,
