@@ -278,12 +278,9 @@ class Target:
             ok, achieved = self.trial(rate, window, grace)
             if not ok:
                 ok, achieved = self.trial(rate, window, grace)
-            if achieved < 0.97 * rate:
+            if ok and achieved < 0.97 * rate:  # passed, but the driver could not send faster
                 limited = True
-                if ok:
-                    best = max(best, achieved)
-                else:
-                    fail = rate
+                best = max(best, achieved)
                 break
             if not ok:
                 fail = rate
