@@ -1,5 +1,6 @@
 """Bad input: every case raises ConversionError with a message naming the problem, nothing else."""
 
+import itertools
 import math
 
 from hypothesis import given, settings
@@ -266,3 +267,45 @@ def test_hostile_batches(rep, rows):
     except ConversionError:
         return
     assert out.shape == (len(rows), 3) and np.isfinite(out).all()
+
+
+@pytest.mark.parametrize('spelling', [p + s for s in ('xyz', 'zyx', 'xyx', 'zxz', 'yzy')
+                                      for p in 'sr'])
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+def test_all_huge_values_together(rep, spelling):
+    # Several huge entries at once (e.g. a = c = 1e308: a + c would overflow).
+    for big in (1e308, -1.7976931348623157e308):
+        for pattern in itertools.product((big, 0.5), repeat=COUNT[rep]):
+            if rep == 'matrix' and 0.5 in pattern:
+                continue
+            values = list(pattern)
+            for degrees in (False, True):
+                try:
+                    single = convert(values, rep, 'euler', from_convention=spelling,
+                                     to_convention=spelling, degrees=degrees)
+                except ConversionError:
+                    with pytest.raises(ConversionError):
+                        convert([values], rep, 'euler', from_convention=spelling,
+                                to_convention=spelling, degrees=degrees)
+                    continue
+                assert all(math.isfinite(v) for v in single)
+                batch = convert([values], rep, 'euler', from_convention=spelling,
+                                to_convention=spelling, degrees=degrees)
+                assert np.array_equal(batch[0], single)
+
+
+@pytest.mark.parametrize('rows', [[['1.0', 0.0, 0.0]], [[0.0, 0.0, '1.0']], [['0', '0', '0']],
+                                  [[1.0, 10 ** 309, 0.0]], [[1.0, 1j, 0.0]],
+                                  [[1.0, None, 0.0]], np.array([['1', '2', '3']])], ids=repr)
+def test_batch_refuses_what_a_single_rotation_refuses(rows):
+    with pytest.raises(ConversionError):
+        convert(list(rows[0]), 'euler', 'quaternion')
+    with pytest.raises(ConversionError, match='numbers|shape'):
+        convert(rows, 'euler', 'quaternion')
+
+
+def test_batch_accepts_what_a_single_rotation_accepts():
+    rows = [[0.5, True, 0], [np.float64(0.2), 1, 0.0], [0.1, np.float32(0.25), 2]]
+    out = convert(rows, 'euler', 'quaternion')
+    for row, got in zip(rows, out, strict=True):
+        assert np.array_equal(got, convert([float(v) for v in row], 'euler', 'quaternion'))

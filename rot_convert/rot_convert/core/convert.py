@@ -7,6 +7,8 @@ converting row i alone.
 
 """
 
+import numbers
+
 import numpy as np
 
 from rot_convert.core import axis_angle, euler, gibbs, matrix, mrp, quaternion, rotvec
@@ -66,7 +68,15 @@ def _convention(spelling, rep):
 def _to_array(values, count, what):
     """Convert a batch to a finite float (N, count) array, or raise ConversionError."""
     try:
-        arr = np.asarray(values, dtype=float)
+        arr = np.asarray(values)
+        kind = arr.dtype.kind
+        if kind == 'O':  # mixed objects: numbers only, as clean() demands of a single rotation
+            for item in arr.ravel():
+                if not isinstance(item, numbers.Real):
+                    raise TypeError('%s is not a real number' % _show(item))
+        elif kind not in 'fiub':  # strings (even numeric ones), complex, dates, ...
+            raise TypeError('dtype %s is not numeric' % arr.dtype)
+        arr = arr.astype(float, copy=False)
     except (TypeError, ValueError, OverflowError) as exc:
         raise ConversionError('%s: values must be one flat sequence of %d numbers or an (N, %d) '
                               'array of numbers (%s)' % (what, count, count, exc)) from None
@@ -169,10 +179,17 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
         raise
     except Exception:  # noqa: BLE001 - anything odd in the values: take the careful path
         pass
-    if _is_batch(values, from_repr):
-        return _convert_batch(values, from_repr, to_repr, cin, cout, degrees)
-    vals = _single_values(values, _COUNT[from_repr], from_repr)
-    return from_q(to_q(vals, cin, degrees), cout, degrees)
+    try:
+        if _is_batch(values, from_repr):
+            return _convert_batch(values, from_repr, to_repr, cin, cout, degrees)
+        vals = _single_values(values, _COUNT[from_repr], from_repr)
+        return from_q(to_q(vals, cin, degrees), cout, degrees)
+    except ConversionError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
+        raise ConversionError('cannot convert %s %s to %s: %s: %s'
+                              % (from_repr, _show(values), to_repr, type(exc).__name__, exc)
+                              ) from exc
 
 
 def _flag(degrees):

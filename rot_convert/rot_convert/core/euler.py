@@ -82,8 +82,9 @@ def to_quat(values, conv, degrees):
         hb = 0.5 * b
         cb = _cos(hb)
         sb = _sin(hb)
-        s = 0.5 * (a + c)
-        d = 0.5 * (a - c)
+        # Halve first: 0.5 * (a + c) would overflow for |a|, |c| near 1e308.
+        s = 0.5 * a + 0.5 * c
+        d = 0.5 * a - 0.5 * c
         w = cb * _cos(s)
         q[i] = cb * _sin(s)
         q[j] = sb * _cos(d)
@@ -250,8 +251,8 @@ def to_quat_batch(arr, conv, degrees):
         hb = 0.5 * b
         cb = np.cos(hb)
         sb = np.sin(hb)
-        s = 0.5 * (a + c)
-        d = 0.5 * (a - c)
+        s = 0.5 * a + 0.5 * c
+        d = 0.5 * a - 0.5 * c
         q[:, 3] = cb * np.cos(s)
         q[:, i] = cb * np.sin(s)
         q[:, j] = sb * np.cos(d)
