@@ -16,8 +16,10 @@ from conftest import (
     with_stamp,
 )
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import numpy as np
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
 from rot_convert_interfaces.srv import ConvertRotation
@@ -171,8 +173,45 @@ def test_namespace_node_name_and_remap(ros, start_node):
 def test_clean_exit_on_signal(ros, start_node, sig, executor):
     node = start_node(env=process_env(ROT_CONVERT_EXECUTOR=executor))
     assert convert_one(ros, '/rot_convert/in/quaternion', '/rot_convert/out/euler'), node.output()
+    client = ros.node.create_client(ConvertRotation, '/rot_convert/convert')
+    response = ros.call(client, ConvertRotation.Request(
+        from_representation='quaternion', values=[0.0, 0.0, 0.0, 1.0],
+        to_representation='matrix'))
+    assert response is not None and response.success, node.output()
     code, elapsed = node.stop(sig)
     output = node.output()
     assert code == 0, output
     assert elapsed < 2.0, output
     assert 'Traceback' not in output
+
+
+def test_proper_euler_convention_in_degrees_on_the_topics(ros, start_node):
+    node = start_node('-p', 'euler_convention:=rzxz', '-p', 'degrees:=true')
+    angles = [30.0, 60.0, -45.0]
+    rotation = Rotation.from_euler('ZXZ', angles, degrees=True)
+    outs = {name: ros.collect(t, f'/rot_convert/out/{name}') for name, t in (
+        ('quaternion', QuaternionStamped), ('euler', Vector3Stamped),
+        ('rotation_vector', Vector3Stamped), ('rodrigues', Vector3Stamped))}
+    publisher = ros.node.create_publisher(Vector3Stamped, '/rot_convert/in/euler', 10)
+    msg = Vector3Stamped()
+    msg.vector.x, msg.vector.y, msg.vector.z = angles
+    sec = stamp(msg, 'zxz_frame')
+    assert publish_until(ros, publisher, msg,
+                         lambda: all(with_stamp(r, sec) for r in outs.values())), node.output()
+    got = {name: with_stamp(r, sec)[0] for name, r in outs.items()}
+    q = got['quaternion'].quaternion
+    want_q = rotation.as_quat()
+    want_q = -want_q if want_q[3] < 0 else want_q
+    np.testing.assert_allclose([q.x, q.y, q.z, q.w], want_q, atol=1e-12)
+
+    def vec(m):
+        return [m.vector.x, m.vector.y, m.vector.z]
+
+    np.testing.assert_allclose(vec(got['euler']), angles, atol=1e-9)
+    np.testing.assert_allclose(vec(got['rotation_vector']), rotation.as_rotvec(degrees=True),
+                               atol=1e-9)
+    rotvec = rotation.as_rotvec()
+    angle = np.linalg.norm(rotvec)
+    np.testing.assert_allclose(vec(got['rodrigues']), rotvec / angle * np.tan(angle / 2),
+                               atol=1e-12)  # dimensionless: degrees do not apply
+    assert all(m.header.frame_id == 'zxz_frame' for m in got.values())

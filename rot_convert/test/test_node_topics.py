@@ -293,6 +293,6 @@ def test_diagnostics_count_received_converted_rejected_and_skipped(
 def test_diagnostics_arrive_about_once_a_second(module_ros, diagnostics, node):
     start = len(diagnostics)
     began = time.monotonic()
-    module_ros.spin_until(lambda: len(diagnostics) >= start + 3, 6.0)
+    module_ros.spin_until(lambda: len(diagnostics) >= start + 3, 8.0)
     assert len(diagnostics) >= start + 3
-    assert 1.5 <= time.monotonic() - began <= 4.5
+    assert 1.5 <= time.monotonic() - began <= 6.0

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import math
 import os
 import sys
+from types import MappingProxyType
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
@@ -160,7 +161,7 @@ class Plan:
         rows = tuple(
             (name, publisher, msg, _from_q(OUTPUT_REPRESENTATIONS[name], conv, deg), write, counts)
             for name, publisher, msg, write, counts in outputs)
-        return cls(settings, to_q, rows)
+        return cls(settings, MappingProxyType(to_q), rows)
 
 
 def _to_q(rep, conv, deg):
