@@ -296,3 +296,35 @@ def test_diagnostics_arrive_about_once_a_second(module_ros, diagnostics, node):
     module_ros.spin_until(lambda: len(diagnostics) >= start + 3, 8.0)
     assert len(diagnostics) >= start + 3
     assert 1.5 <= time.monotonic() - began <= 6.0
+
+
+def test_random_hostile_contents_never_stop_the_node(module_ros, publishers, outputs, node):
+    rng = np.random.default_rng(7)
+    specials = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1e308, -1e308, 5e-324, 1e-160, 1.0]
+
+    def number():
+        return float(rng.choice(specials)) if rng.random() < 0.5 else float(rng.normal() * 10)
+
+    for name in INPUT_TYPES:
+        exchange(module_ros, publishers, outputs, name, make_input(name, ROTATION))  # matched
+    for i in range(240):
+        name = list(INPUT_TYPES)[i % len(INPUT_TYPES)]
+        q = [number() for _ in range(4)]
+        msg = make_input(name, ROTATION, position=[number() for _ in range(3)], quaternion=q)
+        if isinstance(msg, Vector3Stamped):
+            set_vector(msg.vector, q[:3])
+        stamp(msg)
+        publishers[name].publish(msg)
+        if i % 20 == 0:
+            module_ros.spin_for(0.01)
+    for name in INPUT_TYPES:
+        got = exchange(module_ros, publishers, outputs, name, make_input(name, ROTATION))
+        check_outputs(got, ROTATION)
+    assert node.proc.poll() is None
+    assert 'Traceback' not in node.output()
+    for received in outputs.values():
+        for m in received[-50:]:
+            fields = ([m.pose.orientation.x, m.pose.position.y] if isinstance(m, PoseStamped)
+                      else [m.quaternion.w] if isinstance(m, QuaternionStamped)
+                      else [m.vector.x, m.vector.y, m.vector.z])
+            assert all(math.isfinite(v) for v in fields)
