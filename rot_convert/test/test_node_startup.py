@@ -112,6 +112,12 @@ QOS_FILE = textwrap.dedent("""\
     /**:
       ros__parameters:
         qos_overrides:
+          /rot_convert/in/pose:
+            subscription:
+              reliability: reliable
+          /rot_convert/out/quaternion:
+            publisher:
+              reliability: best_effort
           /rot_convert/in/imu:
             subscription:
               reliability: reliable
@@ -128,13 +134,20 @@ def test_qos_defaults_and_overrides_from_a_params_file(ros, start_node, tmp_path
     params = tmp_path / 'qos.yaml'
     params.write_text(QOS_FILE)
     node = start_node('--params-file', str(params))
-    # Defaults where nothing is overridden: subscriptions best effort, publishers reliable.
-    default_sub = _endpoint_qos(ros, '/rot_convert/in/pose', 'subscription')
-    assert default_sub.reliability == ReliabilityPolicy.BEST_EFFORT
-    assert default_sub.durability == DurabilityPolicy.VOLATILE
-    default_pub = _endpoint_qos(ros, '/rot_convert/out/quaternion', 'publisher')
-    assert default_pub.reliability == ReliabilityPolicy.RELIABLE
-    assert default_pub.durability == DurabilityPolicy.VOLATILE
+    # Defaults where nothing is overridden (topics created before and after overridden ones):
+    # subscriptions best effort, publishers reliable.
+    for topic in ('quaternion', 'rodrigues', 'rotation_vector', 'odom', 'transform'):
+        default_sub = _endpoint_qos(ros, f'/rot_convert/in/{topic}', 'subscription')
+        assert default_sub.reliability == ReliabilityPolicy.BEST_EFFORT, topic
+        assert default_sub.durability == DurabilityPolicy.VOLATILE, topic
+    for topic in ('rodrigues', 'rotation_vector', 'pose'):
+        default_pub = _endpoint_qos(ros, f'/rot_convert/out/{topic}', 'publisher')
+        assert default_pub.reliability == ReliabilityPolicy.RELIABLE, topic
+        assert default_pub.durability == DurabilityPolicy.VOLATILE, topic
+    assert _endpoint_qos(ros, '/rot_convert/in/pose', 'subscription').reliability == \
+        ReliabilityPolicy.RELIABLE
+    assert _endpoint_qos(ros, '/rot_convert/out/quaternion', 'publisher').reliability == \
+        ReliabilityPolicy.BEST_EFFORT
     # The overrides, as DDS discovery reports them.
     imu = _endpoint_qos(ros, '/rot_convert/in/imu', 'subscription')
     assert imu.reliability == ReliabilityPolicy.RELIABLE, node.output()

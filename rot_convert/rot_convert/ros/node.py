@@ -69,15 +69,25 @@ NODE_NAME = 'rot_convert'
 #: Depth of every topic's queue (history KEEP_LAST).
 QUEUE_DEPTH = 10
 
-#: Subscriptions: best effort, so they match any publisher (sensor drivers often publish so).
-SUBSCRIPTION_QOS = QoSProfile(depth=QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
-                              reliability=ReliabilityPolicy.BEST_EFFORT,
-                              durability=DurabilityPolicy.VOLATILE)
+def subscription_qos():
+    """
+    Return a new default subscription profile: best effort, volatile, keep last 10.
 
-#: Publishers: reliable, so they match any subscriber.
-PUBLISHER_QOS = QoSProfile(depth=QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
-                           reliability=ReliabilityPolicy.RELIABLE,
-                           durability=DurabilityPolicy.VOLATILE)
+    Best effort matches any publisher (sensor drivers often publish so). A new object per entity:
+    rclpy applies QoS overrides by mutating the profile it is given.
+
+    """
+    return QoSProfile(depth=QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
+                      reliability=ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+def publisher_qos():
+    """Return a new default publisher profile: reliable (matches any subscriber), volatile."""
+    return QoSProfile(depth=QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
 
 #: Policies a user may override per topic (rclpy's defaults plus durability).
 QOS_OVERRIDE_POLICIES = (QoSPolicyKind.HISTORY, QoSPolicyKind.DEPTH,
@@ -257,9 +267,9 @@ class ConverterNode(Node):
         options = QoSOverridingOptions(QOS_OVERRIDE_POLICIES)
         try:
             if kind == 'publisher':
-                return self.create_publisher(msg_type, topic, PUBLISHER_QOS,
+                return self.create_publisher(msg_type, topic, publisher_qos(),
                                              qos_overriding_options=options)
-            return self.create_subscription(msg_type, topic, callback, SUBSCRIPTION_QOS,
+            return self.create_subscription(msg_type, topic, callback, subscription_qos(),
                                             qos_overriding_options=options)
         except (ParameterException, RuntimeError, ValueError) as exc:
             resolved = self.resolve_topic_name(topic)
