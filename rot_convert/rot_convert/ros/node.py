@@ -492,11 +492,19 @@ def main(args=None, *, executor=None):
 
     """
     rclpy.init(args=args)
+    context = rclpy.get_default_context()
     node = None
     spinner = None
     try:
-        spinner, spin = _make_executor(executor, rclpy.get_default_context())
-        node = ConverterNode()
+        spinner, spin = _make_executor(executor, context)
+        try:
+            node = ConverterNode()
+        except StartupError:
+            raise
+        except Exception:
+            if context.ok():
+                raise
+            return 0  # SIGINT/SIGTERM arrived while the node was being set up: a clean stop
         spinner.add_node(node)
         spin()
     except StartupError as exc:
