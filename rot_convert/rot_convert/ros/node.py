@@ -497,14 +497,7 @@ def main(args=None, *, executor=None):
     spinner = None
     try:
         spinner, spin = _make_executor(executor, context)
-        try:
-            node = ConverterNode()
-        except StartupError:
-            raise
-        except Exception:
-            if context.ok():
-                raise
-            return 0  # SIGINT/SIGTERM arrived while the node was being set up: a clean stop
+        node = ConverterNode()
         spinner.add_node(node)
         spin()
     except StartupError as exc:
@@ -512,6 +505,12 @@ def main(args=None, *, executor=None):
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if context.ok():
+            raise
+        # SIGINT/SIGTERM shut the context down while rclpy was between its own checks (during
+        # set-up, or building the executor's wait set: "RCLError: failed to initialize wait
+        # set: the given context is not valid"): still a clean stop.
     finally:
         if spinner is not None:
             spinner.shutdown(timeout_sec=0.5)
