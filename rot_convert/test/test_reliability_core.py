@@ -281,9 +281,7 @@ def test_quaternion_edge_inputs(values, to_repr):
 PROPER = [c for c in CONVENTIONS if len(c) == 4 and parse_convention(c).proper]
 
 
-@pytest.mark.xfail(strict=True, reason='core bug: proper-Euler to_quat computes 0.5 * (a + c), '
-                   'which overflows to inf for a = c = 1e308; math.cos(inf) raises a bare '
-                   'ValueError (math domain error) instead of a result or ConversionError')
+# Found by this suite: 0.5 * (a + c) overflowed to inf and math.cos(inf) raised ValueError.
 @pytest.mark.parametrize('convention', PROPER)
 def test_proper_euler_with_huge_first_and_third_angle(convention):
     out = _attempt([1e308, 0.0, 1e308], 'euler', 'quaternion', convention, None, False)
@@ -291,8 +289,7 @@ def test_proper_euler_with_huge_first_and_third_angle(convention):
         check_result('quaternion', out)
 
 
-@pytest.mark.xfail(strict=True, reason='core bug: the batch path (numpy asarray dtype=float) '
-                   "accepts numeric strings such as '1.0' that the single path refuses")
+# Found by this suite: numpy's asarray(dtype=float) parsed numeric strings in batches.
 @pytest.mark.parametrize('rows', [[['1.0', 0.0, 0.0]], [[0.0, 0.0, '1.0']],
                                   [['0', '0', '0', '1']]], ids=repr)
 def test_batch_refuses_strings_like_a_single_rotation(rows):

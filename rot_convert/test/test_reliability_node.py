@@ -439,7 +439,6 @@ MALFORMED = [
     ('matrix', '', [1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
     ('matrix', '', [-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
     ('axis_angle', '', [0.0, 0.0, 0.0, 1.0], 'quaternion', '', False),
-    ('euler', 'szxz', [1e308, 0.0, 1e308], 'quaternion', '', False),
 ]
 
 
@@ -468,6 +467,11 @@ def test_service_malformed_and_random_requests(ros, start_node):
         after = ros.call(client, good)
         assert after is not None and after.success, (spec, after)
         assert ru.quaternions_close(after.values, expected)
+    # Huge but finite angles are valid input: converted, not refused.
+    huge = ros.call(client, _request('euler', 'szxz', [1e308, 0.0, 1e308], 'quaternion', '',
+                                     False))
+    assert huge is not None and huge.success, huge
+    assert abs(math.fsum(v * v for v in huge.values) - 1.0) < 1e-12, huge
     rng = random.Random(20260713)
     answered = succeeded = 0
     for i in range(400):
