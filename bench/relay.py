@@ -58,7 +58,7 @@ def main(argv=None):
         executor.add_node(node)
         print('relay ready: %s' % type(executor).__name__, flush=True)
         # A spin_once loop, not spin(): EventsExecutor.spin() of this rclpy delivers nothing from
-        # other processes (see bench/node_events.py); the same loop for both executors.
+        # other processes (as the node's main() notes); the same loop for both executors.
         while rclpy.ok():
             executor.spin_once(timeout_sec=0.5)
     except (KeyboardInterrupt, ExternalShutdownException):

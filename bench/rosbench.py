@@ -6,7 +6,7 @@ process; this process is the driver. Both get the same executor (``ROT_CONVERT_E
 reliable, deep input queue. The driver itself always uses rclpy's EventsExecutor (measured: with
 the SingleThreadedExecutor the driver saturated a core at ~2k msg/s before the relay did, and
 capped both sides alike), so its own cost is the same in every measurement;
-``BENCH_DRIVER_EXECUTOR=default`` switches it back.
+``BENCH_DRIVER_EXECUTOR=single`` switches it back.
 
 - Latency: ping-pong, one message in flight; the next PoseStamped goes out from the callback that
   received the last reply (for several outputs: the last of them). Relay and node pings are taken
@@ -82,9 +82,7 @@ def child_env(executor):
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join(
         p for p in (str(REPO / 'rot_convert'), env.get('PYTHONPATH', '')) if p)
-    env.pop('ROT_CONVERT_EXECUTOR', None)
-    if executor == 'events':
-        env['ROT_CONVERT_EXECUTOR'] = 'events'
+    env['ROT_CONVERT_EXECUTOR'] = executor  # 'single' or 'events', for the node and the relay
     return env
 
 
@@ -97,9 +95,7 @@ def start_relay(executor):
 def start_node(executor, outputs):
     # The relay's QoS: reliable subscription and publishers, depth DEPTH on every queue.
     over = 'qos_overrides.%s.subscription.' % NODE_IN
-    # events: through bench/node_events.py (EventsExecutor.spin() is broken here, see there)
-    launch = [str(HERE / 'node_events.py')] if executor == 'events' else ['-m', 'rot_convert']
-    cmd = [sys.executable, *launch, '--ros-args',
+    cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
            '-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs),
            '-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
     for name in outputs:
@@ -456,7 +452,7 @@ def run(quick, executors, node=True, memory=True):
         executors = executors[:1]
     if 'events' in executors and not _executor_available():
         notes.append('the node does not read ROT_CONVERT_EXECUTOR: events executor skipped')
-        executors = [e for e in executors if e != 'events'] or ['default']
+        executors = [e for e in executors if e != 'events'] or ['single']
     driver = Driver()
     out = {'notes': notes}
     try:
@@ -479,18 +475,18 @@ def run(quick, executors, node=True, memory=True):
 
 
 def _compare_executors(rows):
-    """Events vs default executor, for the relay and for the node, where both were run."""
+    """Events vs single-threaded executor, for the relay and for the node, where both were run."""
     by = {(r['executor'], r['outputs']): r for r in rows}
     out = []
     for outputs in ('euler', 'all five'):
-        a, b = by.get(('default', outputs)), by.get(('events', outputs))
+        a, b = by.get(('single', outputs)), by.get(('events', outputs))
         if not (a and b):
             continue
         for key, what, _unit in (('latency_median_us', 'latency median', 'us'),
                                 ('max_rate_hz', 'max lossless rate', 'msg/s')):
             node_ratio = b['node'][key] / a['node'][key]
             relay_ratio = b['relay'][key] / a['relay'][key]
-            entry = {'what': 'events/default %s [%s]' % (what, outputs), 'unit': 'ratio',
+            entry = {'what': 'events/single %s [%s]' % (what, outputs), 'unit': 'ratio',
                      'node': node_ratio, 'relay': relay_ratio,
                      'ratio': 'node %.2fx relay %.2fx' % (node_ratio, relay_ratio)}
             if outputs == 'all five' and key == 'latency_median_us':

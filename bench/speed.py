@@ -432,8 +432,9 @@ def main(argv=None):
     parser.add_argument('--from-json', help='print the table of an earlier --json run, no run')
     parser.add_argument('--only', default=','.join(SECTIONS),
                         help='comma-separated sections to run (default: all)')
-    parser.add_argument('--executors', default='default,events',
-                        help="executors for section 3: 'default' and/or 'events'")
+    parser.add_argument('--executors', default='events,single',
+                        help="executors for section 3: 'events' (EventsExecutor, the node's "
+                        "default) and/or 'single' (SingleThreadedExecutor)")
     args = parser.parse_args(argv)
     only = [s.strip() for s in args.only.split(',') if s.strip()]
     unknown = set(only) - set(SECTIONS)

@@ -466,7 +466,7 @@ def _make_executor(executor, context):
 
     """
     if executor is None:
-        executor = os.environ.get('ROT_CONVERT_EXECUTOR', '') or 'single'
+        executor = os.environ.get('ROT_CONVERT_EXECUTOR', '') or 'events'
     if callable(executor):
         instance = executor()
         return instance, instance.spin
@@ -485,10 +485,11 @@ def main(args=None, *, executor=None):
     """
     Run the converter node until SIGINT or SIGTERM.
 
-    ``executor`` is 'single' (rclpy's SingleThreadedExecutor, the default), 'events' (rclpy's
-    experimental EventsExecutor), an executor class or a factory; None reads the environment
-    variable ROT_CONVERT_EXECUTOR. Returns the exit code: 0 on a clean stop, 2 when the node
-    cannot start (the reason is logged).
+    ``executor`` is 'events' (rclpy's experimental EventsExecutor, the default: in the speed
+    benchmark it has a third of the default executor's latency and 1.75x its loss-free rate),
+    'single' (rclpy's SingleThreadedExecutor), an executor class or a factory; None reads the
+    environment variable ROT_CONVERT_EXECUTOR. Returns the exit code: 0 on a clean stop, 2 when
+    the node cannot start (the reason is logged).
 
     """
     rclpy.init(args=args)
