@@ -11,16 +11,36 @@
   <maintainer email="rot-convert@example.com">rot_convert developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every import of the package, its launch file, tests and benchmarks maps to one of these
+       rosdep keys; test/test_dependencies.py checks it. -->
+
+  <!-- The node, the service and the command line. -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rot_convert_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- launch/converter.launch.py -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
 
+  <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-scipy</test_depend>
+  <test_depend>python3-transforms3d</test_depend>
+  <!-- Gohlke's `transformations` (an oracle and a benchmark reference) has no rosdep key:
+       `pip install transformations`. Its tests skip, naming it, only when it is absent. -->
+  <test_depend>python3-psutil</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>python3-catkin-pkg-modules</test_depend>
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -6,6 +6,7 @@ anything imports rclpy, so parallel sessions on one machine never hear each othe
 starts are stopped by the fixture that started them; every wait has a bounded timeout.
 """
 
+import fnmatch
 import os
 import pathlib
 import random
@@ -29,7 +30,53 @@ settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PACKAGE_SOURCE = REPO / 'rot_convert'
-INSTALL = REPO / 'install'
+
+# The ROS-free tests: they import neither rclpy nor any ROS package and start no ROS process, so
+# they also run on Ubuntu 24.04's Python 3.12 + numpy 1.26.4 without ROS (`pytest --ros-free`,
+# scripts/test-py312). test_test_selection.py proves that these files are ROS-free and that every
+# other test file is not.
+ROS_FREE_TESTS = ('test_core_*.py', 'test_cli*.py')
+
+# Skip reasons of tests whose oracle (a test-only library without a rosdep key) is not installed.
+# They may skip on a user's machine; under CI (CI=true) such a skip fails the run.
+MISSING_ORACLE = 'could not import'
+
+
+def pytest_addoption(parser):
+    parser.addoption('--ros-free', action='store_true',
+                     help='collect only the ROS-free tests (' + ', '.join(ROS_FREE_TESTS) + ')')
+
+
+def pytest_ignore_collect(collection_path, config):
+    if not config.getoption('--ros-free') or collection_path.is_dir():
+        return None
+    name = collection_path.name
+    if name.startswith('test_') and name.endswith('.py'):
+        return not any(fnmatch.fnmatch(name, pattern) for pattern in ROS_FREE_TESTS) or None
+    return None
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if os.environ.get('CI') != 'true':
+        return
+    missing = [report for report in terminalreporter.stats.get('skipped', [])
+               if MISSING_ORACLE in str(report.longrepr)]
+    if missing:
+        terminalreporter.write_line(
+            f'CI=true: {len(missing)} test(s) skipped for a missing oracle; CI installs every '
+            'oracle (requirements/), so this is a failure:', red=True)
+        for report in missing:
+            terminalreporter.write_line(f'  {report.nodeid}: {report.longrepr[2]}', red=True)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_sessionfinish(session, exitstatus):
+    if os.environ.get('CI') != 'true' or exitstatus != 0:
+        return
+    reporter = session.config.pluginmanager.get_plugin('terminalreporter')
+    skipped = reporter.stats.get('skipped', []) if reporter else []
+    if any(MISSING_ORACLE in str(report.longrepr) for report in skipped):
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
 def process_env(**extra):

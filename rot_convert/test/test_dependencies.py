@@ -1,0 +1,131 @@
+"""
+Every third-party import maps to a rosdep key that package.xml declares.
+
+`rosdep install --from-paths src` installs what package.xml names, and nothing else, so a module
+that is imported but not declared works here (the pinned .venv has it) and fails in a ROS
+workspace. This scans the imports of the package, its launch file, tests and benchmarks with
+`ast` (so nothing is imported), drops the standard library (`sys.stdlib_module_names`), this
+repository's own modules (`rot_convert` and sibling helper modules such as `conftest`), and
+requires each remaining top-level module to be in ROSDEP below, with its key declared in
+package.xml: as an exec dependency for the package and its launch file, as an exec or test
+dependency for tests and benchmarks.
+"""
+
+import ast
+import pathlib
+import sys
+
+from catkin_pkg.package import parse_package
+import pytest
+
+PACKAGE = pathlib.Path(__file__).resolve().parents[1]
+REPO = PACKAGE.parent
+
+# Top-level module -> rosdep key (rosdistro's rosdep/python.yaml for python3-*, the package name
+# for ROS packages), or None with the reason there is no key.
+ROSDEP = {
+    'rclpy': 'rclpy',
+    'rcl_interfaces': 'rcl_interfaces',
+    'builtin_interfaces': 'builtin_interfaces',
+    'geometry_msgs': 'geometry_msgs',
+    'sensor_msgs': 'sensor_msgs',
+    'nav_msgs': 'nav_msgs',
+    'std_msgs': 'std_msgs',
+    'diagnostic_msgs': 'diagnostic_msgs',
+    'rot_convert_interfaces': 'rot_convert_interfaces',
+    'launch': 'launch',
+    'launch_ros': 'launch_ros',
+    'ament_index_python': 'ament_index_python',
+    'ament_flake8': 'ament_flake8',
+    'ament_pep257': 'ament_pep257',
+    'numpy': 'python3-numpy',
+    'pytest': 'python3-pytest',
+    'hypothesis': 'python3-hypothesis',
+    'scipy': 'python3-scipy',
+    'transforms3d': 'python3-transforms3d',
+    'psutil': 'python3-psutil',
+    'yaml': 'python3-yaml',
+    'catkin_pkg': 'python3-catkin-pkg-modules',
+    'matplotlib': 'python3-matplotlib',
+    # rosdistro has a pip key for rosbags (`python3-rosbags-pip`, pip install rosbags).
+    'rosbags': 'python3-rosbags-pip',
+    'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
+}
+
+# Declared although no module imports them: pytest plugins, loaded by pytest itself.
+DECLARED_WITHOUT_IMPORT = {'python3-pytest-timeout'}
+
+
+def _sources():
+    """Yield (path, scope) for every Python file whose imports must be declared."""
+    runtime = [PACKAGE / 'rot_convert', PACKAGE / 'launch']
+    testing = [PACKAGE / 'test', PACKAGE / 'rot_convert' / 'testing', REPO / 'bench']
+    for folder in runtime + testing:
+        for path in sorted(folder.rglob('*.py')) + sorted(folder.glob('*.launch.py')):
+            in_testing = any(t == path.parent or t in path.parents for t in testing)
+            yield path, 'test' if in_testing else 'exec'
+
+
+def _imported_modules(path):
+    """Return the top-level names of the absolute imports in the file at `path`."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name.split('.')[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module.split('.')[0])
+    return names
+
+
+def _is_own(name, path):
+    return name == 'rot_convert' or (path.parent / f'{name}.py').is_file()
+
+
+def _third_party_imports():
+    """Return {(module, scope): [files]} of every third-party import."""
+    found = {}
+    for path, scope in _sources():
+        for name in _imported_modules(path):
+            if name in sys.stdlib_module_names or _is_own(name, path):
+                continue
+            found.setdefault((name, scope), []).append(str(path.relative_to(REPO)))
+    return found
+
+
+@pytest.fixture(scope='module')
+def manifest():
+    return parse_package(str(PACKAGE / 'package.xml'))
+
+
+def test_every_third_party_import_has_a_declared_rosdep_key(manifest):
+    exec_keys = {d.name for d in manifest.exec_depends}
+    test_keys = {d.name for d in manifest.test_depends} | exec_keys
+    problems = []
+    for (name, scope), files in sorted(_third_party_imports().items()):
+        if name not in ROSDEP:
+            problems.append(f'{name} (imported by {files[0]}) is not in ROSDEP: find its rosdep '
+                            'key, declare it in package.xml and add it to ROSDEP')
+            continue
+        key = ROSDEP[name]
+        if key is None:
+            assert scope == 'test', f'{name} has no rosdep key and cannot be a runtime import'
+            continue
+        declared = exec_keys if scope == 'exec' else test_keys
+        if key not in declared:
+            kind = 'exec_depend' if scope == 'exec' else 'test_depend'
+            problems.append(f'{name} (imported by {files[0]}) needs <{kind}>{key}</{kind}>')
+    assert not problems, '\n'.join(problems)
+
+
+def test_every_declared_key_is_used(manifest):
+    used = {ROSDEP[name] for name, _ in _third_party_imports()}
+    declared = {d.name for d in manifest.exec_depends + manifest.test_depends}
+    unused = declared - used - DECLARED_WITHOUT_IMPORT
+    assert not unused, f'declared in package.xml but imported nowhere: {sorted(unused)}'
+
+
+def test_the_scan_sees_the_imports_it_must_see():
+    found = {name for name, _ in _third_party_imports()}
+    assert {'rclpy', 'numpy', 'pytest', 'launch', 'launch_ros', 'ament_index_python'} <= found
+    assert 'os' not in found and 'rot_convert' not in found and 'rot_convert_interfaces' in found
