@@ -6,12 +6,13 @@ import signal
 import sys
 import textwrap
 
+from ament_index_python.packages import get_package_prefix
 from catkin_pkg.package import parse_package
-from conftest import INSTALL, REPO
 from diagnostic_msgs.msg import DiagnosticArray
 import pytest
-
 from rot_convert_interfaces.srv import ConvertRotation
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_rot_convert_manifest_parses_with_catkin_pkg():
@@ -20,10 +21,10 @@ def test_rot_convert_manifest_parses_with_catkin_pkg():
     assert package.name == 'rot_convert'
     assert package.package_format == 3
     assert package.get_build_type() == 'ament_python'
-    assert [lic for lic in package.licenses] == ['Apache-2.0']
+    assert list(package.licenses) == ['Apache-2.0']
     exec_depends = {d.name for d in package.exec_depends}
-    assert {'rclpy', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'std_msgs', 'diagnostic_msgs',
-            'rot_convert_interfaces'} <= exec_depends
+    assert {'rclpy', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'diagnostic_msgs',
+            'rot_convert_interfaces', 'launch', 'launch_ros'} <= exec_depends
     assert 'python3-pytest' in {d.name for d in package.test_depends}
 
 
@@ -32,7 +33,7 @@ def test_interfaces_manifest_parses_with_catkin_pkg():
     package.validate()
     assert package.name == 'rot_convert_interfaces'
     assert package.get_build_type() == 'ament_cmake'
-    assert [lic for lic in package.licenses] == ['Apache-2.0']
+    assert list(package.licenses) == ['Apache-2.0']
     assert 'rosidl_interface_packages' in {g.name for g in package.member_of_groups}
     assert 'geometry_msgs' in {d.name for d in package.build_depends}
 
@@ -69,8 +70,10 @@ def test_node_process_publishes_over_a_real_topic(ros, start_node):
 
 @pytest.mark.ros
 def test_colcon_installed_executable_starts(ros, start_process):
-    executable = INSTALL / 'rot_convert' / 'lib' / 'rot_convert' / 'converter'
-    assert executable.is_file(), 'scripts/setup builds rot_convert with colcon'
+    # The install space comes from the environment (the ament index on AMENT_PREFIX_PATH), as in
+    # any colcon workspace: scripts/setup's install/ here, <ws>/install in a workspace.
+    executable = pathlib.Path(get_package_prefix('rot_convert'), 'lib', 'rot_convert', 'converter')
+    assert executable.is_file(), f'{executable}: rot_convert is not installed by colcon'
     # The installed copy, not the source tree: only the install space is on the path.
     env = dict(os.environ)
     assert str(REPO / 'rot_convert') not in env.get('PYTHONPATH', '').split(os.pathsep)

@@ -16,6 +16,7 @@ checks the rule two ways:
 
 import ast
 import fnmatch
+import os
 import pathlib
 import subprocess
 import sys
@@ -30,6 +31,8 @@ TESTING = PACKAGE / 'rot_convert' / 'testing'
 
 ROS_FIXTURES = {'ros', 'module_ros', 'rclpy_context', 'start_node', 'start_module_node'}
 # Top-level modules of requirements/ubuntu-24.04.txt (the packages' import names).
+# The subprocesses below run pytest on their own; options of this run (colcon's) stay out.
+CLEAN_ENV = {k: v for k, v in os.environ.items() if k != 'PYTEST_ADDOPTS'}
 PY312_MODULES = {'numpy', 'scipy', 'pytest', '_pytest', 'hypothesis', 'transforms3d',
                  'transformations', 'psutil', 'yaml'}
 
@@ -152,7 +155,7 @@ def test_ros_free_collection_succeeds_without_ros(pytestconfig):
     done = subprocess.run(
         [sys.executable, '-c', BLOCK_ROS, '--ros-free', '--collect-only', '-q',
          '-p', 'no:cacheprovider'],
-        cwd=REPO, capture_output=True, text=True, timeout=120)
+        cwd=REPO, capture_output=True, text=True, timeout=120, env=CLEAN_ENV)
     assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-4000:]
     files = {line.split('::')[0].rsplit('/', 1)[-1]
              for line in done.stdout.splitlines() if '::' in line}
@@ -184,5 +187,5 @@ def test_the_blocker_blocks():
     done = subprocess.run(
         [sys.executable, '-c', BLOCK_ROS, '--collect-only', '-q', '-p', 'no:cacheprovider',
          'rot_convert/test/test_service.py'],
-        cwd=REPO, capture_output=True, text=True, timeout=120)
+        cwd=REPO, capture_output=True, text=True, timeout=120, env=CLEAN_ENV)
     assert done.returncode != 0 and 'is blocked' in done.stdout + done.stderr, done.stdout
