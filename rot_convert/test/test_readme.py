@@ -1,12 +1,13 @@
 """The README's two commands exist, and CI runs the README's test command."""
 
+import pathlib
 import re
 
-from conftest import REPO
+REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def _first_block_under(heading_word, text):
-    """The first fenced code block after the first heading that contains `heading_word`."""
+    """Return the first code block after the first heading that contains `heading_word`."""
     match = re.search(rf'^#+ [^\n]*\b{heading_word}\b[^\n]*\n(.*?)^```\w*\n(.*?)^```',
                       text, re.M | re.S)
     assert match, f'README has no heading with "{heading_word}" followed by a code block'
