@@ -14,8 +14,6 @@
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 
-  <test_depend>ament_lint_common</test_depend>
-
   <member_of_group>rosidl_interface_packages</member_of_group>
 
   <export>

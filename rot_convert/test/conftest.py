@@ -7,6 +7,7 @@ starts are stopped by the fixture that started them; every wait has a bounded ti
 """
 
 import fnmatch
+import importlib.util
 import os
 import pathlib
 import random
@@ -37,9 +38,12 @@ PACKAGE_SOURCE = REPO / 'rot_convert'
 # other test file is not.
 ROS_FREE_TESTS = ('test_core_*.py', 'test_cli*.py')
 
-# Skip reasons of tests whose oracle (a test-only library without a rosdep key) is not installed.
-# They may skip on a user's machine; under CI (CI=true) such a skip fails the run.
-MISSING_ORACLE = 'could not import'
+# Test-only libraries the tests compare against. A user's machine may lack one (Gohlke's
+# `transformations` has no rosdep key), and the tests that need it then skip, naming it. CI
+# installs them all (requirements/), so under CI=true a missing oracle, or a test skipped because
+# something could not be imported, fails the run.
+ORACLES = ('scipy', 'transforms3d', 'transformations')
+MISSING = ('could not import', 'not installed', 'No module named')
 
 
 def pytest_addoption(parser):
@@ -56,26 +60,32 @@ def pytest_ignore_collect(collection_path, config):
     return None
 
 
-def pytest_terminal_summary(terminalreporter, exitstatus, config):
+def _missing_under_ci(terminalreporter):
+    """Return (absent oracles, skips for a missing import) when CI=true, else nothing."""
     if os.environ.get('CI') != 'true':
-        return
-    missing = [report for report in terminalreporter.stats.get('skipped', [])
-               if MISSING_ORACLE in str(report.longrepr)]
-    if missing:
+        return [], []
+    absent = [name for name in ORACLES if importlib.util.find_spec(name) is None]
+    skips = [report for report in terminalreporter.stats.get('skipped', [])
+             if any(text in str(report.longrepr) for text in MISSING)]
+    return absent, skips
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    absent, skips = _missing_under_ci(terminalreporter)
+    if absent:
+        terminalreporter.write_line(f'CI=true: oracle(s) not installed: {absent}', red=True)
+    if skips:
         terminalreporter.write_line(
-            f'CI=true: {len(missing)} test(s) skipped for a missing oracle; CI installs every '
+            f'CI=true: {len(skips)} test(s) skipped for a missing import; CI installs every '
             'oracle (requirements/), so this is a failure:', red=True)
-        for report in missing:
+        for report in skips:
             terminalreporter.write_line(f'  {report.nodeid}: {report.longrepr[2]}', red=True)
 
 
 @pytest.hookimpl(trylast=True)
 def pytest_sessionfinish(session, exitstatus):
-    if os.environ.get('CI') != 'true' or exitstatus != 0:
-        return
     reporter = session.config.pluginmanager.get_plugin('terminalreporter')
-    skipped = reporter.stats.get('skipped', []) if reporter else []
-    if any(MISSING_ORACLE in str(report.longrepr) for report in skipped):
+    if exitstatus == 0 and reporter is not None and any(_missing_under_ci(reporter)):
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 

@@ -179,7 +179,7 @@ def test_a_missing_oracle_fails_only_under_ci(tmp_path, ci, expected):
     assert done.returncode == expected, done.stdout + done.stderr
     assert '1 skipped' in done.stdout
     if ci:
-        assert 'skipped for a missing oracle' in done.stdout
+        assert 'skipped for a missing import' in done.stdout
 
 
 def test_the_blocker_blocks():
