@@ -8,7 +8,7 @@ workspace. This scans the imports of the package, its launch file, tests and ben
 repository's own modules (`rot_convert` and sibling helper modules such as `conftest`), and
 requires each remaining top-level module to be in ROSDEP below, with its key declared in
 package.xml: as an exec dependency for the package and its launch file, as an exec or test
-dependency for tests and benchmarks.
+dependency for tests, benchmarks and scripts/*.py.
 """
 
 import ast
@@ -59,7 +59,8 @@ DECLARED_WITHOUT_IMPORT = {'python3-pytest-timeout'}
 def _sources():
     """Yield (path, scope) for every Python file whose imports must be declared."""
     runtime = [PACKAGE / 'rot_convert', PACKAGE / 'launch']
-    testing = [PACKAGE / 'test', PACKAGE / 'rot_convert' / 'testing', REPO / 'bench']
+    testing = [PACKAGE / 'test', PACKAGE / 'rot_convert' / 'testing', REPO / 'bench',
+               REPO / 'scripts']
     for folder in runtime + testing:
         for path in sorted(folder.rglob('*.py')) + sorted(folder.glob('*.launch.py')):
             in_testing = any(t == path.parent or t in path.parents for t in testing)

@@ -15,7 +15,8 @@ Examples run, and show what they print:
 - console blocks: each `$ COMMAND` runs in bash, in a fresh temporary folder, with `rot-convert`
   on the PATH (the source tree's); what it writes to stdout and stderr must be the lines shown
   below it, up to the next `$ ` line (trailing blank lines and spaces ignored; a line `...`
-  stands for any number of lines). `$ cat FILE` of a FILE that does not exist yet creates it
+  stands for any number of lines; a command line ending in a backslash continues on the next line).
+  `$ cat FILE` of a FILE that does not exist yet creates it
   with the lines shown, so an example can show its input file.
 - python blocks with `>>>` prompts run under doctest (ELLIPSIS, NORMALIZE_WHITESPACE).
 - other python blocks run as a script in a fresh interpreter and must succeed; each
@@ -137,7 +138,7 @@ def _commands(block):
     """Return the command lines of a shell block, continuation lines joined."""
     lines = block.text.splitlines()
     if block.lang == 'console':
-        lines = [line[2:] for line in lines if line.startswith('$ ')]
+        lines = '\n'.join(command for command, _ in _console_steps(block.text)).splitlines()
     joined, pending = [], ''
     for line in lines:
         if line.lstrip().startswith('#') and not pending:
@@ -267,12 +268,15 @@ def lines_match(shown, actual):
 
 def _console_steps(text):
     """Return [(command, shown output lines)] of a console block."""
-    steps = []
+    steps, continued = [], False
     for line in text.splitlines():
-        if line.startswith('$ '):
-            steps.append((line[2:], []))
+        if continued:
+            steps[-1][0] += '\n' + line
+        elif line.startswith('$ '):
+            steps.append([line[2:], []])
         elif steps:
             steps[-1][1].append(line)
+        continued = bool(steps) and not steps[-1][1] and line.endswith('\\')
     return [(command, _trimmed(shown)) for command, shown in steps]
 
 
@@ -365,6 +369,7 @@ def test_the_blocks_not_run_are_listed():
 
 
 def test_the_matcher():
+    assert _console_steps('$ a \\\n  | b\nout\n\n$ c\n') == [('a \\\n  | b', ['out']), ('c', [])]
     assert lines_match(['a', '...'], ['a', 'b', 'c'])
     assert lines_match(['a', '...', 'c'], ['a', 'c'])
     assert not lines_match(['a', 'b'], ['a', 'c'])

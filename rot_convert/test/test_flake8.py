@@ -7,8 +7,8 @@ from ament_flake8.main import main_with_errors
 import pytest
 
 PACKAGE = pathlib.Path(__file__).resolve().parents[1]
-# The benchmarks and the set-up helper live beside the package in this repository.
-EXTRA = [PACKAGE.parent / 'bench', PACKAGE.parent / 'scripts' / 'fix_wheel_cmake.py']
+# The benchmarks and the Python scripts live beside the package in this repository.
+EXTRA = [PACKAGE.parent / 'bench', *sorted((PACKAGE.parent / 'scripts').glob('*.py'))]
 
 
 @pytest.mark.flake8

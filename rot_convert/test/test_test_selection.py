@@ -61,24 +61,40 @@ def _helper_file(module):
     return None
 
 
+def _import_time_nodes(tree):
+    """Yield the nodes that run when a module is imported (not the bodies of its functions)."""
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        yield node
+        if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            stack.extend(ast.iter_child_nodes(node))
+
+
 def _ros_evidence(path, seen=None):
-    """Return the reasons why the file at `path` (or a helper it imports) needs ROS."""
+    """
+    Return the reasons why the test file at `path`, or a helper module it imports, needs ROS.
+
+    All of a test file counts; of a helper module, what runs when it is imported (a helper may
+    import rclpy inside a function that only the ROS tests call).
+    """
     seen = set() if seen is None else seen
     if path in seen:
         return []
+    helper = bool(seen)
     seen.add(path)
     tree = ast.parse(path.read_text(), filename=str(path))
     where = path.relative_to(REPO)
     reasons = []
     modules = []
     submodules = []  # `from package import name`: name may be a helper module
-    for node in ast.walk(tree):
+    for node in (_import_time_nodes(tree) if helper else ast.walk(tree)):
         if isinstance(node, ast.Import):
             modules += [alias.name for alias in node.names]
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             modules.append(node.module)
             submodules += [f'{node.module}.{alias.name}' for alias in node.names]
-        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and not helper:
             used = {a.arg for a in node.args.args} & ROS_FIXTURES
             if used:
                 reasons.append(f'{where}: {node.name} uses the fixture(s) {sorted(used)}')
