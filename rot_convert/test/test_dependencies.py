@@ -47,8 +47,11 @@ ROSDEP = {
     'yaml': 'python3-yaml',
     'catkin_pkg': 'python3-catkin-pkg-modules',
     'matplotlib': 'python3-matplotlib',
-    # rosdistro has a pip key for rosbags (`python3-rosbags-pip`, pip install rosbags).
+    # rosdistro has a pip key for rosbags (`python3-rosbags-pip`, pip install rosbags); apsw
+    # (its sqlite3 back-end) is installed with it.
     'rosbags': 'python3-rosbags-pip',
+    'apsw': 'python3-rosbags-pip',
+    'mcap': None,  # no rosdep key: `pip install mcap`; tests that read MCAP directly skip if absent
     'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
 }
 
