@@ -289,12 +289,12 @@ def test_batch_equals_rows(rep_from, rep_to, degrees):
     assert isinstance(out, np.ndarray) and out.shape == (len(rots), OUT_COUNT[rep_to])
     rows = np.array([convert(list(row), rep_from, rep_to, from_convention=cin,
                              to_convention=cout, degrees=degrees) for row in batch_in])
-    scale = np.maximum(1.0, np.abs(rows))
-    diff = np.abs(out - rows) / scale
+    scale = np.maximum(1.0, np.abs(rows).max(axis=1, keepdims=True))
+    diff = np.abs(out - rows)
     if rep_to == 'euler':  # +-pi wrap is the same angle
         half = 180.0 if degrees else math.pi
-        diff = np.minimum(diff, np.abs(np.abs(out - rows) - 2 * half) / scale)
-    assert diff.max() == 0.0
+        diff = np.minimum(diff, np.abs(diff - 2 * half))
+    assert np.all(diff <= 4 * np.spacing(scale))  # issue 11: within 4 ulp, not bit for bit
 
 
 def test_batch_inputs_of_every_kind():

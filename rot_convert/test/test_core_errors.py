@@ -269,6 +269,16 @@ def test_hostile_batches(rep, rows):
     assert out.shape == (len(rows), 3) and np.isfinite(out).all()
 
 
+def _rows_close(batch, single, half=None):
+    """Batch vs single within 4 ulp of each row's largest component (issue 11's contract)."""
+    batch, single = np.atleast_2d(batch), np.atleast_2d(np.asarray(single, dtype=float))
+    diff = np.abs(batch - single)
+    if half is not None:  # +-pi (or +-180) wrap is the same angle
+        diff = np.minimum(diff, np.abs(diff - 2 * half))
+    scale = np.maximum(1.0, np.abs(single).max(axis=1, keepdims=True))
+    return bool(np.all(diff <= 4 * np.spacing(scale)))
+
+
 @pytest.mark.parametrize('spelling', [p + s for s in ('xyz', 'zyx', 'xyx', 'zxz', 'yzy')
                                       for p in 'sr'])
 @pytest.mark.parametrize('rep', REPRESENTATIONS)
@@ -291,7 +301,7 @@ def test_all_huge_values_together(rep, spelling):
                 assert all(math.isfinite(v) for v in single)
                 batch = convert([values], rep, 'euler', from_convention=spelling,
                                 to_convention=spelling, degrees=degrees)
-                assert np.array_equal(batch[0], single)
+                assert _rows_close(batch, single, 180.0 if degrees else math.pi)
 
 
 @pytest.mark.parametrize('rows', [[['1.0', 0.0, 0.0]], [[0.0, 0.0, '1.0']], [['0', '0', '0']],

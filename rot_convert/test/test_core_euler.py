@@ -202,6 +202,16 @@ def test_minus_pi_folds_to_plus_pi():
         assert (out[:, 0::2] > -180.0).all()
 
 
+def _rows_close(batch, single, half=None):
+    """Batch vs single within 4 ulp of each row's largest component (issue 11's contract)."""
+    batch, single = np.atleast_2d(batch), np.atleast_2d(np.asarray(single, dtype=float))
+    diff = np.abs(batch - single)
+    if half is not None:  # +-pi (or +-180) wrap is the same angle
+        diff = np.minimum(diff, np.abs(diff - 2 * half))
+    scale = np.maximum(1.0, np.abs(single).max(axis=1, keepdims=True))
+    return bool(np.all(diff <= 4 * np.spacing(scale)))
+
+
 @pytest.mark.parametrize('spelling', ALL)
 def test_single_and_batch_formulas_agree(spelling):
     rng = np.random.default_rng(seed(spelling) + 21)
@@ -215,12 +225,12 @@ def test_single_and_batch_formulas_agree(spelling):
     angles = np.vstack([angles, lock_rows])
     for degrees in (False, True):
         data = np.degrees(angles) if degrees else angles
-        qb = euler_module.to_quat_batch(data, conv, degrees)
-        qs = np.array([euler_module.to_quat(list(r), conv, degrees) for r in data])
-        assert np.array_equal(qb, qs)
-        eb = euler_module.from_quat_batch(qs, conv, degrees)
-        es = np.array([euler_module.from_quat(tuple(q), conv, degrees) for q in qs])
-        assert np.array_equal(eb, es)
+        qb = euler_module.to_unit_quaternion_rows(data, conv, degrees)
+        qs = np.array([euler_module.to_unit_quaternion(r.tolist(), conv, degrees) for r in data])
+        assert _rows_close(qb, qs)
+        eb = euler_module.from_unit_quaternion_rows(qs, conv, degrees)
+        es = np.array([euler_module.from_unit_quaternion(tuple(q), conv, degrees) for q in qs])
+        assert _rows_close(eb, es, 180.0 if degrees else math.pi)
 
 
 @pytest.mark.parametrize('spelling', ALL)

@@ -78,6 +78,16 @@ def test_euler_round_trip_every_convention(a, b, c, spelling, degrees):
                        - truth) <= 1e-12
 
 
+def _rows_close(batch, single, half=None):
+    """Batch vs single within 4 ulp of each row's largest component (issue 11's contract)."""
+    batch, single = np.atleast_2d(batch), np.atleast_2d(np.asarray(single, dtype=float))
+    diff = np.abs(batch - single)
+    if half is not None:  # +-pi (or +-180) wrap is the same angle
+        diff = np.minimum(diff, np.abs(diff - 2 * half))
+    scale = np.maximum(1.0, np.abs(single).max(axis=1, keepdims=True))
+    return bool(np.all(diff <= 4 * np.spacing(scale)))
+
+
 @settings(max_examples=100)
 @given(qs=st.lists(QUATS, min_size=1, max_size=6), rep=st.sampled_from(REPRESENTATIONS),
        spelling=SPELLINGS, degrees=st.booleans())
@@ -88,11 +98,11 @@ def test_batch_equals_row_by_row(qs, rep, spelling, degrees):
         return
     rows = [convert(list(q), 'quaternion', rep, to_convention=spelling, degrees=degrees)
             for q in qs]
-    assert np.array_equal(batch, np.array(rows))
+    assert _rows_close(batch, rows, None if rep != 'euler' else 180.0 if degrees else math.pi)
     back = convert(batch, rep, 'quaternion', from_convention=spelling, degrees=degrees)
     rows_back = [convert(list(r), rep, 'quaternion', from_convention=spelling, degrees=degrees)
                  for r in rows]
-    assert np.array_equal(back, np.array(rows_back))
+    assert _rows_close(back, rows_back)
 
 
 @settings(max_examples=200)

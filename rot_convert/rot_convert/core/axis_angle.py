@@ -2,7 +2,8 @@
 Axis-angle: 4 values [ax, ay, az, angle], unit axis, angle in [0, pi] (or [0, 180] degrees).
 
 Input axes of any non-zero length are normalised (overflow-safe); a zero axis is an error; any
-finite angle is accepted. The identity is returned as [1, 0, 0, 0]. The angle is
+finite angle is accepted (in degrees reduced exactly modulo 360 first, see
+:mod:`rot_convert.core.angles`). The identity is returned as [1, 0, 0, 0]. The angle is
 2 atan2(|xyz|, w) and the axis xyz / |xyz| from the quaternion, so both stay accurate near 0 and
 near 180 degrees (where R - R^T vanishes).
 
@@ -12,31 +13,35 @@ import math
 
 import numpy as np
 
+from rot_convert.core.angles import R2D, radians, radians_rows
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
-from rot_convert.core.rotvec import _sin_half, sin_half_rows
+from rot_convert.core.inputs import clean
+from rot_convert.core.quaternion import (
+    canonical,
+    canonical_rows,
+    sin_half,
+    sin_half_rows,
+    sumsq_rows,
+)
 
 _sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
 _atan2 = math.atan2
-D2R = math.pi / 180.0
-R2D = 180.0 / math.pi
 
 _ZERO_AXIS = 'axis_angle has a zero axis (norm 0); the axis must be a non-zero 3-vector'
 
 
-def to_quat(values, conv, degrees):
+def to_unit_quaternion(values, conv, degrees):
     """Convert axis-angle (ax, ay, az, angle) to a canonical unit quaternion (x, y, z, w)."""
     try:
         ax, ay, az, angle = values
-        n2 = ax * ax + ay * ay + az * az
-        zero = n2 * 0.0 + angle * 0.0
-        if zero != 0.0 or type(zero) is not float:
-            raise ValueError
     except (TypeError, ValueError):
+        ax = None
+    if not (type(ax) is float and type(ay) is float and type(az) is float
+            and type(angle) is float and ax * 0.0 + ay * 0.0 + az * 0.0 + angle * 0.0 == 0.0):
         ax, ay, az, angle = clean(values, 4, 'axis_angle')
-        n2 = ax * ax + ay * ay + az * az
+    n2 = ax * ax + ay * ay + az * az
     if not 1e-300 < n2 < 1e300:
         big = max(abs(ax), abs(ay), abs(az))
         if big == 0.0:
@@ -44,16 +49,16 @@ def to_quat(values, conv, degrees):
         ax, ay, az = ax / big, ay / big, az / big
         n2 = ax * ax + ay * ay + az * az
     if degrees:
-        angle *= D2R
+        angle = radians(angle)
     h = 0.5 * angle
     s = _sin(h) / _sqrt(n2)
     return canonical(ax * s, ay * s, az * s, _cos(h))
 
 
-def from_quat(q, conv, degrees):
+def from_unit_quaternion(q, conv, degrees):
     """Convert a canonical unit quaternion to [ax, ay, az, angle], angle in [0, pi]."""
     x, y, z, w = q
-    s = _sin_half(x, y, z)
+    s = sin_half(x, y, z)
     if s == 0.0:
         return [1.0, 0.0, 0.0, 0.0]
     angle = 2.0 * _atan2(s, w)
@@ -62,7 +67,7 @@ def from_quat(q, conv, degrees):
     return [x / s, y / s, z / s, angle]
 
 
-def to_quat_batch(arr, conv, degrees):
+def to_unit_quaternion_rows(arr, conv, degrees):
     """Convert (N, 4) axis-angles to (N, 4) canonical unit quaternions."""
     axis = arr[:, :3]
     with np.errstate(over='ignore'):
@@ -76,7 +81,7 @@ def to_quat_batch(arr, conv, degrees):
         axis = axis.copy()
         axis[bad] /= big[:, None]
         n2 = sumsq_rows(axis)
-    angle = arr[:, 3] * D2R if degrees else arr[:, 3]
+    angle = radians_rows(arr[:, 3]) if degrees else arr[:, 3]
     h = 0.5 * angle
     q = np.empty((arr.shape[0], 4))
     q[:, :3] = axis * (np.sin(h) / np.sqrt(n2))[:, None]
@@ -84,7 +89,7 @@ def to_quat_batch(arr, conv, degrees):
     return canonical_rows(q)
 
 
-def from_quat_batch(q, conv, degrees):
+def from_unit_quaternion_rows(q, conv, degrees):
     """Convert (N, 4) canonical unit quaternions to (N, 4) axis-angles."""
     s = sin_half_rows(q)
     zero = s == 0.0

@@ -21,7 +21,7 @@ Accepted spellings (all meaning the same 24 conventions):
 
 from dataclasses import dataclass, field
 
-from rot_convert.core.errors import ConversionError
+from rot_convert.core.errors import ConversionError, describe
 
 #: The six Tait-Bryan and six proper Euler axis sequences.
 SEQUENCES = (
@@ -59,8 +59,8 @@ class Convention:
         Sign (+1.0 or -1.0) of the permutation (i, j, m) of (0, 1, 2).
     index : int
         Position 0..23 in the table; indexes per-convention function tables.
-    plan : tuple
-        (proper, extrinsic, i, j, m, eps), unpacked in one step by the fast single-rotation code.
+    parts : tuple
+        (proper, extrinsic, i, j, m, eps), unpacked in one step by the single-rotation code.
 
     """
 
@@ -74,7 +74,7 @@ class Convention:
     m: int
     eps: float
     index: int = field(default=0, repr=False, compare=False)
-    plan: tuple = field(default=(), repr=False, compare=False)
+    parts: tuple = field(default=(), repr=False, compare=False)
 
 
 def _build():
@@ -97,7 +97,7 @@ def _build():
                 index=count,
             )
             count += 1
-            object.__setattr__(conv, 'plan', (conv.proper, extrinsic, i, j, m, conv.eps))
+            object.__setattr__(conv, 'parts', (conv.proper, extrinsic, i, j, m, conv.eps))
             table[conv.name] = conv
             table[conv.scipy] = conv
     table['rpy'] = table['sxyz']
@@ -110,7 +110,10 @@ _TABLE = _build()
 #: Every accepted spelling: 24 transforms3d style, 24 scipy style, and the aliases.
 CONVENTIONS = tuple(_TABLE)
 
-_DEFAULT = _TABLE[DEFAULT_CONVENTION]
+#: Spelling -> record, for every accepted spelling and for None and '' (the default): the one
+#: lookup behind parse_convention() and convert().
+BY_SPELLING = dict(_TABLE)
+BY_SPELLING[None] = BY_SPELLING[''] = _TABLE[DEFAULT_CONVENTION]
 
 #: The 24 records, in index order.
 RECORDS = tuple(sorted(set(_TABLE.values()), key=lambda conv: conv.index))
@@ -137,23 +140,8 @@ def parse_convention(spelling):
 
     """
     try:
-        conv = _TABLE.get(spelling)
-    except TypeError:  # unhashable
-        conv = None
-    if conv is not None:
-        return conv
-    if spelling is None or (isinstance(spelling, str) and spelling == ''):
-        return _DEFAULT
-    raise ConversionError(
-        'unknown Euler convention %s; accepted: %s' % (_show(spelling), ', '.join(CONVENTIONS)))
-
-
-def _show(obj, limit=60):
-    """Return a short repr of obj for error messages."""
-    try:
-        text = repr(obj)
-    except Exception:  # noqa: BLE001 - a hostile __repr__ must not escape
-        text = '<%s>' % type(obj).__name__
-    if len(text) > limit:
-        text = text[:limit] + '...'
-    return text
+        return BY_SPELLING[spelling]
+    except Exception:  # noqa: BLE001 - unknown, unhashable or hostile: all refused below
+        pass
+    raise ConversionError('unknown Euler convention %s; accepted: %s'
+                          % (describe(spelling), ', '.join(CONVENTIONS)))

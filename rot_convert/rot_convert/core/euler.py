@@ -27,26 +27,23 @@ are and reproduce the rotation to rounding error.
 """
 
 import math
+import numbers
 
 import numpy as np
 
-from rot_convert.core.conventions import _DEFAULT, RECORDS, parse_convention
-from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, canonical_rows, clean
+from rot_convert.core.angles import D2R, R2D, radians, radians_rows
+from rot_convert.core.conventions import parse_convention
+from rot_convert.core.errors import ConversionError, describe
+from rot_convert.core.euler_generated import EXACT_LOCK, FROM_UNIT_QUATERNION
+from rot_convert.core.inputs import clean, flag
+from rot_convert.core.quaternion import canonical, canonical_rows
 
 _atan2 = math.atan2
-_atan = math.atan
-_sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
 PI = math.pi
 TAU = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
-D2R = math.pi / 180.0
-R2D = 180.0 / math.pi
-
-#: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact.
-EXACT_LOCK = 4.0 * 2.220446049250313e-16
 
 #: Radians. is_gimbal_lock() reports a lock when the middle angle is this close to it. The first
 #: and third angles individually have an error of about 1e-16 / d at a distance d from the lock
@@ -55,26 +52,20 @@ EXACT_LOCK = 4.0 * 2.220446049250313e-16
 GIMBAL_LOCK_TOLERANCE = 1e-9
 
 
-def _conv(convention):
-    if convention is None:
-        return _DEFAULT
-    return parse_convention(convention)
-
-
-def to_quat(values, conv, degrees):
+def to_unit_quaternion(values, conv, degrees):
     """Convert Euler angles (a, b, c) to a canonical unit quaternion (x, y, z, w)."""
     try:
         a, b, c = values
-        zero = a * 0.0 + b * 0.0 + c * 0.0  # 0.0 for finite numbers, nan otherwise
-        if zero != 0.0 or type(zero) is not float:  # numpy scalars: take the careful path
-            raise ValueError
     except (TypeError, ValueError):
+        a = None
+    if not (type(a) is float and type(b) is float and type(c) is float
+            and a * 0.0 + b * 0.0 + c * 0.0 == 0.0):  # plain finite floats, or clean them
         a, b, c = clean(values, 3, 'euler')
-    proper, extrinsic, i, j, m, e = conv.plan
+    proper, extrinsic, i, j, m, e = conv.parts
     if degrees:
-        a *= D2R
-        b *= D2R
-        c *= D2R
+        a = radians(a)
+        b = radians(b)
+        c = radians(c)
     if extrinsic:
         a, c = c, a
     q = [0.0, 0.0, 0.0, 0.0]
@@ -112,141 +103,82 @@ def to_quat(values, conv, degrees):
     return canonical(q[0], q[1], q[2], w)
 
 
-# Quaternion -> Euler, written once as a template and specialised for each of the 24
-# conventions at import time: the axis indices, the sign eps and the intrinsic/extrinsic and
-# proper/Tait-Bryan branches become constants, which makes the single-rotation path about 1.6x
-# faster than one generic function. The array code in from_quat_batch() evaluates the same
-# expressions in the same order (tests compare both bit for bit).
-_BV_TEMPLATE = """
-def {fname}({args}):
-{prologue}
-{core}
-    if hm <= _lock:
-        minus = {lock_minus}
-    elif hp <= _lock:
-        plus = {lock_plus}
-{combine}
-    if a > _pi:
-        a -= _tau
-    elif a <= _npi:
-        a += _tau
-    if c > _pi:
-        c -= _tau
-    elif c <= _npi:
-        c += _tau
-    if degrees:
-        a *= _r2d
-        b *= _r2d
-        c *= _r2d
-        if a == -180.0:
-            a = 180.0
-        if c == -180.0:
-            c = 180.0
-    return [a, b, c]
-"""
-
-# From a canonical unit quaternion (any indexable of 4 floats).
-_PROLOGUE_UNIT = """    w = q[3]
-    x = q[0]
-    y = q[1]
-    z = q[2]"""
-
-# From raw values: exactly quaternion.to_quat()'s normalisation and canonical sign, so the result
-# is bit for bit that of the hub path. Anything unusual (wrong count, not plain floats -- numpy
-# scalars would make n2 a numpy type --, a norm needing rescaling, zero, inf, nan) raises
-# _CarefulPathError and convert() takes the careful path instead.
-_PROLOGUE_RAW = """    x, y, z, w = q
-    n2 = x * x + y * y + z * z + w * w
-    if type(n2) is not float or not 1e-300 < n2 < 1e300:
-        raise _CarefulPathError
-    n = _sqrt(n2)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
-    if not w > 0.0:
-        x, y, z, w = _canonical(x, y, z, w)"""
-
-_CORE_PROPER = """    qm = {qm}
-    hp = _sqrt(w * w + {qi} * {qi})
-    hm = _sqrt({qj} * {qj} + qm * qm)
-    if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
-    else:
-        b = 2.0 * (_half_pi - _atan(hp / hm))
-    plus = _atan2({qi}, w)
-    minus = _atan2(qm, {qj})"""
-
-# eps q_m enters only as q_i +- eps q_m: the sign is folded into the operators (a + (-b) and
-# a - b round identically), saving a negation.
-_CORE_TAIT_BRYAN = """    pr = w + {qj}
-    pi_ = {qi} {add} {m}
-    mr = w - {qj}
-    mi = {qi} {sub} {m}
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
-    plus = _atan2(pi_, pr)
-    minus = _atan2(mi, mr)"""
-
-
-class _CarefulPathError(Exception):
-    """Raised by the fast raw-quaternion path when the input needs the careful path."""
-
-
-def _specialise(conv):
-    proper, extrinsic, i, j, m, e = conv.plan
-    names = 'xyz'
-    sign = '' if e > 0 else '-'
-    # c (intrinsic form) carries the factor eps for Tait-Bryan: c = eps * (plus - minus).
-    third = '(plus - minus)' if proper or e > 0 else '-(plus - minus)'
-    if extrinsic:
-        combine = '    c = plus + minus\n    a = %s' % third
-    else:
-        combine = '    a = plus + minus\n    c = %s' % third
-    core = _CORE_PROPER if proper else _CORE_TAIT_BRYAN
-    fields = dict(core=core.format(qi=names[i], qj=names[j], qm=sign + names[m], m=names[m],
-                                   add='+' if e > 0 else '-', sub='-' if e > 0 else '+'),
-                  lock_minus='-plus' if extrinsic else 'plus',
-                  lock_plus='-minus' if extrinsic else 'minus', combine=combine)
-    env = dict(_sqrt=_sqrt, _atan2=_atan2, _atan=_atan, _lock=EXACT_LOCK, _pi=PI, _npi=-PI,
-               _tau=TAU, _half_pi=HALF_PI, _r2d=R2D, _CarefulPathError=_CarefulPathError,
-               _canonical=canonical)
-    out = []
-    for kind, prologue in (('unit', _PROLOGUE_UNIT), ('raw', _PROLOGUE_RAW)):
-        fname = 'from_%s_quat_%s' % (kind, conv.name)
-        source = _BV_TEMPLATE.format(fname=fname, args='q, degrees', prologue=prologue,
-                                     **fields)
-        exec(compile(source, '<rot_convert.core.euler %s>' % fname, 'exec'), env)  # noqa: S102
-        out.append(env[fname])
-    return out
-
-
-_SPECIAL = [_specialise(conv) for conv in RECORDS]
-#: Per convention index: quaternion (canonical unit) -> [a, b, c].
-FROM_UNIT = tuple(pair[0] for pair in _SPECIAL)
-#: Per convention index: raw quaternion values -> [a, b, c], or raises _CarefulPathError.
-FROM_RAW = tuple(pair[1] for pair in _SPECIAL)
-
-
-def from_quat(q, conv, degrees):
+def from_unit_quaternion(q, conv, degrees):
     """Convert a canonical unit quaternion (x, y, z, w) to [a, b, c] (Bernardes-Viollet)."""
-    return FROM_UNIT[conv.index](q, degrees)
+    return FROM_UNIT_QUATERNION[conv.index](q, degrees)
+
+
+def reference_euler(q, conv):
+    """
+    Return Euler angles [a, b, c] (radians) of a unit quaternion, plainly, for any convention.
+
+    The readable form of the method of Bernardes and Viollet (2022) in the equations of the
+    module docstring, with the same exact-lock rule. The fast, per-convention functions of
+    :mod:`rot_convert.core.euler_generated` compute the same angles (tests compare them, to
+    rounding); this one is not used by :func:`rot_convert.convert`.
+
+    >>> conv = parse_convention('sxyz')
+    >>> [round(v, 12) for v in reference_euler((0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)), conv)]
+    [0.0, 0.0, 1.570796326795]
+
+    """
+    x, y, z, w = q
+    v = (x, y, z)
+    i, j, m, eps = conv.i, conv.j, conv.m, conv.eps
+    if conv.proper:
+        # w = cos B cos(A + C), q_i = cos B sin(A + C), q_j = sin B cos(A - C),
+        # eps q_m = sin B sin(A - C); half angles A, B, C of the intrinsic form.
+        hp = math.hypot(w, v[i])  # |cos B|
+        hm = math.hypot(v[j], v[m])  # |sin B|
+        b = 2.0 * math.atan2(hm, hp)
+        plus = math.atan2(v[i], w)  # A + C
+        minus = math.atan2(eps * v[m], v[j])  # A - C
+        locked_b = (0.0, math.pi)
+    else:
+        # With C' = eps C: w + q_j = (cos B + sin B) cos(A + C'),
+        # q_i + eps q_k = (cos B + sin B) sin(A + C'), w - q_j = (cos B - sin B) cos(A - C'),
+        # q_i - eps q_k = (cos B - sin B) sin(A - C').
+        hp = math.hypot(w + v[j], v[i] + eps * v[m])  # cos B + sin B
+        hm = math.hypot(w - v[j], v[i] - eps * v[m])  # cos B - sin B
+        b = 2.0 * math.atan((hp - hm) / (hp + hm))  # tan B = (hp - hm) / (hp + hm)
+        plus = math.atan2(v[i] + eps * v[m], w + v[j])  # A + C'
+        minus = math.atan2(v[i] - eps * v[m], w - v[j])  # A - C'
+        locked_b = (HALF_PI, -HALF_PI)
+    # At an exact lock only one of A + C, A - C is defined: the third named angle is set to 0.
+    sign = -1.0 if conv.extrinsic else 1.0
+    if hm <= EXACT_LOCK:
+        minus, b = sign * plus, locked_b[0]
+    elif hp <= EXACT_LOCK:
+        plus, b = sign * minus, locked_b[1]
+    first = plus + minus
+    third = plus - minus if conv.proper else eps * (plus - minus)
+    if conv.extrinsic:
+        first, third = third, first
+    return [_wrap(first), b, _wrap(third)]
+
+
+def _wrap(angle):
+    """Return an angle in (-pi, pi]."""
+    if angle > PI:
+        return angle - TAU
+    if angle <= -PI:
+        return angle + TAU
+    return angle
 
 
 # ---------------------------------------------------------------------------------------------
 # Arrays. The same formulas as above, vectorised; tests compare both on the same inputs.
 
-def to_quat_batch(arr, conv, degrees):
-    """(N, 3) Euler angles -> (N, 4) canonical unit quaternions."""
+def to_unit_quaternion_rows(arr, conv, degrees):
+    """Convert (N, 3) Euler angles to (N, 4) canonical unit quaternions."""
     if degrees:
-        arr = arr * D2R
+        arr = radians_rows(arr)
     a, b, c = arr[:, 0], arr[:, 1], arr[:, 2]
     if conv.extrinsic:
         a, c = c, a
-    proper, _, i, j, m, e = conv.plan
+    proper, _, i, j, m, e = conv.parts
     q = np.empty((arr.shape[0], 4))
-    # Same expressions, in the same order, as to_quat() above.
+    # The expressions of to_unit_quaternion(), vectorised.
     if proper:
         hb = 0.5 * b
         cb = np.cos(hb)
@@ -278,9 +210,9 @@ def to_quat_batch(arr, conv, degrees):
     return canonical_rows(q)
 
 
-def from_quat_batch(q, conv, degrees):
-    """(N, 4) unit quaternions -> (N, 3) Euler angles in range (the template's expressions)."""
-    proper, extrinsic, i, j, m, e = conv.plan
+def from_unit_quaternion_rows(q, conv, degrees):
+    """Convert (N, 4) unit quaternions to (N, 3) Euler angles in range (generated equations)."""
+    proper, extrinsic, i, j, m, e = conv.parts
     w = q[:, 3]
     qi = q[:, i]
     qj = q[:, j]
@@ -292,6 +224,7 @@ def from_quat_batch(q, conv, degrees):
         b = np.where(hm <= hp, 2.0 * t, 2.0 * (HALF_PI - t))
         plus = np.arctan2(qi, w)
         minus = np.arctan2(qm, qj)
+        locked_b = (0.0, PI)
     else:
         pr, pi_, mr, mi = w + qj, qi + qm, w - qj, qi - qm
         hp = np.sqrt(pr * pr + pi_ * pi_)
@@ -299,12 +232,14 @@ def from_quat_batch(q, conv, degrees):
         b = 2.0 * np.arctan((hp - hm) / (hp + hm))
         plus = np.arctan2(pi_, pr)
         minus = np.arctan2(mi, mr)
+        locked_b = (HALF_PI, -HALF_PI)
     if (np.minimum(hp, hm) <= EXACT_LOCK).any():  # rare: exact locks present
         lock_m = hm <= EXACT_LOCK
         lock_p = (hp <= EXACT_LOCK) & ~lock_m
         sgn = -1.0 if extrinsic else 1.0
         minus = np.where(lock_m, sgn * plus, minus)
         plus = np.where(lock_p, sgn * minus, plus)
+        b = np.where(lock_m, locked_b[0], np.where(lock_p, locked_b[1], b))
     out = np.empty((q.shape[0], 3))
     first, third = (out[:, 2], out[:, 0]) if extrinsic else (out[:, 0], out[:, 2])
     np.add(plus, minus, out=first)
@@ -323,13 +258,33 @@ def from_quat_batch(q, conv, degrees):
 
 
 # ---------------------------------------------------------------------------------------------
-# Euler-specific helpers of the public API.
+# Euler-specific functions of the public API.
 
-def _angles(angles, degrees):
-    a, b, c = clean(angles, 3, 'euler')
-    if degrees:
-        a, b, c = a * D2R, b * D2R, c * D2R
-    return a, b, c
+def _reduced(angles, degrees):
+    """
+    Return one triple of angles as plain floats, each reduced into [-pi, pi] or [-180, 180].
+
+    Degrees are reduced with remainder (exact); radians through sin and cos, which libm
+    reduces modulo 2 pi exactly for any finite angle.
+
+    """
+    out = []
+    for angle in clean(angles, 3, 'euler'):
+        if degrees:
+            angle = math.remainder(angle, 360.0)
+        elif not -PI <= angle <= PI:
+            angle = _atan2(_sin(angle), _cos(angle))
+        out.append(angle)
+    return out
+
+
+def _wrap_degrees(angle):
+    """Return an angle in degrees, within [-180, 360], in (-180, 180]."""
+    if angle > 180.0:
+        return angle - 360.0
+    if angle <= -180.0:
+        return angle + 360.0
+    return angle
 
 
 def is_gimbal_lock(angles, convention, *, degrees=False, tolerance=GIMBAL_LOCK_TOLERANCE):
@@ -343,7 +298,7 @@ def is_gimbal_lock(angles, convention, *, degrees=False, tolerance=GIMBAL_LOCK_T
     convention : str or None
         Any accepted spelling; None means the default ``sxyz``.
     degrees : bool
-        Angles are in degrees.
+        Angles are in degrees (True or False only).
     tolerance : float
         Radians (also when ``degrees`` is True). The lock is b = +-pi/2 (Tait-Bryan) or
         b in {0, pi} (proper Euler), modulo 2 pi.
@@ -354,13 +309,22 @@ def is_gimbal_lock(angles, convention, *, degrees=False, tolerance=GIMBAL_LOCK_T
         True when |cos b| (Tait-Bryan) or |sin b| (proper) <= sin(tolerance), i.e. b is within
         ``tolerance`` of a lock, for any b (not only the principal range).
 
+    Examples
+    --------
+    >>> is_gimbal_lock([0.3, 90.0, 0.0], 'sxyz', degrees=True)
+    True
+    >>> is_gimbal_lock([0.3, 89.0, 0.0], 'sxyz', degrees=True)
+    False
+
     """
-    conv = _conv(convention)
-    _, b, _ = _angles(angles, degrees)
-    try:
-        tol = float(tolerance)
-    except (TypeError, ValueError, OverflowError):
-        raise ConversionError('tolerance must be a number, got %r' % (tolerance,)) from None
+    conv = parse_convention(convention)
+    degrees = flag(degrees, 'degrees')
+    _, b, _ = _reduced(angles, degrees)
+    if degrees:
+        b *= D2R
+    if isinstance(tolerance, (bool, np.bool_)) or not isinstance(tolerance, numbers.Real):
+        raise ConversionError('tolerance must be a number, got %s' % describe(tolerance))
+    tol = float(tolerance)
     if not tol >= 0.0:
         raise ConversionError('tolerance must be >= 0, got %r' % (tolerance,))
     limit = _sin(min(tol, HALF_PI))
@@ -372,27 +336,22 @@ def euler_second_solution(angles, convention, *, degrees=False):
     """
     Return the other Euler triple describing the same rotation.
 
-    Tait-Bryan: (a + pi, pi - b, c + pi); proper Euler: (a + pi, -b, c + pi). The first and third
-    angles are wrapped into (-pi, pi]; the middle angle is *not* wrapped and lies outside the
+    Tait-Bryan: (a + pi, pi - b, c + pi); proper Euler: (a + pi, -b, c + pi). The input angles
+    are first reduced (exactly, for any finite size) into [-pi, pi]; the first and third
+    results are wrapped into (-pi, pi]; the middle one is *not* wrapped and lies outside the
     principal range when the input was inside it (that is what makes it the second solution).
     Degrees in and out when ``degrees`` is True.
 
+    Examples
+    --------
+    >>> euler_second_solution([0.0, 30.0, 90.0], 'sxyz', degrees=True)
+    [180.0, 150.0, -90.0]
+
     """
-    conv = _conv(convention)
-    a, b, c = _angles(angles, degrees)
-    a += PI
-    c += PI
-    b = -b if conv.proper else PI - b
-    a = math.remainder(a, TAU)
-    c = math.remainder(c, TAU)
-    if a <= -PI:
-        a += TAU
-    if c <= -PI:
-        c += TAU
+    conv = parse_convention(convention)
+    degrees = flag(degrees, 'degrees')
+    a, b, c = _reduced(angles, degrees)
     if degrees:
-        a, b, c = a * R2D, b * R2D, c * R2D
-        if a == -180.0:
-            a = 180.0
-        if c == -180.0:
-            c = 180.0
-    return [a, b, c]
+        return [_wrap_degrees(a + 180.0), -b if conv.proper else 180.0 - b,
+                _wrap_degrees(c + 180.0)]
+    return [_wrap(a + PI), -b if conv.proper else PI - b, _wrap(c + PI)]

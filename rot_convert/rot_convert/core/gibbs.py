@@ -12,20 +12,21 @@ still gets its large, accurate vector (|g| = 2e9). Inverse: q = (g, 1) / sqrt(1 
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import clean, normalize, normalize_rows
+from rot_convert.core.inputs import clean
+from rot_convert.core.quaternion import normalize, normalize_rows
 
 #: |w| below this (unit quaternion) means "180 degrees": no Gibbs vector exists.
 GIBBS_180_TOLERANCE = 1e-12
 
 
-def to_quat(values, conv, degrees):
-    """Gibbs vector (3 values) -> canonical unit quaternion (x, y, z, w)."""
+def to_unit_quaternion(values, conv, degrees):
+    """Convert a Gibbs vector (3 values) to a canonical unit quaternion (x, y, z, w)."""
     try:
         x, y, z = values
-        zero = x * 0.0 + y * 0.0 + z * 0.0  # 0.0 for finite numbers, nan otherwise
-        if zero != 0.0 or type(zero) is not float:  # numpy scalars: take the careful path
-            raise ValueError
     except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float
+            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
         x, y, z = clean(values, 3, 'rodrigues')
     return normalize(x, y, z, 1.0, 'rodrigues')
 
@@ -37,24 +38,24 @@ def _refuse(w):
         'mrp or quaternion instead' % (w, GIBBS_180_TOLERANCE))
 
 
-def from_quat(q, conv, degrees):
-    """Canonical unit quaternion -> [gx, gy, gz]; ConversionError at 180 degrees."""
+def from_unit_quaternion(q, conv, degrees):
+    """Convert a canonical unit quaternion to [gx, gy, gz]; ConversionError at 180 degrees."""
     w = q[3]
     if not abs(w) >= GIBBS_180_TOLERANCE:
         _refuse(w)
     return [q[0] / w, q[1] / w, q[2] / w]
 
 
-def to_quat_batch(arr, conv, degrees):
-    """(N, 3) Gibbs vectors -> (N, 4) canonical unit quaternions."""
+def to_unit_quaternion_rows(arr, conv, degrees):
+    """Convert (N, 3) Gibbs vectors to (N, 4) canonical unit quaternions."""
     q = np.empty((arr.shape[0], 4))
     q[:, :3] = arr
     q[:, 3] = 1.0
     return normalize_rows(q, 'rodrigues')
 
 
-def from_quat_batch(q, conv, degrees):
-    """(N, 4) canonical unit quaternions -> (N, 3) Gibbs vectors; error if any row is 180 deg."""
+def from_unit_quaternion_rows(q, conv, degrees):
+    """Convert (N, 4) canonical unit quaternions to (N, 3) Gibbs vectors; 180 deg is an error."""
     w = q[:, 3]
     bad = ~(np.abs(w) >= GIBBS_180_TOLERANCE)
     if bad.any():

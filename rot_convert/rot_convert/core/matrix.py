@@ -15,7 +15,8 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
+from rot_convert.core.inputs import clean
+from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows
 
 _sqrt = math.sqrt
 
@@ -57,34 +58,39 @@ def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22):
 
 
 def check_matrix(values):
-    """Validate 9 row-major values as a rotation matrix; return them as floats."""
+    """Validate 9 row-major values as a rotation matrix; return them as plain floats."""
     try:
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
-        err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
-        if not (err <= ORTHONORMAL_TOLERANCE and det > 0.0) or type(det) is not float:
-            raise ValueError
     except (TypeError, ValueError):
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')
+        r00 = None
+    if (type(r00) is float and type(r01) is float and type(r02) is float
+            and type(r10) is float and type(r11) is float and type(r12) is float
+            and type(r20) is float and type(r21) is float and type(r22) is float):
         err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
-        if not err <= ORTHONORMAL_TOLERANCE:
-            raise ConversionError(
-                'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
-                'use matrix_nearest_rotation() to repair it explicitly'
-                % (err, ORTHONORMAL_TOLERANCE)) from None
-        if not det > 0.0:
-            raise ConversionError('matrix has det = %.6g <= 0: a reflection, not a rotation'
-                                  % det) from None
+        if err <= ORTHONORMAL_TOLERANCE and det > 0.0:
+            return r00, r01, r02, r10, r11, r12, r20, r21, r22
+    # Anything else is cleaned into plain floats (numpy scalars never enter the arithmetic, so
+    # huge ones cannot make numpy warn) and checked again for the error message.
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')
+    err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
+    if not err <= ORTHONORMAL_TOLERANCE:
+        raise ConversionError(
+            'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
+            'use matrix_nearest_rotation() to repair it explicitly'
+            % (err, ORTHONORMAL_TOLERANCE))
+    if not det > 0.0:
+        raise ConversionError('matrix has det = %.6g <= 0: a reflection, not a rotation' % det)
     return r00, r01, r02, r10, r11, r12, r20, r21, r22
 
 
-def to_quat(values, conv, degrees):
-    """Rotation matrix (9 values, row-major) -> canonical unit quaternion (x, y, z, w)."""
+def to_unit_quaternion(values, conv, degrees):
+    """Convert a rotation matrix (9 values, row-major) to a canonical unit quaternion."""
     x, y, z, w = shepperd(*check_matrix(values))
     n = _sqrt(x * x + y * y + z * z + w * w)
     return canonical(x / n, y / n, z / n, w / n)
 
 
-def from_quat(q, conv, degrees):
+def from_unit_quaternion(q, conv, degrees):
     """Convert a unit quaternion (x, y, z, w) to 9 row-major matrix entries."""
     x, y, z, w = q
     xx, yy, zz, ww = x * x, y * y, z * z, w * w
@@ -138,16 +144,16 @@ def shepperd_rows(arr):
     return q
 
 
-def to_quat_batch(arr, conv, degrees):
-    """(N, 9) rotation matrices -> (N, 4) canonical unit quaternions."""
+def to_unit_quaternion_rows(arr, conv, degrees):
+    """Convert (N, 9) rotation matrices to (N, 4) canonical unit quaternions."""
     check_matrix_rows(arr)
     q = shepperd_rows(arr)
     q /= np.sqrt(sumsq_rows(q))[:, None]
     return canonical_rows(q)
 
 
-def from_quat_batch(q, conv, degrees):
-    """(N, 4) unit quaternions -> (N, 9) row-major matrices."""
+def from_unit_quaternion_rows(q, conv, degrees):
+    """Convert (N, 4) unit quaternions to (N, 9) row-major matrices."""
     x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
     out = np.empty((q.shape[0], 9))
     xx, yy, zz, ww = x * x, y * y, z * z, w * w

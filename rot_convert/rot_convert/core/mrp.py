@@ -11,7 +11,8 @@ import math
 
 import numpy as np
 
-from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
+from rot_convert.core.inputs import clean
+from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows
 
 _sqrt = math.sqrt
 
@@ -25,16 +26,16 @@ def _shadow(x, y, z):
     return ux * f, uy * f, uz * f
 
 
-def to_quat(values, conv, degrees):
-    """MRP (3 values) -> canonical unit quaternion (x, y, z, w)."""
+def to_unit_quaternion(values, conv, degrees):
+    """Convert MRPs (3 values) to a canonical unit quaternion (x, y, z, w)."""
     try:
         x, y, z = values
-        n2 = x * x + y * y + z * z
-        if n2 * 0.0 != 0.0 or type(n2) is not float:
-            raise ValueError
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float
+            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
         x, y, z = clean(values, 3, 'mrp')
-        n2 = x * x + y * y + z * z  # inf when huge: the shadow set below handles it
+    n2 = x * x + y * y + z * z  # inf when huge: the shadow set below handles it
     if not n2 <= 1.0:
         x, y, z = _shadow(x, y, z)
         n2 = x * x + y * y + z * z
@@ -43,14 +44,14 @@ def to_quat(values, conv, degrees):
     return canonical(x * t, y * t, z * t, (1.0 - n2) * d)
 
 
-def from_quat(q, conv, degrees):
-    """Canonical unit quaternion -> [px, py, pz] with |p| <= 1."""
+def from_unit_quaternion(q, conv, degrees):
+    """Convert a canonical unit quaternion to [px, py, pz] with |p| <= 1."""
     d = 1.0 + q[3]
     return [q[0] / d, q[1] / d, q[2] / d]
 
 
-def to_quat_batch(arr, conv, degrees):
-    """(N, 3) MRPs -> (N, 4) canonical unit quaternions."""
+def to_unit_quaternion_rows(arr, conv, degrees):
+    """Convert (N, 3) MRPs to (N, 4) canonical unit quaternions."""
     p = arr
     with np.errstate(over='ignore', invalid='ignore'):
         n2 = sumsq_rows(p)
@@ -70,6 +71,6 @@ def to_quat_batch(arr, conv, degrees):
     return canonical_rows(q)
 
 
-def from_quat_batch(q, conv, degrees):
-    """(N, 4) canonical unit quaternions -> (N, 3) MRPs."""
+def from_unit_quaternion_rows(q, conv, degrees):
+    """Convert (N, 4) canonical unit quaternions to (N, 3) MRPs."""
     return q[:, :3] / (1.0 + q[:, 3])[:, None]

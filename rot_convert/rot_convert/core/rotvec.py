@@ -5,8 +5,10 @@ Output norm is in [0, pi] (radians) or [0, 180] (degrees=True; the magnitude is 
 Input of any norm is accepted (the angle is taken modulo 2 pi). The half angle h = |v| / 2 is
 computed from v / 2 (rescaled by its largest component if the squares would overflow), so it
 never overflows; for h < 1e-4, sin(h) / h uses the series 1 - h^2/6 (truncation error below
-1e-18). The inverse uses theta = 2 atan2(|xyz|, w), accurate at every angle including near 0 and
-180 degrees. Single and array code evaluate the same expressions in the same order.
+1e-18). In degrees, a magnitude of 360 or more is first reduced exactly modulo 360 (see
+:mod:`rot_convert.core.angles`); the magnitude itself is the rounded norm of the components
+(exact for a vector along an axis), in degrees as in radians. The inverse uses
+theta = 2 atan2(|xyz|, w), accurate at every angle including near 0 and 180 degrees.
 
 """
 
@@ -14,28 +16,51 @@ import math
 
 import numpy as np
 
-from rot_convert.core.quaternion import canonical, canonical_rows, clean, sumsq_rows
+from rot_convert.core.angles import D2R, R2D
+from rot_convert.core.inputs import clean
+from rot_convert.core.quaternion import (
+    canonical,
+    canonical_rows,
+    sin_half,
+    sin_half_rows,
+    sumsq_rows,
+)
 
 _sqrt = math.sqrt
-_hypot = math.hypot
+_fmod = math.fmod
 _sin = math.sin
 _cos = math.cos
 _atan2 = math.atan2
-D2R = math.pi / 180.0
-R2D = 180.0 / math.pi
 SERIES_BELOW = 1e-4
 
 
-def to_quat(values, conv, degrees):
+def _reduce_degrees(x, y, z):
+    """Return (x, y, z) scaled so that the magnitude (degrees) is reduced modulo 360."""
+    big = max(abs(x), abs(y), abs(z))
+    if big <= 180.0:  # |v| < 360: nothing to reduce
+        return x, y, z
+    ux, uy, uz = x / big, y / big, z / big
+    nu = _sqrt(ux * ux + uy * uy + uz * uz)  # as the rows code: huge results hinge on its ulp
+    theta = big * nu
+    if theta < math.inf:
+        reduced = _fmod(theta, 360.0)
+    else:  # |v| beyond the float range: its rounding (2e292 degrees) exceeds a turn anyway
+        reduced = _fmod(_fmod(big, 360.0) * nu, 360.0)
+    f = reduced / nu
+    return ux * f, uy * f, uz * f
+
+
+def to_unit_quaternion(values, conv, degrees):
     """Convert a rotation vector (3 values) to a canonical unit quaternion (x, y, z, w)."""
     try:
         x, y, z = values
-        zero = x * 0.0 + y * 0.0 + z * 0.0  # 0.0 for finite numbers, nan otherwise
-        if zero != 0.0 or type(zero) is not float:  # numpy scalars: take the careful path
-            raise ValueError
     except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float
+            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
         x, y, z = clean(values, 3, 'rotation_vector')
     if degrees:
+        x, y, z = _reduce_degrees(x, y, z)
         x, y, z = x * D2R, y * D2R, z * D2R
     hx, hy, hz = 0.5 * x, 0.5 * y, 0.5 * z
     h2 = hx * hx + hy * hy + hz * hz
@@ -53,18 +78,10 @@ def to_quat(values, conv, degrees):
     return canonical(x * k, y * k, z * k, 1.0 - 0.5 * h2 + h2 * h2 / 24.0)
 
 
-def _sin_half(x, y, z):
-    """|xyz| of a unit quaternion: sqrt of the sum of squares, hypot when it would underflow."""
-    s2 = x * x + y * y + z * z
-    if s2 < 1e-300:
-        return _hypot(x, y, z)
-    return _sqrt(s2)
-
-
-def from_quat(q, conv, degrees):
+def from_unit_quaternion(q, conv, degrees):
     """Convert a canonical unit quaternion to [vx, vy, vz] with |v| <= pi."""
     x, y, z, w = q
-    s = _sin_half(x, y, z)
+    s = sin_half(x, y, z)
     if s == 0.0:
         return [0.0, 0.0, 0.0]
     f = 2.0 * _atan2(s, w) / s
@@ -73,9 +90,28 @@ def from_quat(q, conv, degrees):
     return [x * f, y * f, z * f]
 
 
-def to_quat_batch(arr, conv, degrees):
+def _reduce_degrees_rows(v):
+    """Return (N, 3) rotation vectors in degrees with magnitudes reduced modulo 360."""
+    big = np.max(np.abs(v), axis=1)
+    far = big > 180.0
+    if not far.any():
+        return v
+    v = v.copy()
+    sub = v[far]
+    u = sub / big[far, None]
+    nu = np.sqrt(sumsq_rows(u))
+    with np.errstate(over='ignore'):
+        theta = big[far] * nu
+    finite = np.isfinite(theta)
+    reduced = np.where(finite, np.fmod(np.where(finite, theta, 1.0), 360.0),
+                       np.fmod(np.fmod(big[far], 360.0) * nu, 360.0))
+    v[far] = u * (reduced / nu)[:, None]
+    return v
+
+
+def to_unit_quaternion_rows(arr, conv, degrees):
     """Convert (N, 3) rotation vectors to (N, 4) canonical unit quaternions."""
-    v = arr * D2R if degrees else arr
+    v = _reduce_degrees_rows(arr) * D2R if degrees else arr
     half = 0.5 * v
     with np.errstate(over='ignore', divide='ignore', invalid='ignore'):
         h2 = sumsq_rows(half)
@@ -94,19 +130,7 @@ def to_quat_batch(arr, conv, degrees):
     return canonical_rows(q)
 
 
-def sin_half_rows(q):
-    """Row-wise |xyz| of unit quaternions, as _sin_half() computes it."""
-    xyz = q[:, :3]
-    s2 = sumsq_rows(xyz)
-    s = np.sqrt(s2)
-    tiny = s2 < 1e-300
-    if tiny.any():
-        sub = xyz[tiny]
-        s[tiny] = np.hypot(np.hypot(sub[:, 0], sub[:, 1]), sub[:, 2])
-    return s
-
-
-def from_quat_batch(q, conv, degrees):
+def from_unit_quaternion_rows(q, conv, degrees):
     """Convert (N, 4) canonical unit quaternions to (N, 3) rotation vectors."""
     s = sin_half_rows(q)
     with np.errstate(divide='ignore', invalid='ignore'):

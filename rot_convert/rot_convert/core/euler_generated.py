@@ -1,0 +1,2300 @@
+"""
+Quaternion -> Euler angles, one function per convention (GENERATED: do not edit).
+
+Written by :mod:`rot_convert.core.euler_generator` from the equations in
+:mod:`rot_convert.core.euler`; ``test_core_euler.py`` regenerates this file and fails if it
+differs. Each convention ``name`` has two functions:
+
+- ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
+- ``_raw_<name>(q, degrees)``: from any 4 values, normalised here; anything unusual (not four
+  plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
+  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
+  ConversionError.
+
+:data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold them in
+:attr:`Convention.index` order.
+
+"""
+
+import math
+
+from rot_convert.core.quaternion import canonical, to_unit_quaternion
+
+_atan = math.atan
+_atan2 = math.atan2
+_hypot = math.hypot
+_sqrt = math.sqrt
+_PI = math.pi
+_TAU = 2.0 * math.pi
+_HALF_PI = 0.5 * math.pi
+_R2D = 180.0 / math.pi
+
+#: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact: 4 ulp of
+#: 1, so b within about 1.8e-15 rad of the lock.
+EXACT_LOCK = 4.0 * 2.220446049250313e-16
+
+
+def _unit_sxyz(q, degrees):
+    """Return [a, b, c] (sxyz, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + y
+    pi_ = z - x
+    mr = w - y
+    mi = z + x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_sxyz(q, degrees):
+    """Return [a, b, c] (sxyz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + y
+    pi_ = z - x
+    mr = w - y
+    mi = z + x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rxyz(q, degrees):
+    """Return [a, b, c] (rxyz, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + y
+    pi_ = x + z
+    mr = w - y
+    mi = x - z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rxyz(q, degrees):
+    """Return [a, b, c] (rxyz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + y
+    pi_ = x + z
+    mr = w - y
+    mi = x - z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_sxzy(q, degrees):
+    """Return [a, b, c] (sxzy, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + z
+    pi_ = y + x
+    mr = w - z
+    mi = y - x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_sxzy(q, degrees):
+    """Return [a, b, c] (sxzy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + z
+    pi_ = y + x
+    mr = w - z
+    mi = y - x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rxzy(q, degrees):
+    """Return [a, b, c] (rxzy, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + z
+    pi_ = x - y
+    mr = w - z
+    mi = x + y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rxzy(q, degrees):
+    """Return [a, b, c] (rxzy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + z
+    pi_ = x - y
+    mr = w - z
+    mi = x + y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_syxz(q, degrees):
+    """Return [a, b, c] (syxz, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + x
+    pi_ = z + y
+    mr = w - x
+    mi = z - y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_syxz(q, degrees):
+    """Return [a, b, c] (syxz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + x
+    pi_ = z + y
+    mr = w - x
+    mi = z - y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_ryxz(q, degrees):
+    """Return [a, b, c] (ryxz, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + x
+    pi_ = y - z
+    mr = w - x
+    mi = y + z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_ryxz(q, degrees):
+    """Return [a, b, c] (ryxz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + x
+    pi_ = y - z
+    mr = w - x
+    mi = y + z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_syzx(q, degrees):
+    """Return [a, b, c] (syzx, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + z
+    pi_ = x - y
+    mr = w - z
+    mi = x + y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_syzx(q, degrees):
+    """Return [a, b, c] (syzx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + z
+    pi_ = x - y
+    mr = w - z
+    mi = x + y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_ryzx(q, degrees):
+    """Return [a, b, c] (ryzx, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + z
+    pi_ = y + x
+    mr = w - z
+    mi = y - x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_ryzx(q, degrees):
+    """Return [a, b, c] (ryzx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + z
+    pi_ = y + x
+    mr = w - z
+    mi = y - x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_szxy(q, degrees):
+    """Return [a, b, c] (szxy, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + x
+    pi_ = y - z
+    mr = w - x
+    mi = y + z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_szxy(q, degrees):
+    """Return [a, b, c] (szxy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + x
+    pi_ = y - z
+    mr = w - x
+    mi = y + z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rzxy(q, degrees):
+    """Return [a, b, c] (rzxy, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + x
+    pi_ = z + y
+    mr = w - x
+    mi = z - y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rzxy(q, degrees):
+    """Return [a, b, c] (rzxy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + x
+    pi_ = z + y
+    mr = w - x
+    mi = z - y
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_szyx(q, degrees):
+    """Return [a, b, c] (szyx, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + y
+    pi_ = x + z
+    mr = w - y
+    mi = x - z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_szyx(q, degrees):
+    """Return [a, b, c] (szyx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + y
+    pi_ = x + z
+    mr = w - y
+    mi = x - z
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = -_HALF_PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rzyx(q, degrees):
+    """Return [a, b, c] (rzyx, Tait-Bryan) of a canonical unit quaternion."""
+    x, y, z, w = q
+    pr = w + y
+    pi_ = z - x
+    mr = w - y
+    mi = z + x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rzyx(q, degrees):
+    """Return [a, b, c] (rzyx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    pr = w + y
+    pi_ = z - x
+    mr = w - y
+    mi = z + x
+    hp = _sqrt(pr * pr + pi_ * pi_)
+    hm = _sqrt(mr * mr + mi * mi)
+    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    plus = _atan2(pi_, pr)
+    minus = _atan2(mi, mr)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = _HALF_PI
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = -_HALF_PI
+    a = plus + minus
+    c = minus - plus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_sxyx(q, degrees):
+    """Return [a, b, c] (sxyx, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = z
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_sxyx(q, degrees):
+    """Return [a, b, c] (sxyx, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = z
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rxyx(q, degrees):
+    """Return [a, b, c] (rxyx, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = z
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rxyx(q, degrees):
+    """Return [a, b, c] (rxyx, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = z
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_sxzx(q, degrees):
+    """Return [a, b, c] (sxzx, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -y
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_sxzx(q, degrees):
+    """Return [a, b, c] (sxzx, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -y
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rxzx(q, degrees):
+    """Return [a, b, c] (rxzx, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -y
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rxzx(q, degrees):
+    """Return [a, b, c] (rxzx, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -y
+    hp = _sqrt(w * w + x * x)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(x, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_syxy(q, degrees):
+    """Return [a, b, c] (syxy, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -z
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_syxy(q, degrees):
+    """Return [a, b, c] (syxy, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -z
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_ryxy(q, degrees):
+    """Return [a, b, c] (ryxy, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -z
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_ryxy(q, degrees):
+    """Return [a, b, c] (ryxy, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -z
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_syzy(q, degrees):
+    """Return [a, b, c] (syzy, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = x
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_syzy(q, degrees):
+    """Return [a, b, c] (syzy, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = x
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_ryzy(q, degrees):
+    """Return [a, b, c] (ryzy, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = x
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_ryzy(q, degrees):
+    """Return [a, b, c] (ryzy, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = x
+    hp = _sqrt(w * w + y * y)
+    hm = _sqrt(z * z + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(y, w)
+    minus = _atan2(qm, z)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_szxz(q, degrees):
+    """Return [a, b, c] (szxz, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = y
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_szxz(q, degrees):
+    """Return [a, b, c] (szxz, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = y
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rzxz(q, degrees):
+    """Return [a, b, c] (rzxz, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = y
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rzxz(q, degrees):
+    """Return [a, b, c] (rzxz, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = y
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(x * x + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, x)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_szyz(q, degrees):
+    """Return [a, b, c] (szyz, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -x
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_szyz(q, degrees):
+    """Return [a, b, c] (szyz, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -x
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = -plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = -minus
+        b = _PI
+    c = plus + minus
+    a = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _unit_rzyz(q, degrees):
+    """Return [a, b, c] (rzyz, proper) of a canonical unit quaternion."""
+    x, y, z, w = q
+    qm = -x
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+def _raw_rzyz(q, degrees):
+    """Return [a, b, c] (rzyz, proper) of any 4 values (x, y, z, w)."""
+    try:
+        x, y, z, w = q
+    except (TypeError, ValueError):
+        x = None
+    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+    n = _hypot(x, y, z, w)
+    if not 1e-300 < n < 1e300:
+        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
+    if not w > 0.0:
+        x, y, z, w = canonical(x, y, z, w)
+    qm = -x
+    hp = _sqrt(w * w + z * z)
+    hm = _sqrt(y * y + qm * qm)
+    if hm <= hp:
+        b = 2.0 * _atan(hm / hp)
+    else:
+        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+    plus = _atan2(z, w)
+    minus = _atan2(qm, y)
+    if hm <= EXACT_LOCK:
+        minus = plus
+        b = 0.0
+    elif hp <= EXACT_LOCK:
+        plus = minus
+        b = _PI
+    a = plus + minus
+    c = plus - minus
+    if a > _PI:
+        a -= _TAU
+    elif a <= -_PI:
+        a += _TAU
+    if c > _PI:
+        c -= _TAU
+    elif c <= -_PI:
+        c += _TAU
+    if degrees:
+        a *= _R2D
+        b *= _R2D
+        c *= _R2D
+        if a == -180.0:
+            a = 180.0
+        if c == -180.0:
+            c = 180.0
+    return [a, b, c]
+
+
+#: Per Convention.index: the ``_unit_<name>`` functions.
+FROM_UNIT_QUATERNION = (
+    _unit_sxyz,
+    _unit_rxyz,
+    _unit_sxzy,
+    _unit_rxzy,
+    _unit_syxz,
+    _unit_ryxz,
+    _unit_syzx,
+    _unit_ryzx,
+    _unit_szxy,
+    _unit_rzxy,
+    _unit_szyx,
+    _unit_rzyx,
+    _unit_sxyx,
+    _unit_rxyx,
+    _unit_sxzx,
+    _unit_rxzx,
+    _unit_syxy,
+    _unit_ryxy,
+    _unit_syzy,
+    _unit_ryzy,
+    _unit_szxz,
+    _unit_rzxz,
+    _unit_szyz,
+    _unit_rzyz,
+)
+
+
+#: Per Convention.index: the ``_raw_<name>`` functions.
+FROM_RAW_QUATERNION = (
+    _raw_sxyz,
+    _raw_rxyz,
+    _raw_sxzy,
+    _raw_rxzy,
+    _raw_syxz,
+    _raw_ryxz,
+    _raw_syzx,
+    _raw_ryzx,
+    _raw_szxy,
+    _raw_rzxy,
+    _raw_szyx,
+    _raw_rzyx,
+    _raw_sxyx,
+    _raw_rxyx,
+    _raw_sxzx,
+    _raw_rxzx,
+    _raw_syxy,
+    _raw_ryxy,
+    _raw_syzy,
+    _raw_ryzy,
+    _raw_szxz,
+    _raw_rzxz,
+    _raw_szyz,
+    _raw_rzyz,
+)
