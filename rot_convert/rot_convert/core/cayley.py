@@ -4,31 +4,35 @@ Cayley's formula in n dimensions: skew-symmetric S <-> rotation R.
     S = (R - I)(R + I)^-1        R = (I - S)^-1 (I + S)        (seed Eqs. 1.9, 1.10)
 
 Any real n x n skew S gives a rotation (I - S is always invertible since S has imaginary
-eigenvalues). The inverse needs R + I invertible: it fails exactly when R has eigenvalue -1 (a
+eigenvalues). For n = 2 and n = 3 the rotation is computed in closed form from the angle
+2 atan(s) or the Gibbs vector (exact for skew matrices of any finite size); for n >= 4 by a
+linear solve, scaled so that huge entries cannot overflow, which loses digits in proportion to
+||S|| (a result that is not orthonormal within ORTHONORMAL_TOLERANCE is refused). The inverse needs R + I invertible: it fails exactly when R has eigenvalue -1 (a
 half turn in some plane; for n = 3 a 180-degree rotation). In 3-D, S is the cross-product matrix
 of the Gibbs vector g = n tan(theta / 2): S = [[0, -gz, gy], [gz, 0, -gx], [-gy, gx, 0]].
 
 """
 
+import math
+
 import numpy as np
 
+from rot_convert.core import matrix as matrix_module
 from rot_convert.core.errors import ConversionError
 from rot_convert.core.gibbs import GIBBS_180_TOLERANCE
+from rot_convert.core.inputs import float_array
 from rot_convert.core.matrix import ORTHONORMAL_TOLERANCE
+from rot_convert.core.quaternion import normalize
 
 #: Relative tolerance on ||S + S^T|| for accepting a matrix as skew-symmetric.
 SKEW_TOLERANCE = 1e-9
 
 
 def _square(matrix, what):
-    try:
-        arr = np.array(matrix, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ConversionError('%s must be a square n x n array of numbers' % what) from None
+    """Return a finite square float array (ConversionError otherwise)."""
+    arr = np.array(float_array(matrix, what, 'a square n x n array of numbers'))
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or arr.shape[0] < 1:
         raise ConversionError('%s must be square n x n, got shape %s' % (what, arr.shape))
-    if not np.isfinite(arr).all():
-        raise ConversionError('%s contains non-finite values' % what)
     return arr
 
 
@@ -36,26 +40,55 @@ def cayley_from_skew(skew):
     """
     Return the rotation R = (I - S)^-1 (I + S) of an n x n skew-symmetric matrix S.
 
-    Raises ConversionError if S is not square, finite and skew-symmetric (||S + S^T|| within
+    Raise ConversionError if S is not square, finite and skew-symmetric (||S + S^T|| within
     SKEW_TOLERANCE relative to max(1, ||S||)).
+
+    >>> cayley_from_skew([[0.0, -1.0], [1.0, 0.0]]).round(12).tolist()  # 2 atan(1) = 90 deg
+    [[0.0, -1.0], [1.0, 0.0]]
 
     """
     s = _square(skew, 'skew')
-    asym = np.linalg.norm(s + s.T)
-    if not asym <= SKEW_TOLERANCE * max(1.0, np.linalg.norm(s)):
-        raise ConversionError('skew matrix is not skew-symmetric: ||S + S^T|| = %.3g' % asym)
-    s = 0.5 * (s - s.T)
-    eye = np.eye(len(s))
-    return np.linalg.solve(eye - s, eye + s)
+    n = len(s)
+    scale = max(1.0, float(np.abs(s).max()))
+    u = s / scale  # entries <= 1: the norms below cannot overflow
+    asym = np.linalg.norm(u + u.T)
+    if not asym <= SKEW_TOLERANCE * max(1.0 / scale, float(np.linalg.norm(u))):
+        raise ConversionError('skew matrix is not skew-symmetric: ||S + S^T|| = %.3g'
+                              % (asym * scale))
+    s = 0.5 * s - 0.5 * s.T
+    if n == 1:
+        return np.ones((1, 1))
+    if n == 2:
+        angle = 2.0 * math.atan(s[1, 0])
+        c, si = math.cos(angle), math.sin(angle)
+        return np.array([[c, -si], [si, c]])
+    if n == 3:  # S is the cross-product matrix of the Gibbs vector g
+        q = normalize(s[2, 1], s[0, 2], s[1, 0], 1.0, 'skew')
+        return np.reshape(matrix_module.from_unit_quaternion(q, None, False), (3, 3))
+    eye = np.eye(n)
+    with np.errstate(all='ignore'):
+        try:  # (I - S)^-1 (I + S) = (I/c - S/c)^-1 (I/c + S/c)
+            r = np.linalg.solve(eye / scale - s / scale, eye / scale + s / scale)
+        except np.linalg.LinAlgError:
+            r = None
+        ok = r is not None and np.isfinite(r).all() \
+            and np.linalg.norm(r.T @ r - eye) <= ORTHONORMAL_TOLERANCE
+    if not ok:
+        raise ConversionError('skew matrix too large for an accurate %d-D Cayley transform '
+                              '(max |S| = %.3g)' % (n, scale))
+    return r
 
 
 def cayley_to_skew(rotation):
     """
     Return S = (R - I)(R + I)^-1 for an n x n rotation R.
 
-    Raises ConversionError if R is not orthonormal with det > 0 (ORTHONORMAL_TOLERANCE), or if
+    Raise ConversionError if R is not orthonormal with det > 0 (ORTHONORMAL_TOLERANCE), or if
     R + I is singular (smallest singular value < 2 * GIBBS_180_TOLERANCE; R has eigenvalue -1,
     e.g. a 180-degree rotation in 3-D), where no skew matrix exists.
+
+    >>> cayley_to_skew([[0.0, -1.0], [1.0, 0.0]]).round(12).tolist()
+    [[0.0, -1.0], [1.0, 0.0]]
 
     """
     r = _square(rotation, 'rotation')

@@ -97,9 +97,11 @@ def clean(values, count, what):
     return tuple(out)
 
 
-def float_array(values, what):
+def float_array(values, what, expected='numbers'):
     """
     Return values of any shape as a finite float64 ndarray, or raise ConversionError.
+
+    ``expected`` says what the values should be, for the message.
 
     >>> float_array([[1, 2], [3, 4.5]], 'points').tolist()
     [[1.0, 2.0], [3.0, 4.5]]
@@ -108,7 +110,7 @@ def float_array(values, what):
     try:
         arr = _float64(values)
     except (TypeError, ValueError, OverflowError) as exc:
-        raise ConversionError('%s must be numbers (%s)' % (what, exc)) from None
+        raise ConversionError('%s must be %s (%s)' % (what, expected, exc)) from None
     if not np.isfinite(arr).all():
         raise ConversionError('%s contains non-finite values' % what)
     return arr

@@ -10,20 +10,23 @@ import math
 
 import numpy as np
 
-from rot_convert.core.errors import ConversionError
-from rot_convert.core.quaternion import canonical, clean, normalize
+from rot_convert.core.angles import R2D
+from rot_convert.core.errors import ConversionError, describe
+from rot_convert.core.inputs import clean, flag, float_array, is_real_number
+from rot_convert.core.quaternion import canonical, normalize
 
 _hypot = math.hypot
 _atan2 = math.atan2
-R2D = 180.0 / math.pi
 
 
 def _unit(q, what='quaternion'):
+    """Return q as a canonical unit quaternion (ConversionError for bad input)."""
     x, y, z, w = clean(q, 4, what)
     return normalize(x, y, z, w, what)
 
 
 def _mul(a, b):
+    """Return the Hamilton product a * b of two quaternions (x, y, z, w)."""
     ax, ay, az, aw = a
     bx, by, bz, bw = b
     return (aw * bx + ax * bw + ay * bz - az * by,
@@ -36,7 +39,10 @@ def quaternion_multiply(q1, q2):
     """
     Compose two rotations: q1 * q2 (Hamilton product), i.e. R(q1) R(q2).
 
-    The result rotates by q2 first, then by q1. Returns a canonical unit [x, y, z, w].
+    The result rotates by q2 first, then by q1. Return a canonical unit [x, y, z, w].
+
+    >>> [round(v, 12) for v in quaternion_multiply([0, 0, 1, 1], [0, 0, 1, 1])]  # 90 + 90 deg
+    [0.0, 0.0, 1.0, 0.0]
 
     """
     x, y, z, w = _mul(_unit(q1, 'q1'), _unit(q2, 'q2'))
@@ -44,7 +50,13 @@ def quaternion_multiply(q1, q2):
 
 
 def quaternion_inverse(q):
-    """Return the inverse rotation (the conjugate) as a canonical unit [x, y, z, w]."""
+    """
+    Return the inverse rotation (the conjugate) as a canonical unit [x, y, z, w].
+
+    >>> quaternion_inverse([0.0, 0.0, 0.6, 0.8])
+    [-0.0, -0.0, -0.6, 0.8]
+
+    """
     x, y, z, w = _unit(q)
     return list(canonical(-x, -y, -z, w))
 
@@ -58,42 +70,61 @@ def quaternion_apply(q, vectors):
     q : sequence of 4 floats
         [x, y, z, w], any non-zero norm.
     vectors : sequence of 3 floats, or (N, 3) array-like
-        One vector (returns a list) or N vectors as rows (returns an (N, 3) array).
+        One vector (returns a list) or N vectors as rows (returns an (N, 3) array). Vectors of
+        any finite size are rotated without overflow; a result beyond the float range (only
+        possible for components near 1.8e308) is a ConversionError.
+
+    Examples
+    --------
+    >>> [round(v, 12) for v in quaternion_apply([0, 0, 1, 1], [1.0, 0.0, 0.0])]
+    [0.0, 1.0, 0.0]
 
     """
     x, y, z, w = _unit(q)
-    try:
-        arr = np.asarray(vectors, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ConversionError('vectors must be 3 numbers or an (N, 3) array, got %r'
-                              % (vectors,)) from None
+    arr = float_array(vectors, 'vectors', '3 numbers or an (N, 3) array')
     if arr.ndim not in (1, 2) or arr.shape[-1] != 3:
         raise ConversionError('vectors must have shape (3,) or (N, 3), got %s' % (arr.shape,))
-    if not np.isfinite(arr).all():
-        raise ConversionError('vectors contain non-finite values')
+    rows = np.atleast_2d(arr)
+    # Rotate v / s, s = the row's largest |component|: the cross products cannot overflow.
+    scale = np.max(np.abs(rows), axis=1, keepdims=True) if len(rows) else np.ones((0, 1))
+    scale[scale == 0.0] = 1.0
+    v = rows / scale
     u = np.array([x, y, z])
-    t = 2.0 * np.cross(u, arr)
-    out = arr + w * t + np.cross(u, t)
+    t = 2.0 * np.cross(u, v)
+    with np.errstate(over='ignore'):
+        out = (v + w * t + np.cross(u, t)) * scale
+    _check_finite(out, 'rotated vectors')
     if arr.ndim == 1:
-        return [float(v) for v in out]
+        return [float(value) for value in out[0]]
     return out
+
+
+def _check_finite(out, what):
+    """Raise ConversionError when a result left the float range."""
+    if not np.isfinite(out).all():
+        raise ConversionError('%s exceed the float range (|value| > 1.8e308)' % what)
 
 
 def quaternion_slerp(q0, q1, t):
     """
     Spherical linear interpolation from q0 (t = 0) to q1 (t = 1) along the shorter arc.
 
-    Any finite t is accepted (outside [0, 1] extrapolates). Returns a canonical unit
+    Any finite t is accepted (outside [0, 1] extrapolates). Return a canonical unit
     [x, y, z, w]. The arc angle is 2 atan2(|q0 - q1|, |q0 + q1|) (accurate at small angles);
     below 1e-12 rad plain normalised linear interpolation is used.
+
+    >>> [round(v, 12) for v in quaternion_slerp([0, 0, 0, 1], [0, 0, 1, 0], 0.5)]
+    [0.0, 0.0, 0.707106781187, 0.707106781187]
 
     """
     a = _unit(q0, 'q0')
     b = _unit(q1, 'q1')
+    if not is_real_number(t):
+        raise ConversionError('t must be a number, got %s' % describe(t))
     try:
         t = float(t)
     except (TypeError, ValueError, OverflowError):
-        raise ConversionError('t must be a number, got %r' % (t,)) from None
+        raise ConversionError('t must be a finite number, got %s' % describe(t)) from None
     if not math.isfinite(t):
         raise ConversionError('t must be finite, got %r' % t)
     if sum(p * r for p, r in zip(a, b, strict=True)) < 0.0:
@@ -115,9 +146,13 @@ def quaternion_angle(q1, q2, *, degrees=False):
     Return the angle of the rotation taking q1 to q2 (the geodesic distance), in [0, pi].
 
     Computed as 4 atan2(|q1 - q2|, |q1 + q2|) with the signs aligned, accurate also for tiny
-    angles (no acos). Radians unless ``degrees``.
+    angles (no acos). Radians unless ``degrees`` (True or False only).
+
+    >>> round(quaternion_angle([0, 0, 0, 1], [0, 0, 1, 1], degrees=True), 9)
+    90.0
 
     """
+    degrees = flag(degrees, 'degrees')
     a = _unit(q1, 'q1')
     b = _unit(q2, 'q2')
     if sum(p * r for p, r in zip(a, b, strict=True)) < 0.0:
@@ -137,15 +172,13 @@ def matrix_nearest_rotation(matrix):
     Accepts 9 values or a 3x3 nested sequence; raises ConversionError for non-finite or
     rank-deficient (rank < 2) input, where the nearest rotation is not unique.
 
+    >>> matrix_nearest_rotation([2, 0, 0, 0, 2, 0, 0, 0, 2])
+    [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+
     """
-    try:
-        arr = np.asarray(matrix, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        raise ConversionError('matrix must be 9 numbers or 3x3, got %r' % (matrix,)) from None
+    arr = float_array(matrix, 'matrix', '9 numbers or 3x3')
     if arr.size != 9 or arr.ndim not in (1, 2):
         raise ConversionError('matrix must have 9 values (or 3x3), got shape %s' % (arr.shape,))
-    if not np.isfinite(arr).all():
-        raise ConversionError('matrix contains non-finite values')
     m = arr.reshape(3, 3)
     scale = np.abs(m).max()
     if scale == 0.0:
