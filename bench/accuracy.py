@@ -13,6 +13,10 @@ API), so the figures sit side by side:
 
 - lock: Euler angles within 1e-3 .. 1e-12 rad of gimbal lock (and exactly at it), all 24
   conventions, random first and third angles;
+- lock sweep: quaternions whose middle angle is 1e-17 .. 1e-11 rad from the lock (61
+  distances, both sides, both locks, random first and third angles), built in longdouble and
+  rounded once, so distances below the float spacing of pi/2 exist; quaternion -> Euler ->
+  matrix through the single and the array path (issue 12, the band where angles are snapped);
 - tiny: rotations by 1e-9 and 1e-12 rad (Euler angles of that size, and rotation vectors);
 - half turn: rotations within 0, 1e-12, 1e-9, 1e-6 rad of 180 degrees about random axes.
 """
@@ -172,6 +176,69 @@ def lock_set(spelling, rng, per_distance=20):
     return np.vstack(rows)
 
 
+PI_LD = np.arctan(LD(1)) * 4
+
+
+def _quat_ld(axis, t):
+    q = np.zeros((len(t), 4), dtype=LD)
+    q[:, 'xyz'.index(axis)] = np.sin(t / 2)
+    q[:, 3] = np.cos(t / 2)
+    return q
+
+
+def _qmul_ld(a, b):
+    ax, ay, az, aw = a.T
+    bx, by, bz, bw = b.T
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz],
+                    axis=1)
+
+
+def sweep_set(spelling, rng, per=10, distances=np.logspace(-17, -11, 61)):
+    """Quaternions (float64) of Euler triples with b = lock +- d, d in 1e-17 .. 1e-11 rad."""
+    conv = parse_convention(spelling)
+    seq = conv.name[1:]
+    locks = [LD(0), PI_LD] if conv.proper else [PI_LD / 2, -PI_LD / 2]
+    out = []
+    for lock in locks:
+        for d in distances:
+            for sign in (-1, 1):
+                a = rng.uniform(-math.pi, math.pi, per).astype(LD)
+                c = rng.uniform(-math.pi, math.pi, per).astype(LD)
+                b = np.full(per, lock + sign * LD(d))
+                qs = [_quat_ld(seq[k], t) for k, t in enumerate((a, b, c))]
+                if conv.extrinsic:
+                    q = _qmul_ld(_qmul_ld(qs[2], qs[1]), qs[0])
+                else:
+                    q = _qmul_ld(_qmul_ld(qs[0], qs[1]), qs[2])
+                out.append(q.astype(float))
+    return np.vstack(out)
+
+
+def ours_sweep_round_trip(q, spelling):
+    """Quaternion -> Euler -> matrix, worst of the array path and the single path."""
+    e = convert(q, 'quaternion', 'euler', to_convention=spelling)
+    singles = np.array([convert(row, 'quaternion', 'euler', to_convention=spelling)
+                        for row in q.tolist()])
+    return [convert(e, 'euler', 'matrix', from_convention=spelling),
+            convert(singles, 'euler', 'matrix', from_convention=spelling)]
+
+
+def scipy_sweep_round_trip(q, spelling):
+    from scipy.spatial.transform import Rotation
+    seq = parse_convention(spelling).scipy
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        e = Rotation.from_quat(q).as_euler(seq)
+    return Rotation.from_euler(seq, e).as_matrix()
+
+
+def t3d_sweep_round_trip(q, spelling):
+    import transforms3d.euler as t3e
+    return np.array([t3e.euler2mat(*t3e.quat2euler([w, x, y, z], spelling), spelling)
+                     for x, y, z, w in q])
+
+
 def axes(rng, count):
     a = rng.normal(size=(count, 3))
     return a / np.linalg.norm(a, axis=1)[:, None]
@@ -240,6 +307,18 @@ def main(argv=None):
         worst['scipy'] = max(worst['scipy'], err(scipy_euler_round_trip(a, spelling), ref_e))
         worst['t3d'] = max(worst['t3d'], err(t3d_euler_round_trip(a, spelling), ref_e))
     rows.append(('lock 0, 1e-3..1e-12', 'euler, all 24', worst['ours'], worst['scipy'],
+                 worst['t3d']))
+
+    # 2b. the snapped band: 1e-17 .. 1e-11 rad from the lock, all 24 conventions
+    worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
+    for spelling in TF_SPELLINGS:
+        qs = sweep_set(spelling, rng)
+        ref_q = ref_matrix_from_quat(qs)
+        worst['ours'] = max([worst['ours']] + [err(m, ref_q)
+                                               for m in ours_sweep_round_trip(qs, spelling)])
+        worst['scipy'] = max(worst['scipy'], err(scipy_sweep_round_trip(qs, spelling), ref_q))
+        worst['t3d'] = max(worst['t3d'], err(t3d_sweep_round_trip(qs, spelling), ref_q))
+    rows.append(('lock sweep 1e-17..1e-11', 'q->euler, all 24', worst['ours'], worst['scipy'],
                  worst['t3d']))
 
     # 3. tiny and half-turn rotations, every representation

@@ -1,7 +1,11 @@
 """convert(): hand-derived values, scipy oracles for every representation pair, batches."""
 
+import doctest
+import importlib
 import itertools
 import math
+import pkgutil
+import sys
 
 import numpy as np
 import pytest
@@ -371,3 +375,48 @@ def test_convention_for_other_representations():
         convert(q, 'quaternion', 'matrix')
     with pytest.raises(rot_convert.ConversionError, match='unknown Euler convention'):
         convert(q, 'quaternion', 'matrix', to_convention='bogus')
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 17.2: plain-float lists take the one fast path; 17.6: the docstring examples run.
+
+def test_plain_float_lists_take_the_fast_path(monkeypatch):
+    conversion = sys.modules[convert.__module__]
+    calls = []
+    careful = conversion._convert_careful
+
+    def spy(*args):
+        calls.append(args[1:3])
+        return careful(*args)
+
+    monkeypatch.setattr(conversion, '_convert_careful', spy)
+    for rep_from in REPRESENTATIONS:
+        values = [float(v) for v in np.reshape(convert([0.1, 0.2, 0.3, 0.9], 'quaternion',
+                                                       rep_from), -1)]
+        for rep_to in REPRESENTATIONS:
+            for container in (list, tuple):
+                convert(container(values), rep_from, rep_to, to_convention='rzxz')
+    assert calls == []
+    # Anything else takes the careful path, and gives the same result.
+    assert convert([0, 0, 1, 1], 'quaternion', 'euler') == convert([0.0, 0.0, 1.0, 1.0],
+                                                                    'quaternion', 'euler')
+    convert(np.array([0.0, 0.0, 1.0, 1.0]), 'quaternion', 'euler')
+    convert([[0.0, 0.0, 1.0, 1.0]], 'quaternion', 'euler')
+    assert calls == [('quaternion', 'euler')] * 3
+
+
+CORE_MODULES = sorted(info.name for info in pkgutil.iter_modules(rot_convert.core.__path__))
+
+
+@pytest.mark.parametrize('name', CORE_MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module('rot_convert.core.' + name)
+    failed, _ = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+    assert failed == 0
+
+
+def test_every_public_function_has_an_example():
+    for name in rot_convert.__all__:
+        obj = getattr(rot_convert, name)
+        if callable(obj) and not isinstance(obj, type):
+            assert '>>> ' in (obj.__doc__ or ''), name

@@ -1,13 +1,17 @@
 """Bad input: every case raises ConversionError with a message naming the problem, nothing else."""
 
+import decimal
+import fractions
 import itertools
 import math
+import warnings
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
 
+import rot_convert as rc
 from rot_convert import (
     REPRESENTATIONS,
     ConversionError,
@@ -319,3 +323,206 @@ def test_batch_accepts_what_a_single_rotation_accepts():
     out = convert(rows, 'euler', 'quaternion')
     for row, got in zip(rows, out, strict=True):
         assert np.array_equal(got, convert([float(v) for v in row], 'euler', 'quaternion'))
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 12: every flag validated, one acceptance rule, the contract for every public function.
+
+BAD_FLAGS = ['false', 'true', 'False', '', 0, 1, 1.0, None, [], np.array(True), np.array([1])]
+
+
+@pytest.mark.parametrize('bad', BAD_FLAGS, ids=repr)
+def test_degrees_accepts_only_bools(bad):
+    # 12.1: a YAML or CLI string 'false' must not flip units by its truthiness.
+    calls = [
+        lambda d: convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=d),
+        lambda d: convert([[0.0, 0.0, 90.0]], 'euler', 'quaternion', degrees=d),
+        lambda d: to_quaternion([0.0, 0.0, 90.0], 'euler', degrees=d),
+        lambda d: from_quaternion([0.0, 0.0, 0.0, 1.0], 'euler', degrees=d),
+        lambda d: rc.is_gimbal_lock([0.0, 90.0, 0.0], 'sxyz', degrees=d),
+        lambda d: rc.euler_second_solution([0.0, 30.0, 0.0], 'sxyz', degrees=d),
+        lambda d: rc.quaternion_angle([0, 0, 0, 1.0], [0, 0, 1.0, 1.0], degrees=d),
+    ]
+    for call in calls:
+        with pytest.raises(ConversionError, match='degrees must be True or False, got '):
+            call(bad)
+
+
+def test_degrees_numpy_bools_are_bools():
+    for flag in (np.True_, np.False_):
+        assert convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=flag) == \
+            convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=bool(flag))
+        assert rc.quaternion_angle([0, 0, 0, 1.0], [0, 0, 1.0, 1.0], degrees=flag) == \
+            rc.quaternion_angle([0, 0, 0, 1.0], [0, 0, 1.0, 1.0], degrees=bool(flag))
+
+
+def test_issue_12_4_bools_and_objects_alike_alone_and_in_a_batch():
+    # Each of these was refused alone but accepted in a batch before; now one rule decides.
+    rows = [np.array([False, False, False, True]), np.array([0.0, 0.0, 0.0, 1], dtype=object),
+            [np.True_, np.False_, np.False_, np.True_]]
+    for row in rows:
+        single = convert(row, 'quaternion', 'euler')
+        batch = convert(np.stack([row, row]), 'quaternion', 'euler')
+        assert isinstance(single, list) and batch.shape == (2, 3)
+        assert np.allclose(batch, [single, single], atol=1e-15)
+
+
+# Everything a rotation component might be: numbers of every kind and things that are not.
+ELEMENTS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=64),
+    st.integers(min_value=-10 ** 320, max_value=10 ** 320),
+    st.booleans(),
+    st.builds(np.bool_, st.booleans()),
+    st.builds(np.float32, st.floats(-1e4, 1e4, width=32)),
+    st.builds(np.float64, st.floats(allow_nan=True, allow_infinity=True)),
+    st.builds(np.int64, st.integers(-2 ** 63, 2 ** 63 - 1)),
+    st.builds(np.array, st.floats(-10.0, 10.0)),
+    st.builds(fractions.Fraction, st.integers(-10, 10), st.integers(1, 10)),
+    st.builds(decimal.Decimal, st.integers(-10, 10)),
+    st.sampled_from(['1.0', '', 'a', b'1', None, 1j, complex(1, 0), [0.5], (), {}]),
+)
+
+
+@settings(max_examples=400, deadline=None)
+@given(row=st.lists(ELEMENTS, min_size=3, max_size=5), rep=st.sampled_from(['euler', 'quaternion',
+                                                                           'axis_angle', 'mrp']))
+def test_row_accepted_alone_iff_accepted_in_a_batch(row, rep):
+    # 12.4: one rule for a row alone and inside a batch (as a list of rows and as an array).
+    good = list(IDENTITY[rep])
+
+    def accepted(values):
+        try:
+            convert(values, rep, 'quaternion')
+        except ConversionError:
+            return False
+        return True
+
+    alone = accepted(row)
+    assert accepted([good, row, good]) == alone
+    assert accepted((tuple(good), tuple(row))) == alone
+    try:
+        as_array = np.array(row)
+    except (ValueError, TypeError, OverflowError):
+        return
+    if as_array.ndim == 1:
+        assert accepted(as_array) == alone
+        try:
+            stacked = np.array([as_array, as_array])
+        except (ValueError, TypeError, OverflowError):
+            return
+        if stacked.ndim == 2:
+            assert accepted(stacked) == alone
+
+
+def test_issue_12_5_6_7_reproducers():
+    with pytest.raises(ConversionError, match='zero quaternion'):
+        from_quaternion([0, 0, 0, 0], 'euler')
+    out = rc.quaternion_apply([0, 0, 1, 1], [1e308, 1e308, 0])
+    assert out == pytest.approx([-1e308, 1e308, 0.0], rel=1e-15)
+    r = rc.cayley_from_skew([[0, 1e308], [-1e308, 0]])
+    assert np.isfinite(r).all() and np.allclose(r, -np.eye(2), atol=1e-15)
+    # 3-D: the Gibbs vector g of a huge skew matrix stays the axis (R g = g).
+    g = np.array([1e300, 2e300, -3e299])
+    s = np.array([[0, -g[2], g[1]], [g[2], 0, -g[0]], [-g[1], g[0], 0]])
+    r = rc.cayley_from_skew(s)
+    assert np.allclose(r @ (g / 1e300), g / 1e300, atol=1e-14)
+    assert np.allclose(r @ r.T, np.eye(3), atol=1e-15)
+    with pytest.raises(ConversionError, match='float range'):
+        rc.quaternion_apply([0, 0, 0.3826834323650898, 0.9238795325112867], [1.7e308, 1.7e308, 0])
+
+
+def test_numpy_scalars_near_the_float_limit_never_warn():
+    # 11.3: numpy scalars in the values must not make numpy print RuntimeWarnings.
+    big = np.float64(1.7e308)
+    cases = [('matrix', [big] + [np.float64(0.0)] * 8), ('quaternion', [big, big, 0.0, 1.0]),
+             ('euler', [big, np.float64(-big), 0.5]), ('rotation_vector', [big, big, 1.0]),
+             ('mrp', [big, big, 0.0]), ('rodrigues', [big, 1.0, 0.0]),
+             ('axis_angle', [big, big, 1.0, big]), ('quaternion', [np.float64(np.inf), 0, 0, 1]),
+             ('euler', [np.float64(np.nan), 0.0, 0.0])]
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        for rep, values in cases:
+            for degrees in (False, True):
+                try:
+                    out = convert(values, rep, 'euler', degrees=degrees)
+                except ConversionError:
+                    continue
+                assert all(type(v) is float and math.isfinite(v) for v in out)
+
+
+# Every public function beyond convert(), with strategies for each argument.
+FINITE = st.floats(allow_nan=False, allow_infinity=False)
+ANY = st.one_of(ANY_FLOAT, FINITE, st.integers(-10 ** 310, 10 ** 310), st.text(max_size=3),
+                st.none(), st.booleans())
+VEC = st.one_of(st.lists(ANY, max_size=5), st.lists(FINITE, min_size=3, max_size=3),
+                st.lists(st.lists(FINITE, min_size=3, max_size=3), max_size=3), ANY)
+QUAT = st.one_of(st.lists(FINITE, min_size=4, max_size=4), st.lists(ANY, max_size=5), ANY)
+MAT = st.one_of(st.lists(FINITE, min_size=9, max_size=9),
+                st.lists(st.lists(FINITE, min_size=3, max_size=3), min_size=3, max_size=3),
+                st.lists(st.lists(FINITE, min_size=4, max_size=4), min_size=4, max_size=4),
+                st.lists(st.lists(FINITE, min_size=2, max_size=2), min_size=2, max_size=2),
+                st.lists(st.lists(ANY, max_size=3), max_size=3), ANY)
+ROTATIONS = st.sampled_from([np.eye(3).tolist(), [[0, -1, 0], [1, 0, 0], [0, 0, 1]],
+                             np.diag([1.0, -1.0, -1.0]).tolist()])
+TRANSFORMS = st.one_of(st.builds(lambda r, t: np.vstack([np.column_stack([r, t]), [0, 0, 0, 1]]),
+                                 ROTATIONS, st.lists(FINITE, min_size=3, max_size=3)), MAT)
+FLAG = st.one_of(st.booleans(), ANY)
+SPELLING = st.one_of(st.sampled_from(['sxyz', 'ZYX', 'rzxz', None]), ANY)
+PUBLIC_CALLS = {
+    'to_quaternion': (lambda v, r, c, d: to_quaternion(v, r, convention=c, degrees=d),
+                      (VEC, st.sampled_from(REPRESENTATIONS), SPELLING, FLAG)),
+    'from_quaternion': (lambda q, r, c, d: from_quaternion(q, r, convention=c, degrees=d),
+                        (QUAT, st.sampled_from(REPRESENTATIONS), SPELLING, FLAG)),
+    'is_gimbal_lock': (lambda v, c, d, t: rc.is_gimbal_lock(v, c, degrees=d, tolerance=t),
+                       (VEC, SPELLING, FLAG, ANY)),
+    'euler_second_solution': (lambda v, c, d: rc.euler_second_solution(v, c, degrees=d),
+                              (VEC, SPELLING, FLAG)),
+    'parse_convention': (rc.parse_convention, (SPELLING,)),
+    'quaternion_multiply': (rc.quaternion_multiply, (QUAT, QUAT)),
+    'quaternion_inverse': (rc.quaternion_inverse, (QUAT,)),
+    'quaternion_apply': (rc.quaternion_apply, (QUAT, VEC)),
+    'quaternion_slerp': (rc.quaternion_slerp, (QUAT, QUAT, ANY)),
+    'quaternion_angle': (lambda a, b, d: rc.quaternion_angle(a, b, degrees=d), (QUAT, QUAT, FLAG)),
+    'matrix_nearest_rotation': (rc.matrix_nearest_rotation, (MAT,)),
+    'transform_from_rt': (rc.transform_from_rt, (MAT, VEC)),
+    'transform_to_rt': (rc.transform_to_rt, (TRANSFORMS,)),
+    'transform_from_pose': (rc.transform_from_pose, (VEC, QUAT)),
+    'transform_to_pose': (rc.transform_to_pose, (TRANSFORMS,)),
+    'transform_multiply': (rc.transform_multiply, (TRANSFORMS, TRANSFORMS)),
+    'transform_inverse': (rc.transform_inverse, (TRANSFORMS,)),
+    'transform_apply': (rc.transform_apply, (TRANSFORMS, VEC)),
+    'cayley_from_skew': (rc.cayley_from_skew, (MAT,)),
+    'cayley_to_skew': (rc.cayley_to_skew, (st.one_of(ROTATIONS, MAT),)),
+}
+
+
+def _finite(out):
+    if isinstance(out, (bool, rc.Convention)):
+        return True
+    if isinstance(out, tuple) and len(out) == 2 and not isinstance(out[0], float):
+        return all(_finite(part) for part in out)
+    return bool(np.isfinite(np.asarray(out, dtype=float)).all())
+
+
+def test_hostile_inputs_cover_every_public_function():
+    callables = {name for name in rc.__all__ if callable(getattr(rc, name))}
+    assert callables - {'convert', 'Convention', 'ConversionError'} == set(PUBLIC_CALLS)
+
+
+@pytest.mark.parametrize('name', sorted(PUBLIC_CALLS))
+def test_hostile_inputs_every_public_function(name):
+    # 12.5-7: only ConversionError, and every result finite, for every public function.
+    call, strategies = PUBLIC_CALLS[name]
+
+    @settings(max_examples=150, deadline=None, derandomize=True)
+    @given(st.tuples(*strategies))
+    def check(args):
+        with warnings.catch_warnings():
+            warnings.simplefilter('error')
+            try:
+                out = call(*args)
+            except ConversionError:
+                return
+        assert _finite(out), (name, args, out)
+
+    check()

@@ -1,10 +1,15 @@
 """Euler angles: ranges, round trips, gimbal lock (exact and near), second solution."""
 
+import fractions
 import math
+import pathlib
+import re
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
+
+import rot_convert
 
 from rot_convert import (
     GIMBAL_LOCK_TOLERANCE,
@@ -15,6 +20,7 @@ from rot_convert import (
     parse_convention,
 )
 from rot_convert.core import euler as euler_module
+from rot_convert.core import euler_generated, euler_generator
 
 SEQUENCES = ['xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
              'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz']
@@ -275,3 +281,187 @@ def test_is_gimbal_lock():
         is_gimbal_lock([0.0, 0.0], 'sxyz')
     with pytest.raises(ConversionError, match='unknown Euler convention'):
         is_gimbal_lock([0.0, 0.0, 0.0], 'xYz')
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 12: huge angles in degrees, the second solution of huge angles, the snapped band.
+
+def _reduced_degrees(angle):
+    """Angle in degrees reduced modulo 360 exactly (Fraction arithmetic), then in radians."""
+    return math.radians(float(fractions.Fraction(angle) % 360))
+
+
+HUGE_DEGREES = [1e3 + 0.1, -7.3e4, 1e6 + 0.25, 3.3e12, -1e16, 1e100, 1e308, -1.7976931348623157e308]
+
+
+@pytest.mark.parametrize('spelling', ['sxyz', 'rzxz', 'syzy', 'rzyx'])
+def test_huge_euler_degrees_are_reduced_exactly(spelling):
+    # 12.2: convert([1e308, 0, 0], 'euler', 'quaternion', degrees=True) is 296 deg about x.
+    rng = np.random.default_rng(seed(spelling) + 31)
+    for _ in range(12):
+        angles = [float(v) for v in rng.choice(HUGE_DEGREES, 3)]
+        truth = matrix([_reduced_degrees(a) for a in angles], spelling)
+        for values in (angles, [angles]):
+            q = np.reshape(convert(values, 'euler', 'quaternion', from_convention=spelling,
+                                   degrees=True), -1)
+            got = Rotation.from_quat(q).as_matrix()
+            assert np.linalg.norm(got - truth) <= 4e-15, (angles, q)
+    q = convert([1e308, 0, 0], 'euler', 'quaternion', degrees=True)
+    assert q == pytest.approx([-0.5299192642332049, 0.0, 0.0, 0.848048096156426], abs=1e-15)
+
+
+def test_huge_rotation_vector_and_axis_angle_degrees_are_reduced_exactly():
+    # 12.2: the rotation-vector magnitude and the axis-angle angle, in degrees.
+    for angle in HUGE_DEGREES:
+        theta = _reduced_degrees(abs(angle))
+        for axis in ([1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]):
+            truth = Rotation.from_rotvec(np.multiply(axis, theta * math.copysign(1.0, angle)))
+            vec = [a * angle for a in axis]
+            for values in (vec, [vec]):
+                q = np.reshape(convert(values, 'rotation_vector', 'quaternion', degrees=True), -1)
+                assert np.linalg.norm(Rotation.from_quat(q).as_matrix() - truth.as_matrix()) \
+                    <= 4e-15, (vec, q)
+            aa = [*axis, angle]
+            for values in (aa, [aa]):
+                q = np.reshape(convert(values, 'axis_angle', 'quaternion', degrees=True), -1)
+                assert np.linalg.norm(Rotation.from_quat(q).as_matrix() - truth.as_matrix()) \
+                    <= 4e-15, (aa, q)
+    # A vector whose norm is exact: (3, 4, 0) * 2^900 has norm 5 * 2^900.
+    big = 2.0 ** 900
+    theta = _reduced_degrees(5 * big)
+    truth = Rotation.from_rotvec([0.6 * theta, 0.8 * theta, 0.0]).as_matrix()
+    q = convert([3 * big, 4 * big, 0.0], 'rotation_vector', 'quaternion', degrees=True)
+    assert np.linalg.norm(Rotation.from_quat(q).as_matrix() - truth) <= 4e-15
+
+
+def _matrix_math(angles, spelling):
+    """Rotation matrix from the definition, with libm's sin/cos (exact reduction of radians)."""
+    conv = parse_convention(spelling)
+    mats = []
+    for axis, angle in zip(conv.name[1:], angles, strict=True):
+        c, s = math.cos(angle), math.sin(angle)
+        k = 'xyz'.index(axis)
+        m = np.eye(3)
+        i, j = [n for n in range(3) if n != k]
+        m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+        if k == 1:
+            m[i, j], m[j, i] = s, -s
+        mats.append(m)
+    if conv.extrinsic:
+        return mats[2] @ mats[1] @ mats[0]
+    return mats[0] @ mats[1] @ mats[2]
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_second_solution_of_huge_angles(spelling):
+    # 12.3: euler_second_solution([0.1, 1e16, 0.2], 'sxyz') was a different rotation.
+    rng = np.random.default_rng(seed(spelling) + 41)
+    sizes = [1e3, 1e6, 1e12, 1e16, 1e100, 1e308]
+    for _ in range(10):
+        angles = [float(rng.choice([-1, 1]) * rng.choice(sizes) * rng.uniform(0.5, 1.0))
+                  for _ in range(3)]
+        other = euler_second_solution(angles, spelling)
+        assert np.linalg.norm(_matrix_math(other, spelling) - _matrix_math(angles, spelling)) \
+            <= 4e-15
+        deg = euler_second_solution(angles, spelling, degrees=True)
+        truth = matrix([_reduced_degrees(a) for a in angles], spelling)
+        assert np.linalg.norm(matrix(deg, spelling, degrees=True) - truth) <= 4e-15
+    assert np.linalg.norm(_matrix_math(euler_second_solution([0.1, 1e16, 0.2], 'sxyz'), 'sxyz')
+                          - _matrix_math([0.1, 1e16, 0.2], 'sxyz')) <= 4e-15
+
+
+LD = np.longdouble
+PI_LD = np.arctan(LD(1)) * 4
+
+
+def _quaternions_near_lock(spelling, rng, per=3, distances=np.logspace(-17, -11, 25)):
+    """Float quaternions of (a, lock +- d, c), built in longdouble and rounded once."""
+    conv = parse_convention(spelling)
+    locks = [LD(0), PI_LD] if conv.proper else [PI_LD / 2, -PI_LD / 2]
+
+    def elementary(axis, t):
+        q = np.zeros((len(t), 4), dtype=LD)
+        q[:, 'xyz'.index(axis)] = np.sin(t / 2)
+        q[:, 3] = np.cos(t / 2)
+        return q
+
+    def mul(a, b):
+        ax, ay, az, aw = a.T
+        bx, by, bz, bw = b.T
+        return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                         aw * by - ax * bz + ay * bw + az * bx,
+                         aw * bz + ax * by - ay * bx + az * bw,
+                         aw * bw - ax * bx - ay * by - az * bz], axis=1)
+
+    out = []
+    for lock in locks:
+        for d in distances:
+            for sign in (-1, 1):
+                t = [rng.uniform(-math.pi, math.pi, per).astype(LD), np.full(per, lock + sign * LD(d)),
+                     rng.uniform(-math.pi, math.pi, per).astype(LD)]
+                qs = [elementary(axis, angle) for axis, angle in zip(conv.name[1:], t, strict=True)]
+                q = mul(mul(qs[2], qs[1]), qs[0]) if conv.extrinsic else mul(mul(qs[0], qs[1]), qs[2])
+                out.append(q.astype(float))
+    return np.vstack(out)
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_snapped_band_reproduces_the_rotation(spelling):
+    # 12.8: within ~1.8e-15 rad of the lock the angles are snapped; the error stays <= 4e-15.
+    rng = np.random.default_rng(seed(spelling) + 51)
+    qs = _quaternions_near_lock(spelling, rng)
+    truth = Rotation.from_quat(qs).as_matrix()
+    batch = convert(qs, 'quaternion', 'euler', to_convention=spelling)
+    for row, q, ref in zip(batch, qs, truth, strict=True):
+        single = convert(q.tolist(), 'quaternion', 'euler', to_convention=spelling)
+        for angles in (single, row):
+            in_range(angles, spelling)
+            assert np.linalg.norm(_matrix_math(angles, spelling) - ref) <= 4e-15, (q, angles)
+
+
+def test_snapped_band_reproducer():
+    q = [7.552025090653342e-16, -0.4754749261049059, 0.879729273495849, 4.522048990376565e-16]
+    out = convert(q, 'quaternion', 'euler', to_convention='sxyx')
+    assert np.linalg.norm(_matrix_math(out, 'sxyx') - Rotation.from_quat(q).as_matrix()) <= 4e-15
+    assert out[1] == math.pi and out[2] == 0.0  # snapped: b exactly at the lock, c = 0
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 17.1: no exec; the generated module is up to date; the fast code matches the reference.
+
+def test_no_exec_or_compile_in_the_package():
+    root = pathlib.Path(rot_convert.__file__).parent
+    for path in root.rglob('*.py'):
+        text = path.read_text()
+        assert not re.search(r'(?<![\w.])(exec|compile)\(', text), path
+
+
+def test_generated_module_is_up_to_date():
+    committed = pathlib.Path(euler_generator.TARGET).read_text()
+    assert committed == euler_generator.source(), \
+        'run: python -m rot_convert.core.euler_generator (and commit euler_generated.py)'
+
+
+@pytest.mark.parametrize('spelling', ALL)
+def test_generated_functions_match_the_reference(spelling):
+    conv = parse_convention(spelling)
+    rng = np.random.default_rng(seed(spelling) + 61)
+    q = rng.normal(size=(200, 4))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    q[q[:, 3] < 0] *= -1
+    near = convert(np.column_stack([rng.uniform(-3, 3, 40), np.full(40, locks(spelling)[0]),
+                                    rng.uniform(-3, 3, 40)]) + np.array([0, 1e-7, 0]),
+                   'euler', 'quaternion', from_convention=spelling)
+    exact = convert(np.column_stack([rng.uniform(-3, 3, 10), np.full(10, locks(spelling)[1]),
+                                     rng.uniform(-3, 3, 10)]),
+                    'euler', 'quaternion', from_convention=spelling)
+    for row in np.vstack([q, near, exact]).tolist():
+        ref = euler_module.reference_euler(row, conv)
+        fast = euler_module.from_unit_quaternion(tuple(row), conv, False)
+        raw = euler_generated.FROM_RAW_QUATERNION[conv.index]([2.0 * v for v in row], False)
+        for got in (fast, raw):
+            diff = np.abs(np.subtract(got, ref))
+            diff = np.minimum(diff, 2 * math.pi - diff)
+            # Away from the lock the angles agree to rounding; near it a and c carry ~1e-16/d.
+            assert diff.max() <= 1e-8, (row, got, ref)
+            assert np.linalg.norm(matrix(got, spelling) - matrix(ref, spelling)) <= 4e-15

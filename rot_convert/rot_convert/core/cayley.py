@@ -51,10 +51,10 @@ def cayley_from_skew(skew):
     n = len(s)
     scale = max(1.0, float(np.abs(s).max()))
     u = s / scale  # entries <= 1: the norms below cannot overflow
-    asym = np.linalg.norm(u + u.T)
+    asym = float(np.linalg.norm(u + u.T))
     if not asym <= SKEW_TOLERANCE * max(1.0 / scale, float(np.linalg.norm(u))):
-        raise ConversionError('skew matrix is not skew-symmetric: ||S + S^T|| = %.3g'
-                              % (asym * scale))
+        raise ConversionError('skew matrix is not skew-symmetric: ||S + S^T|| / max |S| = %.3g'
+                              % asym)
     s = 0.5 * s - 0.5 * s.T
     if n == 1:
         return np.ones((1, 1))
@@ -94,7 +94,8 @@ def cayley_to_skew(rotation):
     r = _square(rotation, 'rotation')
     n = len(r)
     eye = np.eye(n)
-    err = np.linalg.norm(r.T @ r - eye)
+    with np.errstate(all='ignore'):  # huge entries: err is inf, and the matrix refused
+        err = np.linalg.norm(r.T @ r - eye)
     if not err <= ORTHONORMAL_TOLERANCE:
         raise ConversionError('rotation is not orthonormal: ||R^T R - I|| = %.3g > %.3g'
                               % (err, ORTHONORMAL_TOLERANCE))

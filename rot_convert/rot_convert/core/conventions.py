@@ -138,6 +138,11 @@ def parse_convention(spelling):
     ConversionError
         If the spelling is not accepted; the message lists the accepted spellings.
 
+    Examples
+    --------
+    >>> parse_convention('rpy').name, parse_convention('ZYX') is parse_convention('rzyx')
+    ('sxyz', True)
+
     """
     try:
         return BY_SPELLING[spelling]

@@ -80,8 +80,8 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
 
     Examples
     --------
-    >>> convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=True)
-    [0.0, 0.0, 0.7071067811865476, 0.7071067811865476]
+    >>> [round(v, 12) for v in convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=True)]
+    [0.0, 0.0, 0.707106781187, 0.707106781187]
     >>> convert([[0.0, 0.0, 0.0, 2.0]], 'quaternion', 'rotation_vector')
     array([[0., 0., 0.]])
 
@@ -167,7 +167,9 @@ def _is_batch(values, rep):
                                   'an array of shape %s' % (rep, count, count, values.shape))
         return False
     if isinstance(values, (list, tuple)) and values:
-        return isinstance(values[0], (list, tuple, np.ndarray))
+        first = values[0]
+        return isinstance(first, (list, tuple)) or (isinstance(first, np.ndarray)
+                                                     and first.ndim > 0)
     return False
 
 

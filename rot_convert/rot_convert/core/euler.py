@@ -117,9 +117,9 @@ def reference_euler(q, conv):
     :mod:`rot_convert.core.euler_generated` compute the same angles (tests compare them, to
     rounding); this one is not used by :func:`rot_convert.convert`.
 
-    >>> conv = parse_convention('sxyz')
-    >>> [round(v, 12) for v in reference_euler((0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)), conv)]
-    [0.0, 0.0, 1.570796326795]
+    >>> q = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))  # 90 degrees about z
+    >>> round(reference_euler(q, parse_convention('sxyz'))[2], 12)  # yaw
+    1.570796326795
 
     """
     x, y, z, w = q
