@@ -194,7 +194,10 @@ def _qmul_ld(a, b):
                     axis=1)
 
 
-def sweep_set(spelling, rng, per=10, distances=np.logspace(-17, -11, 61)):
+SWEEP_DISTANCES = np.logspace(-17, -11, 61)
+
+
+def sweep_set(spelling, rng, per=10, distances=SWEEP_DISTANCES):
     """Quaternions (float64) of Euler triples with b = lock +- d, d in 1e-17 .. 1e-11 rad."""
     conv = parse_convention(spelling)
     seq = conv.name[1:]

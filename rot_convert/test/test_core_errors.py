@@ -439,8 +439,10 @@ def test_numpy_scalars_near_the_float_limit_never_warn():
              ('mrp', [big, big, 0.0]), ('rodrigues', [big, 1.0, 0.0]),
              ('axis_angle', [big, big, 1.0, big]), ('quaternion', [np.float64(np.inf), 0, 0, 1]),
              ('euler', [np.float64(np.nan), 0.0, 0.0])]
-    with warnings.catch_warnings():
-        warnings.simplefilter('error')
+    # A plain float first and numpy scalars after it (the fast path's first check passes).
+    cases += [(rep, [0.5] + values[1:]) for rep, values in cases]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')  # recorded, not raised: a caught error would hide it
         for rep, values in cases:
             for degrees in (False, True):
                 try:
@@ -448,6 +450,7 @@ def test_numpy_scalars_near_the_float_limit_never_warn():
                 except ConversionError:
                     continue
                 assert all(type(v) is float and math.isfinite(v) for v in out)
+    assert [str(w.message) for w in caught] == []
 
 
 # Every public function beyond convert(), with strategies for each argument.
@@ -517,12 +520,13 @@ def test_hostile_inputs_every_public_function(name):
     @settings(max_examples=150, deadline=None, derandomize=True)
     @given(st.tuples(*strategies))
     def check(args):
-        with warnings.catch_warnings():
-            warnings.simplefilter('error')
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter('always')
             try:
                 out = call(*args)
             except ConversionError:
-                return
-        assert _finite(out), (name, args, out)
+                out = None
+        assert [str(w.message) for w in caught] == [], (name, args)
+        assert out is None or _finite(out), (name, args, out)
 
     check()

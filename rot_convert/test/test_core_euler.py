@@ -10,7 +10,6 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import rot_convert
-
 from rot_convert import (
     GIMBAL_LOCK_TOLERANCE,
     ConversionError,
@@ -291,7 +290,8 @@ def _reduced_degrees(angle):
     return math.radians(float(fractions.Fraction(angle) % 360))
 
 
-HUGE_DEGREES = [1e3 + 0.1, -7.3e4, 1e6 + 0.25, 3.3e12, -1e16, 1e100, 1e308, -1.7976931348623157e308]
+HUGE_DEGREES = [1e3 + 0.1, -7.3e4, 1e6 + 0.25, 3.3e12, -1e16, 1e100, 1e308,
+                -1.7976931348623157e308]
 
 
 @pytest.mark.parametrize('spelling', ['sxyz', 'rzxz', 'syzy', 'rzyx'])
@@ -374,7 +374,10 @@ LD = np.longdouble
 PI_LD = np.arctan(LD(1)) * 4
 
 
-def _quaternions_near_lock(spelling, rng, per=3, distances=np.logspace(-17, -11, 25)):
+NEAR_LOCK = np.logspace(-17, -11, 25)
+
+
+def _quaternions_near_lock(spelling, rng, per=3, distances=NEAR_LOCK):
     """Float quaternions of (a, lock +- d, c), built in longdouble and rounded once."""
     conv = parse_convention(spelling)
     locks = [LD(0), PI_LD] if conv.proper else [PI_LD / 2, -PI_LD / 2]
@@ -397,10 +400,15 @@ def _quaternions_near_lock(spelling, rng, per=3, distances=np.logspace(-17, -11,
     for lock in locks:
         for d in distances:
             for sign in (-1, 1):
-                t = [rng.uniform(-math.pi, math.pi, per).astype(LD), np.full(per, lock + sign * LD(d)),
+                t = [rng.uniform(-math.pi, math.pi, per).astype(LD),
+                     np.full(per, lock + sign * LD(d)),
                      rng.uniform(-math.pi, math.pi, per).astype(LD)]
-                qs = [elementary(axis, angle) for axis, angle in zip(conv.name[1:], t, strict=True)]
-                q = mul(mul(qs[2], qs[1]), qs[0]) if conv.extrinsic else mul(mul(qs[0], qs[1]), qs[2])
+                qs = [elementary(axis, angle)
+                      for axis, angle in zip(conv.name[1:], t, strict=True)]
+                if conv.extrinsic:
+                    q = mul(mul(qs[2], qs[1]), qs[0])
+                else:
+                    q = mul(mul(qs[0], qs[1]), qs[2])
                 out.append(q.astype(float))
     return np.vstack(out)
 

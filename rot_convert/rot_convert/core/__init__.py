@@ -7,26 +7,51 @@ Conventions (stated once here, referred to everywhere else):
   the same frame, v' = R v, with column vectors and the matrix on the left;
 - axes are right-handed, a positive angle turns counter-clockwise looking down the axis;
 - angles are radians unless ``degrees=True`` is passed;
-- quaternions are ordered **(x, y, z, w)** (geometry_msgs order) everywhere; the single place that
-  reorders to or from (w, x, y, z) is :func:`rot_convert.core.quaternion.xyzw_from_wxyz` /
-  :func:`~rot_convert.core.quaternion.wxyz_from_xyzw`;
+- quaternions are ordered **(x, y, z, w)** (geometry_msgs order) everywhere; rot_convert never
+  reorders them;
 - matrices are given as 9 values in row-major order (3x3) or, for transforms, 4x4 arrays.
 
 Representations (:data:`REPRESENTATIONS`): ``quaternion`` [x, y, z, w]; ``matrix`` 9 values;
 ``euler`` [a, b, c] in the order the convention names them; ``rodrigues`` n tan(theta/2);
 ``rotation_vector`` n theta; ``mrp`` n tan(theta/4); ``axis_angle`` [ax, ay, az, angle].
 
-Naming scheme of the functions beyond :func:`convert`: ``<object>_<operation>``, where the object
-is what the function takes and returns:
+One rotation and a batch agree within 4 ulp of the row's largest component (about 1e-15
+absolute for unit quantities), not bit for bit: numpy's vectorised ``arctan2``, ``arctan`` and
+``hypot`` may differ from libm's by an ulp, and one rotation is normalised with ``math.hypot``.
 
-- ``quaternion_multiply``, ``quaternion_inverse``, ``quaternion_apply``,
-  ``quaternion_slerp``, ``quaternion_angle`` (single quaternions [x, y, z, w]);
-- ``matrix_nearest_rotation`` (3x3, explicit repair of a nearly orthonormal matrix);
-- ``transform_from_rt``, ``transform_to_rt``, ``transform_from_pose``, ``transform_to_pose``,
-  ``transform_multiply``, ``transform_inverse``, ``transform_apply`` (4x4 homogeneous);
-- ``cayley_from_skew``, ``cayley_to_skew`` (n x n Cayley's formula).
+Naming scheme (followed by every module of this package):
 
-Every bad input raises :class:`ConversionError` (a ValueError) naming the problem.
+- **Public** are exactly the names in ``rot_convert.__all__``, re-exported below: :func:`convert`,
+  ``to_quaternion``/``from_quaternion``, and functions named ``<object>_<operation>`` after the
+  object they take and return:
+
+  - ``quaternion_multiply``, ``quaternion_inverse``, ``quaternion_apply``,
+    ``quaternion_slerp``, ``quaternion_angle`` (single quaternions [x, y, z, w]);
+  - ``matrix_nearest_rotation`` (3x3, explicit repair of a nearly orthonormal matrix);
+  - ``transform_from_rt``, ``transform_to_rt``, ``transform_from_pose``, ``transform_to_pose``,
+    ``transform_multiply``, ``transform_inverse``, ``transform_apply`` (4x4 homogeneous);
+  - ``cayley_from_skew``, ``cayley_to_skew`` (n x n Cayley's formula);
+  - ``euler_second_solution``, ``is_gimbal_lock``, ``parse_convention``;
+
+  constants are UPPER_CASE (``GIMBAL_LOCK_TOLERANCE``, ...).
+- **Modules** are named after what they hold: one per representation, named exactly like it
+  (``quaternion``, ``matrix``, ``euler``, ``rodrigues``, ``rotation_vector``, ``mrp``,
+  ``axis_angle``), and ``conventions``, ``conversion`` (the hub behind convert), ``ops``,
+  ``transform``, ``cayley``, ``angles`` (degrees and radians: the only ``D2R``/``R2D``),
+  ``inputs`` (what counts as a number, flags), ``errors``; ``euler_generated`` is written by
+  ``euler_generator``.
+- **Hooks**: every representation module defines the same four functions, which only the hub
+  calls: ``to_unit_quaternion(values, conv, degrees)`` and ``from_unit_quaternion(q, conv,
+  degrees)`` for one rotation (pure :mod:`math`, plain floats), ``to_unit_quaternion_rows`` and
+  ``from_unit_quaternion_rows`` for (N, k) arrays. ``_rows`` always means "the same, for an
+  (N, k) array".
+- **Internal but shared** names have no underscore and live in the module of the thing they are
+  about (``quaternion.canonical``, ``quaternion.sin_half``, ``inputs.clean``,
+  ``errors.describe``); they are not API. A **leading underscore** means "used only inside this
+  module".
+
+Every bad input raises :class:`ConversionError` (a ValueError) naming the problem, and every
+result of every public function is finite.
 
 """
 
@@ -37,7 +62,7 @@ from rot_convert.core.conventions import (
     Convention,
     parse_convention,
 )
-from rot_convert.core.convert import (
+from rot_convert.core.conversion import (
     REPRESENTATIONS,
     convert,
     from_quaternion,
@@ -49,7 +74,6 @@ from rot_convert.core.euler import (
     euler_second_solution,
     is_gimbal_lock,
 )
-from rot_convert.core.gibbs import GIBBS_180_TOLERANCE
 from rot_convert.core.matrix import ORTHONORMAL_TOLERANCE
 from rot_convert.core.ops import (
     matrix_nearest_rotation,
@@ -59,6 +83,7 @@ from rot_convert.core.ops import (
     quaternion_multiply,
     quaternion_slerp,
 )
+from rot_convert.core.rodrigues import GIBBS_180_TOLERANCE
 from rot_convert.core.transform import (
     transform_apply,
     transform_from_pose,

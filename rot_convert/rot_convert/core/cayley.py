@@ -7,8 +7,10 @@ Any real n x n skew S gives a rotation (I - S is always invertible since S has i
 eigenvalues). For n = 2 and n = 3 the rotation is computed in closed form from the angle
 2 atan(s) or the Gibbs vector (exact for skew matrices of any finite size); for n >= 4 by a
 linear solve, scaled so that huge entries cannot overflow, which loses digits in proportion to
-||S|| (a result that is not orthonormal within ORTHONORMAL_TOLERANCE is refused). The inverse needs R + I invertible: it fails exactly when R has eigenvalue -1 (a
-half turn in some plane; for n = 3 a 180-degree rotation). In 3-D, S is the cross-product matrix
+||S|| (a result that is not orthonormal within ORTHONORMAL_TOLERANCE is refused).
+
+The inverse needs R + I invertible: it fails exactly when R has eigenvalue -1 (a half turn in
+some plane; for n = 3 a 180-degree rotation). In 3-D, S is the cross-product matrix
 of the Gibbs vector g = n tan(theta / 2): S = [[0, -gz, gy], [gz, 0, -gx], [-gy, gx, 0]].
 
 """
@@ -19,10 +21,10 @@ import numpy as np
 
 from rot_convert.core import matrix as matrix_module
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.gibbs import GIBBS_180_TOLERANCE
 from rot_convert.core.inputs import float_array
 from rot_convert.core.matrix import ORTHONORMAL_TOLERANCE
 from rot_convert.core.quaternion import normalize
+from rot_convert.core.rodrigues import GIBBS_180_TOLERANCE
 
 #: Relative tolerance on ||S + S^T|| for accepting a matrix as skew-symmetric.
 SKEW_TOLERANCE = 1e-9

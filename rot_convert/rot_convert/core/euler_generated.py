@@ -18,6 +18,7 @@ differs. Each convention ``name`` has two functions:
 
 import math
 
+from rot_convert.core.angles import R2D
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
@@ -27,7 +28,6 @@ _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
-_R2D = 180.0 / math.pi
 
 #: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact: 4 ulp of
 #: 1, so b within about 1.8e-15 rad of the lock.
@@ -63,9 +63,9 @@ def _unit_sxyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -116,9 +116,9 @@ def _raw_sxyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -155,9 +155,9 @@ def _unit_rxyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -208,9 +208,9 @@ def _raw_rxyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -247,9 +247,9 @@ def _unit_sxzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -300,9 +300,9 @@ def _raw_sxzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -339,9 +339,9 @@ def _unit_rxzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -392,9 +392,9 @@ def _raw_rxzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -431,9 +431,9 @@ def _unit_syxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -484,9 +484,9 @@ def _raw_syxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -523,9 +523,9 @@ def _unit_ryxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -576,9 +576,9 @@ def _raw_ryxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -615,9 +615,9 @@ def _unit_syzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -668,9 +668,9 @@ def _raw_syzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -707,9 +707,9 @@ def _unit_ryzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -760,9 +760,9 @@ def _raw_ryzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -799,9 +799,9 @@ def _unit_szxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -852,9 +852,9 @@ def _raw_szxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -891,9 +891,9 @@ def _unit_rzxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -944,9 +944,9 @@ def _raw_rzxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -983,9 +983,9 @@ def _unit_szyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1036,9 +1036,9 @@ def _raw_szyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1075,9 +1075,9 @@ def _unit_rzyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1128,9 +1128,9 @@ def _raw_rzyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1167,9 +1167,9 @@ def _unit_sxyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1220,9 +1220,9 @@ def _raw_sxyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1259,9 +1259,9 @@ def _unit_rxyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1312,9 +1312,9 @@ def _raw_rxyx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1351,9 +1351,9 @@ def _unit_sxzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1404,9 +1404,9 @@ def _raw_sxzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1443,9 +1443,9 @@ def _unit_rxzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1496,9 +1496,9 @@ def _raw_rxzx(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1535,9 +1535,9 @@ def _unit_syxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1588,9 +1588,9 @@ def _raw_syxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1627,9 +1627,9 @@ def _unit_ryxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1680,9 +1680,9 @@ def _raw_ryxy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1719,9 +1719,9 @@ def _unit_syzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1772,9 +1772,9 @@ def _raw_syzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1811,9 +1811,9 @@ def _unit_ryzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1864,9 +1864,9 @@ def _raw_ryzy(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1903,9 +1903,9 @@ def _unit_szxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1956,9 +1956,9 @@ def _raw_szxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -1995,9 +1995,9 @@ def _unit_rzxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -2048,9 +2048,9 @@ def _raw_rzxz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -2087,9 +2087,9 @@ def _unit_szyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -2140,9 +2140,9 @@ def _raw_szyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -2179,9 +2179,9 @@ def _unit_rzyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
@@ -2232,9 +2232,9 @@ def _raw_rzyz(q, degrees):
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:

@@ -39,6 +39,7 @@ differs. Each convention ``name`` has two functions:
 
 import math
 
+from rot_convert.core.angles import R2D
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
@@ -48,14 +49,13 @@ _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
-_R2D = 180.0 / math.pi
 
 #: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact: 4 ulp of
 #: 1, so b within about 1.8e-15 rad of the lock.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
 '''
 
-_RAW_PROLOGUE = '''\
+_RAW_PROLOGUE = """\
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
@@ -71,16 +71,16 @@ _RAW_PROLOGUE = '''\
     w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
-'''
+"""
 
-_UNIT_PROLOGUE = '''\
+_UNIT_PROLOGUE = """\
     x, y, z, w = q
-'''
+"""
 
 # Proper Euler (k = i): w = cos B cos(A+C), q_i = cos B sin(A+C), q_j = sin B cos(A-C),
 # eps q_m = sin B sin(A-C); B = b/2 from the ratio of the two hypots (atan, not atan2: the
 # smaller over the larger, so the argument is <= 1).
-_PROPER = '''\
+_PROPER = """\
     qm = {qm}
     hp = _sqrt(w * w + {qi} * {qi})
     hm = _sqrt({qj} * {qj} + qm * qm)
@@ -96,12 +96,12 @@ _PROPER = '''\
     elif hp <= EXACT_LOCK:
         plus = {lock_plus}
         b = _PI
-'''
+"""
 
 # Tait-Bryan: with C' = eps C, w + q_j = (cos B + sin B) cos(A+C'),
 # q_i + eps q_k = (cos B + sin B) sin(A+C'), w - q_j = (cos B - sin B) cos(A-C'),
 # q_i - eps q_k = (cos B - sin B) sin(A-C'); tan B = (hp - hm) / (hp + hm) (denominator >= 1).
-_TAIT_BRYAN = '''\
+_TAIT_BRYAN = """\
     pr = w + {qj}
     pi_ = {qi} {add} {qk}
     mr = w - {qj}
@@ -117,9 +117,9 @@ _TAIT_BRYAN = '''\
     elif hp <= EXACT_LOCK:
         plus = {lock_plus}
         b = -_HALF_PI
-'''
+"""
 
-_EPILOGUE = '''\
+_EPILOGUE = """\
 {combine}
     if a > _PI:
         a -= _TAU
@@ -130,15 +130,15 @@ _EPILOGUE = '''\
     elif c <= -_PI:
         c += _TAU
     if degrees:
-        a *= _R2D
-        b *= _R2D
-        c *= _R2D
+        a *= R2D
+        b *= R2D
+        c *= R2D
         if a == -180.0:
             a = 180.0
         if c == -180.0:
             c = 180.0
     return [a, b, c]
-'''
+"""
 
 
 def _body(conv):

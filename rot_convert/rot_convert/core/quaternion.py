@@ -7,7 +7,7 @@ Canonical form: w >= 0, and when w == 0 the first non-zero of (x, y, z) is posit
 the same rotation. Non-unit input is normalised (overflow-safe); zero or non-finite input is an
 error.
 
-Like every representation module, this one gives the hub (:mod:`rot_convert.core.convert`) four
+Like every representation module, this one gives the hub (:mod:`rot_convert.core.conversion`) four
 hooks: :func:`to_unit_quaternion` and :func:`from_unit_quaternion` for one rotation (pure
 :mod:`math`), and :func:`to_unit_quaternion_rows` and :func:`from_unit_quaternion_rows` for
 (N, k) numpy arrays.

@@ -11,7 +11,7 @@ of any finite size are accepted; a result beyond the float range (only possible 
 
 import numpy as np
 
-from rot_convert.core.convert import convert
+from rot_convert.core.conversion import convert
 from rot_convert.core.errors import ConversionError
 from rot_convert.core.inputs import float_array
 

@@ -9,8 +9,8 @@ converting row i alone within 4 ulp of the row's largest component (numpy's vect
 ``arctan2``, ``arctan`` and ``hypot`` may differ from libm's by an ulp).
 
 There is one fast path, for one rotation given as a list or tuple whose first value is a plain
-float: one dict lookup of the four names gives the function to call (the two hooks, composed). Each hook checks
-that all its values are plain finite floats and cleans anything else itself
+float: one dict lookup of the four names gives the function to call (the two hooks, composed).
+Each hook checks that all its values are plain finite floats and cleans anything else itself
 (:func:`rot_convert.core.inputs.clean`), so the fast path gives exactly what the careful path
 gives, including its errors. For quaternion -> Euler, the commonest pair, that function is the
 generated one that fuses the normalisation. Everything else takes :func:`_convert_careful`.
@@ -19,8 +19,16 @@ generated one that fuses the normalisation. Everything else takes :func:`_conver
 
 import numpy as np
 
-from rot_convert.core import axis_angle, euler, gibbs, matrix, mrp, quaternion, rotvec
-from rot_convert.core.conventions import BY_SPELLING, parse_convention
+from rot_convert.core import (
+    axis_angle,
+    euler,
+    matrix,
+    mrp,
+    quaternion,
+    rodrigues,
+    rotation_vector,
+)
+from rot_convert.core.conventions import parse_convention
 from rot_convert.core.errors import ConversionError, describe
 from rot_convert.core.euler_generated import FROM_RAW_QUATERNION
 from rot_convert.core.inputs import clean, flag, rows
@@ -34,8 +42,8 @@ _MODULES = {
     'quaternion': (4, quaternion),
     'matrix': (9, matrix),
     'euler': (3, euler),
-    'rodrigues': (3, gibbs),
-    'rotation_vector': (3, rotvec),
+    'rodrigues': (3, rodrigues),
+    'rotation_vector': (3, rotation_vector),
     'mrp': (3, mrp),
     'axis_angle': (4, axis_angle),
 }
