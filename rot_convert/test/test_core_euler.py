@@ -466,7 +466,8 @@ def test_generated_functions_match_the_reference(spelling):
     for row in np.vstack([q, near, exact]).tolist():
         ref = euler_module.reference_euler(row, conv)
         fast = euler_module.from_unit_quaternion(tuple(row), conv, False)
-        raw = euler_generated.FROM_RAW_QUATERNION[conv.index]([2.0 * v for v in row], False)
+        raw_euler = euler_generated.FROM_RAW_QUATERNION[conv.index]
+        raw = raw_euler([2.0 * v for v in row], conv, False)
         for got in (fast, raw):
             diff = np.abs(np.subtract(got, ref))
             diff = np.minimum(diff, 2 * math.pi - diff)

@@ -95,21 +95,22 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
 
     """
     try:
-        fast = _ROUTES[from_repr, to_repr, from_convention, to_convention]
+        first, second, cin, cout = _ROUTES[from_repr][to_repr][from_convention][to_convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        fast = _route(from_repr, to_repr, from_convention, to_convention)
+        first, second, cin, cout = _route(from_repr, to_repr, from_convention, to_convention)
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        first = values[0]
+        value = values[0]
     except Exception:  # noqa: BLE001 - no first value: not the fast path's input
-        first = None
+        value = None
     try:
         # The fast path (see the module docstring).
-        if type(first) is float and (type(values) is list or type(values) is tuple):
-            return fast(values, degrees)
-        return _convert_careful(values, from_repr, to_repr, from_convention, to_convention,
-                                degrees)
+        if type(value) is float and (type(values) is list or type(values) is tuple):
+            if second is None:
+                return first(values, cout, degrees)
+            return second(first(values, cin, degrees), cout, degrees)
+        return _convert_careful(values, from_repr, to_repr, cin, cout, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
@@ -118,23 +119,29 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
                               ) from exc
 
 
-# (from_repr, to_repr, from_convention, to_convention) -> fast function, filled by _route() as
-# combinations are first used; only valid names get in, and at most _MAX_ROUTES.
+# _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout),
+# filled by _route() as combinations are first used (nested dicts of str keys look up faster
+# than one dict of 4-tuples); only valid names get in, and at most _MAX_ROUTES.
+# The fast path returns second(first(values, cin, degrees), cout, degrees): the two hooks, or
+# for quaternion -> Euler first(values, cout, degrees), the generated function, alone.
 _ROUTES = {}
 _MAX_ROUTES = 4096
+_route_count = 0
 
 
 def _route(from_repr, to_repr, from_convention, to_convention):
-    """Look the names up (ConversionError for a bad one) and return the fast function."""
+    """Look the names up (ConversionError for a bad one) and return the route."""
     to_unit, from_unit, cin, cout = _parse(from_repr, to_repr, from_convention, to_convention)
     if to_unit is _QUATERNION_IN and from_unit is _EULER_OUT:
-        fast = FROM_RAW_QUATERNION[cout.index]
+        route = (FROM_RAW_QUATERNION[cout.index], None, cin, cout)
     else:
-        def fast(values, degrees):
-            return from_unit(to_unit(values, cin, degrees), cout, degrees)
-    if len(_ROUTES) < _MAX_ROUTES:
-        _ROUTES[from_repr, to_repr, from_convention, to_convention] = fast
-    return fast
+        route = (to_unit, from_unit, cin, cout)
+    global _route_count
+    if _route_count < _MAX_ROUTES:
+        by_from = _ROUTES.setdefault(from_repr, {}).setdefault(to_repr, {})
+        by_from.setdefault(from_convention, {})[to_convention] = route
+        _route_count += 1
+    return route
 
 
 def _parse(from_repr, to_repr, from_convention, to_convention):
@@ -154,10 +161,8 @@ def _representation(name, table):
     return found
 
 
-def _convert_careful(values, from_repr, to_repr, from_convention, to_convention, degrees):
+def _convert_careful(values, from_repr, to_repr, cin, cout, degrees):
     """Convert anything but the fast path's input: a batch, or one rotation of any kind."""
-    cin = parse_convention(from_convention)
-    cout = parse_convention(to_convention)
     if _is_batch(values, from_repr):
         return _convert_rows(values, from_repr, to_repr, cin, cout, degrees)
     vals = clean(values, _COUNT[from_repr], from_repr)

@@ -6,8 +6,10 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, degrees)``: from any 4 values, normalised here; anything unusual (not four
-  plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
+- ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
+  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
+  calls every route alike); anything unusual (not four plain floats, a norm outside
+  (1e-300, 1e300), zero, nan, inf) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -73,13 +75,13 @@ def _unit_sxyz(q, degrees):
     return [a, b, c]
 
 
-def _raw_sxyz(q, degrees):
-    """Return [a, b, c] (sxyz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_sxyz(q, conv, degrees):
+    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -165,13 +167,13 @@ def _unit_rxyz(q, degrees):
     return [a, b, c]
 
 
-def _raw_rxyz(q, degrees):
-    """Return [a, b, c] (rxyz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_rxyz(q, conv, degrees):
+    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -257,13 +259,13 @@ def _unit_sxzy(q, degrees):
     return [a, b, c]
 
 
-def _raw_sxzy(q, degrees):
-    """Return [a, b, c] (sxzy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_sxzy(q, conv, degrees):
+    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -349,13 +351,13 @@ def _unit_rxzy(q, degrees):
     return [a, b, c]
 
 
-def _raw_rxzy(q, degrees):
-    """Return [a, b, c] (rxzy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_rxzy(q, conv, degrees):
+    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -441,13 +443,13 @@ def _unit_syxz(q, degrees):
     return [a, b, c]
 
 
-def _raw_syxz(q, degrees):
-    """Return [a, b, c] (syxz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_syxz(q, conv, degrees):
+    """Return [a, b, c] (syxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -533,13 +535,13 @@ def _unit_ryxz(q, degrees):
     return [a, b, c]
 
 
-def _raw_ryxz(q, degrees):
-    """Return [a, b, c] (ryxz, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_ryxz(q, conv, degrees):
+    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -625,13 +627,13 @@ def _unit_syzx(q, degrees):
     return [a, b, c]
 
 
-def _raw_syzx(q, degrees):
-    """Return [a, b, c] (syzx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_syzx(q, conv, degrees):
+    """Return [a, b, c] (syzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -717,13 +719,13 @@ def _unit_ryzx(q, degrees):
     return [a, b, c]
 
 
-def _raw_ryzx(q, degrees):
-    """Return [a, b, c] (ryzx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_ryzx(q, conv, degrees):
+    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -809,13 +811,13 @@ def _unit_szxy(q, degrees):
     return [a, b, c]
 
 
-def _raw_szxy(q, degrees):
-    """Return [a, b, c] (szxy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_szxy(q, conv, degrees):
+    """Return [a, b, c] (szxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -901,13 +903,13 @@ def _unit_rzxy(q, degrees):
     return [a, b, c]
 
 
-def _raw_rzxy(q, degrees):
-    """Return [a, b, c] (rzxy, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_rzxy(q, conv, degrees):
+    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -993,13 +995,13 @@ def _unit_szyx(q, degrees):
     return [a, b, c]
 
 
-def _raw_szyx(q, degrees):
-    """Return [a, b, c] (szyx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_szyx(q, conv, degrees):
+    """Return [a, b, c] (szyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1085,13 +1087,13 @@ def _unit_rzyx(q, degrees):
     return [a, b, c]
 
 
-def _raw_rzyx(q, degrees):
-    """Return [a, b, c] (rzyx, Tait-Bryan) of any 4 values (x, y, z, w)."""
+def _raw_rzyx(q, conv, degrees):
+    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1177,13 +1179,13 @@ def _unit_sxyx(q, degrees):
     return [a, b, c]
 
 
-def _raw_sxyx(q, degrees):
-    """Return [a, b, c] (sxyx, proper) of any 4 values (x, y, z, w)."""
+def _raw_sxyx(q, conv, degrees):
+    """Return [a, b, c] (sxyx, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1269,13 +1271,13 @@ def _unit_rxyx(q, degrees):
     return [a, b, c]
 
 
-def _raw_rxyx(q, degrees):
-    """Return [a, b, c] (rxyx, proper) of any 4 values (x, y, z, w)."""
+def _raw_rxyx(q, conv, degrees):
+    """Return [a, b, c] (rxyx, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1361,13 +1363,13 @@ def _unit_sxzx(q, degrees):
     return [a, b, c]
 
 
-def _raw_sxzx(q, degrees):
-    """Return [a, b, c] (sxzx, proper) of any 4 values (x, y, z, w)."""
+def _raw_sxzx(q, conv, degrees):
+    """Return [a, b, c] (sxzx, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1453,13 +1455,13 @@ def _unit_rxzx(q, degrees):
     return [a, b, c]
 
 
-def _raw_rxzx(q, degrees):
-    """Return [a, b, c] (rxzx, proper) of any 4 values (x, y, z, w)."""
+def _raw_rxzx(q, conv, degrees):
+    """Return [a, b, c] (rxzx, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1545,13 +1547,13 @@ def _unit_syxy(q, degrees):
     return [a, b, c]
 
 
-def _raw_syxy(q, degrees):
-    """Return [a, b, c] (syxy, proper) of any 4 values (x, y, z, w)."""
+def _raw_syxy(q, conv, degrees):
+    """Return [a, b, c] (syxy, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1637,13 +1639,13 @@ def _unit_ryxy(q, degrees):
     return [a, b, c]
 
 
-def _raw_ryxy(q, degrees):
-    """Return [a, b, c] (ryxy, proper) of any 4 values (x, y, z, w)."""
+def _raw_ryxy(q, conv, degrees):
+    """Return [a, b, c] (ryxy, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1729,13 +1731,13 @@ def _unit_syzy(q, degrees):
     return [a, b, c]
 
 
-def _raw_syzy(q, degrees):
-    """Return [a, b, c] (syzy, proper) of any 4 values (x, y, z, w)."""
+def _raw_syzy(q, conv, degrees):
+    """Return [a, b, c] (syzy, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1821,13 +1823,13 @@ def _unit_ryzy(q, degrees):
     return [a, b, c]
 
 
-def _raw_ryzy(q, degrees):
-    """Return [a, b, c] (ryzy, proper) of any 4 values (x, y, z, w)."""
+def _raw_ryzy(q, conv, degrees):
+    """Return [a, b, c] (ryzy, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1913,13 +1915,13 @@ def _unit_szxz(q, degrees):
     return [a, b, c]
 
 
-def _raw_szxz(q, degrees):
-    """Return [a, b, c] (szxz, proper) of any 4 values (x, y, z, w)."""
+def _raw_szxz(q, conv, degrees):
+    """Return [a, b, c] (szxz, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2005,13 +2007,13 @@ def _unit_rzxz(q, degrees):
     return [a, b, c]
 
 
-def _raw_rzxz(q, degrees):
-    """Return [a, b, c] (rzxz, proper) of any 4 values (x, y, z, w)."""
+def _raw_rzxz(q, conv, degrees):
+    """Return [a, b, c] (rzxz, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2097,13 +2099,13 @@ def _unit_szyz(q, degrees):
     return [a, b, c]
 
 
-def _raw_szyz(q, degrees):
-    """Return [a, b, c] (szyz, proper) of any 4 values (x, y, z, w)."""
+def _raw_szyz(q, conv, degrees):
+    """Return [a, b, c] (szyz, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2189,13 +2191,13 @@ def _unit_rzyz(q, degrees):
     return [a, b, c]
 
 
-def _raw_rzyz(q, degrees):
-    """Return [a, b, c] (rzyz, proper) of any 4 values (x, y, z, w)."""
+def _raw_rzyz(q, conv, degrees):
+    """Return [a, b, c] (rzyz, proper) of 4 values (x, y, z, w), x a float."""
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:

@@ -27,8 +27,10 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, degrees)``: from any 4 values, normalised here; anything unusual (not four
-  plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
+- ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
+  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
+  calls every route alike); anything unusual (not four plain floats, a norm outside
+  (1e-300, 1e300), zero, nan, inf) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -60,7 +62,7 @@ _RAW_PROLOGUE = """\
         x, y, z, w = q
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -167,9 +169,10 @@ def _body(conv):
 
 def _function(kind, conv):
     prologue = _RAW_PROLOGUE if kind == 'raw' else _UNIT_PROLOGUE
-    what = 'any 4 values (x, y, z, w)' if kind == 'raw' else 'a canonical unit quaternion'
-    return ('\n\ndef _%s_%s(q, degrees):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
-            % (kind, conv.name, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
+    what = '4 values (x, y, z, w), x a float' if kind == 'raw' else 'a canonical unit quaternion'
+    args = 'q, conv, degrees' if kind == 'raw' else 'q, degrees'
+    return ('\n\ndef _%s_%s(%s):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
+            % (kind, conv.name, args, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
                prologue.format(name=conv.name), _body(conv)))
 
 
