@@ -205,6 +205,22 @@ def _convert_rows(values, from_repr, to_repr, cin, cout, degrees):
     return out
 
 
+def _single_route(from_repr, to_repr, from_convention, to_convention):
+    """Return the cached route of convert() for these names (ConversionError for a bad one)."""
+    try:
+        return _ROUTES[from_repr][to_repr][from_convention][to_convention]
+    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
+        return _route(from_repr, to_repr, from_convention, to_convention)
+
+
+def _plain(values, count, what):
+    """Return values if the fast path may take them (first value a plain float), else clean."""
+    if (type(values) is list or type(values) is tuple) and values \
+            and type(values[0]) is float:
+        return values
+    return clean(values, count, what)
+
+
 def to_quaternion(values, from_repr, *, convention=None, degrees=False):
     """
     Convert one rotation to its canonical unit quaternion (x, y, z, w); pure :mod:`math`.
@@ -215,10 +231,11 @@ def to_quaternion(values, from_repr, *, convention=None, degrees=False):
     (0.0, 0.0, 1.0, 6.123233995736766e-17)
 
     """
-    to_unit, _, conv, _ = _parse(from_repr, 'quaternion', convention, None)
-    degrees = flag(degrees, 'degrees')
+    to_unit, _, cin, _ = _single_route(from_repr, 'quaternion', convention, None)
+    if degrees is not False and degrees is not True:
+        degrees = flag(degrees, 'degrees')
     try:
-        return to_unit(clean(values, _COUNT[from_repr], from_repr), conv, degrees)
+        return to_unit(_plain(values, _COUNT[from_repr], from_repr), cin, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
@@ -230,16 +247,21 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     """
     Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
 
-    Return a list of floats. Raise ConversionError for bad input (a zero quaternion, ...).
+    Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
+    bad input (a zero quaternion, ...).
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]
 
     """
-    _, from_unit, _, conv = _parse('quaternion', to_repr, None, convention)
-    degrees = flag(degrees, 'degrees')
+    first, second, cin, cout = _single_route('quaternion', to_repr, None, convention)
+    if degrees is not False and degrees is not True:
+        degrees = flag(degrees, 'degrees')
     try:
-        return from_unit(quaternion.to_unit_quaternion(q, None, False), conv, degrees)
+        q = _plain(q, 4, 'quaternion')
+        if second is None:
+            return first(q, cout, degrees)
+        return second(first(q, cin, degrees), cout, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only

@@ -89,6 +89,8 @@ def to_unit_quaternion(values, conv, degrees):
     n = _hypot(x, y, z, w)
     if 1e-300 < n < 1e300:
         if w > 0.0:
+            if n == 1.0:  # already unit, e.g. from to_quaternion()
+                return (x, y, z, w)
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
     x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
