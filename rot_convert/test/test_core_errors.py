@@ -348,6 +348,17 @@ def test_degrees_accepts_only_bools(bad):
             call(bad)
 
 
+@pytest.mark.parametrize('spelling', [None, 'sxyz', 'rzxz', 'ZYX', 'syzy'])
+def test_fast_path_wrong_count_messages(spelling):
+    # The fast path (plain floats) must give the careful path's messages, not an internal error.
+    for rep, count in COUNT.items():
+        for size in (count - 1, count + 1):
+            for target in ('euler', 'quaternion', 'matrix'):
+                with pytest.raises(ConversionError,
+                                   match='^%s expects %d values, got %d$' % (rep, count, size)):
+                    convert([0.5] * size, rep, target, to_convention=spelling)
+
+
 def test_degrees_numpy_bools_are_bools():
     for flag in (np.True_, np.False_):
         assert convert([0.0, 0.0, 90.0], 'euler', 'quaternion', degrees=flag) == \

@@ -80,7 +80,7 @@ def _raw_sxyz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -172,7 +172,7 @@ def _raw_rxyz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -264,7 +264,7 @@ def _raw_sxzy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -356,7 +356,7 @@ def _raw_rxzy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -448,7 +448,7 @@ def _raw_syxz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -540,7 +540,7 @@ def _raw_ryxz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -632,7 +632,7 @@ def _raw_syzx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -724,7 +724,7 @@ def _raw_ryzx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -816,7 +816,7 @@ def _raw_szxy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -908,7 +908,7 @@ def _raw_rzxy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1000,7 +1000,7 @@ def _raw_szyx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1092,7 +1092,7 @@ def _raw_rzyx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1184,7 +1184,7 @@ def _raw_sxyx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1276,7 +1276,7 @@ def _raw_rxyx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1368,7 +1368,7 @@ def _raw_sxzx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1460,7 +1460,7 @@ def _raw_rxzx(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1552,7 +1552,7 @@ def _raw_syxy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1644,7 +1644,7 @@ def _raw_ryxy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1736,7 +1736,7 @@ def _raw_syzy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1828,7 +1828,7 @@ def _raw_ryzy(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -1920,7 +1920,7 @@ def _raw_szxz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -2012,7 +2012,7 @@ def _raw_rzxz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -2104,7 +2104,7 @@ def _raw_szyz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
@@ -2196,7 +2196,7 @@ def _raw_rzyz(q, conv, degrees):
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)

@@ -61,7 +61,7 @@ _RAW_PROLOGUE = """\
     try:
         x, y, z, w = q
     except (TypeError, ValueError):
-        x = None
+        y = None
     if not (type(y) is float and type(z) is float and type(w) is float):
         return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
