@@ -38,8 +38,8 @@ def to_unit_quaternion(values, conv, degrees):
         ax, ay, az, angle = values
     except (TypeError, ValueError):
         ax = None
-    if not (type(ax) is float and type(ay) is float and type(az) is float
-            and type(angle) is float and ax * 0.0 + ay * 0.0 + az * 0.0 + angle * 0.0 == 0.0):
+    if not (ax.__class__ is float and ay.__class__ is float and az.__class__ is float
+            and angle.__class__ is float and ax * 0.0 + ay * 0.0 + az * 0.0 + angle * 0.0 == 0.0):
         ax, ay, az, angle = clean(values, 4, 'axis_angle')
     n2 = ax * ax + ay * ay + az * az
     if not 1e-300 < n2 < 1e300:

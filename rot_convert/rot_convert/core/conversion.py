@@ -10,7 +10,8 @@ converting row i alone within 4 ulp of the row's largest component (numpy's vect
 
 There is one fast path, for one rotation given as a list or tuple whose first value is a plain
 float: one dict lookup of the four names gives the function to call (the two hooks, composed).
-Each hook checks that all its values are plain finite floats and cleans anything else itself
+Each hook checks that all its values are plain finite floats (``value.__class__ is float``,
+about twice as fast as ``type(value) is float``) and cleans anything else itself
 (:func:`rot_convert.core.inputs.clean`), so the fast path gives exactly what the careful path
 gives, including its errors. For quaternion -> Euler, the commonest pair, that function is the
 generated one that fuses the normalisation. Everything else takes :func:`_convert_careful`.
@@ -106,7 +107,8 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
         value = None
     try:
         # The fast path (see the module docstring).
-        if type(value) is float and (type(values) is list or type(values) is tuple):
+        if value.__class__ is float and (values.__class__ is list
+                                         or values.__class__ is tuple):
             if second is None:
                 return first(values, cout, degrees)
             return second(first(values, cin, degrees), cout, degrees)
@@ -215,8 +217,8 @@ def _single_route(from_repr, to_repr, from_convention, to_convention):
 
 def _plain(values, count, what):
     """Return values if the fast path may take them (first value a plain float), else clean."""
-    if (type(values) is list or type(values) is tuple) and values \
-            and type(values[0]) is float:
+    if (values.__class__ is list or values.__class__ is tuple) and values \
+            and values[0].__class__ is float:
         return values
     return clean(values, count, what)
 

@@ -58,7 +58,7 @@ def to_unit_quaternion(values, conv, degrees):
         a, b, c = values
     except (TypeError, ValueError):
         a = None
-    if not (type(a) is float and type(b) is float and type(c) is float
+    if not (a.__class__ is float and b.__class__ is float and c.__class__ is float
             and a * 0.0 + b * 0.0 + c * 0.0 == 0.0):  # plain finite floats, or clean them
         a, b, c = clean(values, 3, 'euler')
     proper, extrinsic, i, j, m, e = conv.parts

@@ -81,7 +81,7 @@ def _raw_sxyz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -173,7 +173,7 @@ def _raw_rxyz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -265,7 +265,7 @@ def _raw_sxzy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -357,7 +357,7 @@ def _raw_rxzy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -449,7 +449,7 @@ def _raw_syxz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -541,7 +541,7 @@ def _raw_ryxz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -633,7 +633,7 @@ def _raw_syzx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -725,7 +725,7 @@ def _raw_ryzx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -817,7 +817,7 @@ def _raw_szxy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -909,7 +909,7 @@ def _raw_rzxy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1001,7 +1001,7 @@ def _raw_szyx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1093,7 +1093,7 @@ def _raw_rzyx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1185,7 +1185,7 @@ def _raw_sxyx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1277,7 +1277,7 @@ def _raw_rxyx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1369,7 +1369,7 @@ def _raw_sxzx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1461,7 +1461,7 @@ def _raw_rxzx(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1553,7 +1553,7 @@ def _raw_syxy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1645,7 +1645,7 @@ def _raw_ryxy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1737,7 +1737,7 @@ def _raw_syzy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1829,7 +1829,7 @@ def _raw_ryzy(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -1921,7 +1921,7 @@ def _raw_szxz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2013,7 +2013,7 @@ def _raw_rzxz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2105,7 +2105,7 @@ def _raw_szyz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:
@@ -2197,7 +2197,7 @@ def _raw_rzyz(q, conv, degrees):
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:

@@ -62,7 +62,7 @@ _RAW_PROLOGUE = """\
         x, y, z, w = q
     except (TypeError, ValueError):
         y = None
-    if not (type(y) is float and type(z) is float and type(w) is float):
+    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
     if not 1e-300 < n < 1e300:

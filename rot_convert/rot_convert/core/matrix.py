@@ -63,9 +63,9 @@ def check_matrix(values):
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
     except (TypeError, ValueError):
         r00 = None
-    if (type(r00) is float and type(r01) is float and type(r02) is float
-            and type(r10) is float and type(r11) is float and type(r12) is float
-            and type(r20) is float and type(r21) is float and type(r22) is float):
+    if (r00.__class__ is float and r01.__class__ is float and r02.__class__ is float
+            and r10.__class__ is float and r11.__class__ is float and r12.__class__ is float
+            and r20.__class__ is float and r21.__class__ is float and r22.__class__ is float):
         err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
         if err <= ORTHONORMAL_TOLERANCE and det > 0.0:
             return r00, r01, r02, r10, r11, r12, r20, r21, r22

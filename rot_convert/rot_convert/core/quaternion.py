@@ -84,7 +84,8 @@ def to_unit_quaternion(values, conv, degrees):
         x, y, z, w = values
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float and type(w) is float):
+    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
+            and w.__class__ is float):
         x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
     n = _hypot(x, y, z, w)
     if 1e-300 < n < 1e300:

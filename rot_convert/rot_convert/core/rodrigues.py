@@ -25,7 +25,7 @@ def to_unit_quaternion(values, conv, degrees):
         x, y, z = values
     except (TypeError, ValueError):
         x = None
-    if not (type(x) is float and type(y) is float and type(z) is float
+    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
             and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
         x, y, z = clean(values, 3, 'rodrigues')
     return normalize(x, y, z, 1.0, 'rodrigues')
