@@ -10,8 +10,11 @@ import math
 import subprocess
 import sys
 
-from conftest import REPO, process_env
 import pytest
+
+from rot_convert.testing.processes import process_env, repository_root
+
+REPO = repository_root()
 
 SINGLE_CASES = {
     'quaternion -> euler sxyz', 'quaternion -> euler rzxz', 'euler sxyz -> quaternion',
@@ -27,6 +30,8 @@ def _positive(value):
 
 @pytest.fixture(scope='module')
 def report(tmp_path_factory):
+    if REPO is None:
+        pytest.skip('bench/ is not here: rot_convert is not imported from a repository checkout')
     out = tmp_path_factory.mktemp('bench') / 'speed.json'
     proc = subprocess.run(
         [sys.executable, str(REPO / 'bench' / 'speed.py'), '--quick', '--json', str(out)],

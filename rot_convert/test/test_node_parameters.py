@@ -3,13 +3,14 @@
 import math
 import random
 
-from conftest import publish_until, stamp, wait_for_service, with_stamp
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
 from scipy.spatial.transform import Rotation
+
+from rot_convert.testing.ros_messages import stamp, with_stamp
 
 pytestmark = pytest.mark.ros
 
@@ -35,7 +36,7 @@ class Params:
         self.describe_client = ros.node.create_client(DescribeParameters,
                                                       f'{node}/describe_parameters')
         for client in (self.set_client, self.get_client, self.describe_client):
-            wait_for_service(ros, client, process)
+            ros.wait_for_service(client, process)
 
     def set(self, name, value):
         request = SetParameters.Request(parameters=[Parameter(name=name, value=value)])
@@ -86,7 +87,7 @@ def euler_of(ros, publisher, received, rotation=ROTATION):
     msg.quaternion.x, msg.quaternion.y, msg.quaternion.z, msg.quaternion.w = (
         float(v) for v in rotation.as_quat())
     sec = stamp(msg)
-    assert publish_until(ros, publisher, msg, lambda: with_stamp(received, sec))
+    assert ros.publish_until(publisher, msg, lambda: with_stamp(received, sec))
     v = with_stamp(received, sec)[0].vector
     return np.array([v.x, v.y, v.z])
 

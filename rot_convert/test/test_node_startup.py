@@ -7,14 +7,6 @@ Each test starts its own node process with its own --ros-args.
 import signal
 import textwrap
 
-from conftest import (
-    PACKAGE_SOURCE,
-    process_env,
-    publish_until,
-    stamp,
-    wait_for_service,
-    with_stamp,
-)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
@@ -22,11 +14,13 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
+from rot_convert.testing.processes import package_file, process_env
+from rot_convert.testing.ros_messages import stamp, with_stamp
 from rot_convert_interfaces.srv import ConvertRotation
 
 pytestmark = pytest.mark.ros
 
-CONFIG = PACKAGE_SOURCE / 'config' / 'converter.yaml'
+CONFIG = package_file('config', 'converter.yaml')
 
 
 def convert_one(ros, in_topic, out_topic, msg_type=QuaternionStamped, timeout=15.0):
@@ -39,7 +33,7 @@ def convert_one(ros, in_topic, out_topic, msg_type=QuaternionStamped, timeout=15
     else:
         msg.quaternion.w = 1.0
     sec = stamp(msg)
-    return publish_until(ros, publisher, msg, lambda: with_stamp(received, sec), timeout)
+    return ros.publish_until(publisher, msg, lambda: with_stamp(received, sec), timeout)
 
 
 @pytest.mark.parametrize('args,words', [
@@ -82,7 +76,7 @@ def test_shipped_params_file_starts_the_node_with_its_values(ros, start_node):
 
     node = start_node('--params-file', str(CONFIG), '-p', 'euler_convention:=rzyx')
     client = ros.node.create_client(GetParameters, '/rot_convert/get_parameters')
-    wait_for_service(ros, client, node)
+    ros.wait_for_service(client, node)
     names = ['euler_convention', 'degrees', 'inputs', 'outputs']
     response = ros.call(client, GetParameters.Request(names=names))
     assert response.values[0].string_value == 'rzyx'  # -p after the file wins
@@ -209,7 +203,7 @@ def test_proper_euler_convention_in_degrees_on_the_topics(ros, start_node):
     msg = Vector3Stamped()
     msg.vector.x, msg.vector.y, msg.vector.z = angles
     sec = stamp(msg, 'zxz_frame')
-    assert publish_until(ros, publisher, msg,
+    assert ros.publish_until(publisher, msg,
                          lambda: all(with_stamp(r, sec) for r in outs.values())), node.output()
     got = {name: with_stamp(r, sec)[0] for name, r in outs.items()}
     q = got['quaternion'].quaternion

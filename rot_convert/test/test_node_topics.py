@@ -7,7 +7,6 @@ Expected values come from scipy's Rotation (test-only oracle), never from rot_co
 import math
 import time
 
-from conftest import latest_diagnostics, publish_until, stamp, with_stamp
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, TransformStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
@@ -15,6 +14,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
+
+from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
 
 pytestmark = pytest.mark.ros
 
@@ -119,7 +120,7 @@ def exchange(ros, publishers, outputs, name, msg, frame_id='test_frame', wanted=
     def done():
         return all(with_stamp(outputs[o], sec) for o in wanted)
 
-    assert publish_until(ros, publishers[name], msg, done), f'no answer on {wanted} to {name}'
+    assert ros.publish_until(publishers[name], msg, done), f'no answer on {wanted} to {name}'
     return {o: with_stamp(outputs[o], sec)[0] for o in OUTPUT_TYPES if with_stamp(outputs[o], sec)}
 
 

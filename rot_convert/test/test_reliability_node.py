@@ -2,7 +2,7 @@
 Reliability of the converter node and its ~/convert service (issue 7): hostile input, faults, load.
 
 Real processes and real DDS only: the node is `python -m rot_convert --ros-args ...`; publishers
-and service clients are separate processes (reliability_util.py's child modes) so they keep their
+and service clients are separate processes (rot_convert.testing.children) so they keep their
 rate; the test process collects and checks outputs. Subscriptions are switched to reliable, deep
 queues with the QoS overrides, so every loss is the node's, not the transport's. Every wait is
 bounded.
@@ -22,6 +22,8 @@ from rclpy.qos import ReliabilityPolicy
 import reliability_util as ru
 
 from rot_convert import convert, parse_convention
+from rot_convert.testing import ros_messages as rm
+from rot_convert.testing.children import child_command
 from rot_convert_interfaces.srv import ConvertRotation
 
 pytestmark = pytest.mark.ros
@@ -32,23 +34,23 @@ OUT_TYPES = {'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
 
 
 def _start_reliable_node(start_node, *extra):
-    node = start_node(*ru.node_args_reliable(), *extra)
+    node = start_node(*rm.node_args_reliable(), *extra)
     return node
 
 
-def _collect_outputs(ros, names=ru.OUTPUT_NAMES):
-    qos = ru.reliable_qos(10000)
-    return {name: ros.collect(OUT_TYPES[name], f'{ru.NODE}/out/{name}', qos) for name in names}
+def _collect_outputs(ros, names=rm.OUTPUT_NAMES):
+    qos = rm.reliable_qos(10000)
+    return {name: ros.collect(OUT_TYPES[name], f'{rm.NODE}/out/{name}', qos) for name in names}
 
 
-def _wait_node_ready(ros, node, names=ru.OUTPUT_NAMES):
+def _wait_node_ready(ros, node, names=rm.OUTPUT_NAMES):
     for name in names:
-        assert ros.wait_for_publishers(f'{ru.NODE}/out/{name}', timeout=20.0), node.output()
+        assert ros.wait_for_publishers(f'{rm.NODE}/out/{name}', timeout=20.0), node.output()
     ros.spin_for(0.5)
 
 
 def _start_child(start_process, mode, spec, ready_timeout=30.0):
-    child = start_process(ru.child_command(mode, spec))
+    child = start_process(child_command(mode, spec))
     return child
 
 
@@ -66,7 +68,7 @@ def _vector(msg):
 
 def _check_output(name, msg, q_expected, convention, degrees, position):
     """One output message against the quaternion the oracle expects; AssertionError if bad."""
-    floats = ru.msg_floats(msg)
+    floats = rm.msg_floats(msg)
     bad = [(path, v) for path, v in floats if not math.isfinite(v)]
     assert not bad, f'~/out/{name} published non-finite {bad}'
     if name in ('quaternion', 'pose'):
@@ -92,9 +94,9 @@ def _expectations(names, count, prefix, convention, degrees):
     table = {}
     for name in names:
         for i in range(count):
-            msg = ru.build_message(name, i, f'{prefix}.{name}')
-            q = ru.expected_quaternion(name, msg, convention, degrees)
-            _, position = ru.message_fields(name, msg)
+            msg = rm.build_message(name, i, f'{prefix}.{name}')
+            q = rm.expected_quaternion(name, msg, convention, degrees)
+            _, position = rm.message_fields(name, msg)
             table[msg.header.frame_id] = (name, q, position, msg.header.stamp)
     return table
 
@@ -114,18 +116,18 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
     diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
     _wait_node_ready(ros, node)
     prefix = f'hostile.{convention}'
-    table = _expectations(ru.INPUT_NAMES, count, prefix, convention, degrees)
+    table = _expectations(rm.INPUT_NAMES, count, prefix, convention, degrees)
     # Two publisher processes (four topics each) keep near their rate on two cores.
-    pubs = [start_process(ru.child_command('publish', {
+    pubs = [start_process(child_command('publish', {
         'topics': list(group), 'kind': 'hostile', 'count': count, 'rate': rate,
-        'prefix': prefix, 'linger': 3.0})) for group in (ru.INPUT_NAMES[:4], ru.INPUT_NAMES[4:])]
+        'prefix': prefix, 'linger': 3.0})) for group in (rm.INPUT_NAMES[:4], rm.INPUT_NAMES[4:])]
     good = {fid for fid, (_, q, _, _) in table.items() if q is not None}
     assert len(good) > count * 8 * 0.55, 'the mix is mostly good messages'
     # Every NaN or inf field in orientation or position is a rejected message.
     for fid, (name, q, _position, _) in table.items():
         i = int(fid.rsplit('/', 1)[1])
-        msg = ru.build_message(name, i, fid.rsplit('/', 1)[0])
-        if any(not math.isfinite(v) for _, v in ru.msg_floats(msg)):
+        msg = rm.build_message(name, i, fid.rsplit('/', 1)[0])
+        if any(not math.isfinite(v) for _, v in rm.msg_floats(msg)):
             assert q is None, f'oracle thinks {fid} is good'
 
     def done():
@@ -136,7 +138,7 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
     ros.spin_for(1.0)  # anything extra (duplicates, outputs for bad messages) shows up now
     for p in pubs:
         assert p.wait(20.0) == 0, p.output()
-        result = ru.child_result(p)
+        result = p.result()
         assert result and result['matched'], p.output()
     assert node.proc.poll() is None, 'node died:\n' + node.output()
 
@@ -178,9 +180,9 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
 
     assert ros.spin_until(lambda: counters() == want, 5.0), (counters(), want)
     # Warnings are throttled: at most about one per second per topic and kind.
-    elapsed = max(ru.child_result(p)['elapsed'] for p in pubs) + 5.0
-    for name in ru.INPUT_NAMES:
-        topic = f'{ru.NODE}/in/{name}:'
+    elapsed = max(p.result()['elapsed'] for p in pubs) + 5.0
+    for name in rm.INPUT_NAMES:
+        topic = f'{rm.NODE}/in/{name}:'
         lines = [line for line in text.splitlines() if topic in line and 'rejected' in line]
         assert 0 < len(lines) <= 2 * (elapsed + 1), (name, len(lines), lines[:3])
     print(f'\nhostile[{convention}, degrees={degrees}]: {len(table)} in '
@@ -190,23 +192,23 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
 
 def test_qos_override_makes_the_subscription_reliable(ros, start_node):
     """The documented override syntax takes effect (the remote endpoint reports RELIABLE)."""
-    node = start_node(*ru.node_args_reliable(inputs=('pose',), outputs=()))
-    topic = f'{ru.NODE}/in/pose'
+    node = start_node(*rm.node_args_reliable(inputs=('pose',), outputs=()))
+    topic = f'{rm.NODE}/in/pose'
     assert ros.spin_until(lambda: ros.node.get_subscriptions_info_by_topic(topic), 20.0), \
         node.output()
     info = ros.node.get_subscriptions_info_by_topic(topic)
     assert [i.qos_profile.reliability for i in info] == [ReliabilityPolicy.RELIABLE]
-    other = ros.node.get_subscriptions_info_by_topic(f'{ru.NODE}/in/quaternion')
+    other = ros.node.get_subscriptions_info_by_topic(f'{rm.NODE}/in/quaternion')
     assert [i.qos_profile.reliability for i in other] == [ReliabilityPolicy.BEST_EFFORT]
 
 
 def test_publisher_killed_and_restarted_conversion_resumes(ros, start_node, start_process):
     node = _start_reliable_node(start_node)
-    received = ros.collect(PoseStamped, f'{ru.NODE}/out/pose', ru.reliable_qos(10000))
+    received = ros.collect(PoseStamped, f'{rm.NODE}/out/pose', rm.reliable_qos(10000))
     _wait_node_ready(ros, node, ('pose',))
     for round_ in range(3):
         prefix = f'restart{round_}'
-        pub = start_process(ru.child_command('publish', {
+        pub = start_process(child_command('publish', {
             'topics': ['pose'], 'kind': 'good', 'count': None, 'rate': 200.0,
             'duration': 30.0, 'prefix': prefix}))
 
@@ -220,8 +222,8 @@ def test_publisher_killed_and_restarted_conversion_resumes(ros, start_node, star
     ros.spin_for(0.5)
     assert 'Traceback' not in node.output()
     # The node is still fully alive: its service answers.
-    client = ros.node.create_client(ConvertRotation, f'{ru.NODE}/convert')
-    req, expected = ru.good_request(1)
+    client = ros.node.create_client(ConvertRotation, f'{rm.NODE}/convert')
+    req, expected = rm.good_request(1)
     res = ros.call(client, req)
     assert res is not None and res.success and ru.quaternions_close(res.values, expected)
 
@@ -239,7 +241,7 @@ def _param(name, value):
 
 def _setting_of_euler_output(values):
     """Index into SETTINGS_CYCLE of the one setting that explains ~/out/euler, or a list."""
-    q = convert(list(ru.PARAM_QUATERNION_ANGLES), 'euler', 'quaternion')
+    q = convert(list(rm.PARAM_QUATERNION_ANGLES), 'euler', 'quaternion')
     matches = []
     for k, (conv, deg) in enumerate(SETTINGS_CYCLE):
         want = convert(q, 'quaternion', 'euler', to_convention=conv, degrees=deg)
@@ -251,7 +253,7 @@ def _setting_of_euler_output(values):
 def _setting_of_quaternion_output(q):
     matches = []
     for k, (conv, deg) in enumerate(SETTINGS_CYCLE):
-        want = convert(list(ru.PARAM_EULER_VALUES), 'euler', 'quaternion', from_convention=conv,
+        want = convert(list(rm.PARAM_EULER_VALUES), 'euler', 'quaternion', from_convention=conv,
                        degrees=deg)
         if ru.quaternions_close(q, want, 1e-9):
             matches.append(k)
@@ -270,14 +272,14 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
     message is lost, and settings are never seen going backwards.
     """
     node = _start_reliable_node(start_node)
-    euler_out = ros.collect(Vector3Stamped, f'{ru.NODE}/out/euler', ru.reliable_qos(10000))
-    quat_out = ros.collect(QuaternionStamped, f'{ru.NODE}/out/quaternion',
-                           ru.reliable_qos(10000))
+    euler_out = ros.collect(Vector3Stamped, f'{rm.NODE}/out/euler', rm.reliable_qos(10000))
+    quat_out = ros.collect(QuaternionStamped, f'{rm.NODE}/out/quaternion',
+                           rm.reliable_qos(10000))
     _wait_node_ready(ros, node, ('euler', 'quaternion'))
-    client = ros.node.create_client(SetParameters, f'{ru.NODE}/set_parameters')
+    client = ros.node.create_client(SetParameters, f'{rm.NODE}/set_parameters')
     assert ros.spin_until(client.service_is_ready, 20.0)
     rate, count = 250.0, 2500
-    pub = start_process(ru.child_command('publish', {
+    pub = start_process(child_command('publish', {
         'topics': ['quaternion', 'euler'], 'kind': 'params', 'count': count, 'rate': rate,
         'prefix': 'params', 'linger': 2.0}))
     assert ros.spin_until(lambda: len(euler_out) >= 20, 30.0), pub.output()
@@ -294,7 +296,7 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
     change_seconds = time.monotonic() - started
     assert pub.proc.poll() is None, 'the publisher ended before the changes did'
     assert ros.spin_until(lambda: pub.proc.poll() is not None, 30.0)
-    result = ru.child_result(pub)
+    result = pub.result()
     assert result and result['per_topic'] == {'quaternion': count, 'euler': count}, pub.output()
 
     def complete():
@@ -303,14 +305,14 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
     ros.spin_until(complete, 20.0)
     ros.spin_for(0.5)
     assert node.proc.poll() is None and 'Traceback' not in node.output(), node.output()
-    q_fixed = convert(list(ru.PARAM_QUATERNION_ANGLES), 'euler', 'quaternion')
+    q_fixed = convert(list(rm.PARAM_QUATERNION_ANGLES), 'euler', 'quaternion')
     checks = {
         # (output, input) -> the setting an output names, as a list of candidates
         ('euler', 'quaternion'): lambda m: _setting_of_euler_output(_vector(m)),
         ('quaternion', 'euler'):
             lambda m: _setting_of_quaternion_output(_orientation('quaternion', m)),
         ('euler', 'euler'): lambda m: (
-            [None] if max(abs(a - b) for a, b in zip(_vector(m), ru.PARAM_EULER_VALUES,
+            [None] if max(abs(a - b) for a, b in zip(_vector(m), rm.PARAM_EULER_VALUES,
                                                      strict=True)) < 1e-9 else []),
         ('quaternion', 'quaternion'): lambda m: (
             [None] if ru.quaternions_close(_orientation('quaternion', m), q_fixed) else []),
@@ -452,9 +454,9 @@ def _request(from_repr, from_conv, values, to_repr, to_conv, degrees):
 def test_service_malformed_and_random_requests(ros, start_node):
     """Each bad request: success false, a message; a good one after it is answered right."""
     node = start_node()
-    client = ros.node.create_client(ConvertRotation, f'{ru.NODE}/convert')
+    client = ros.node.create_client(ConvertRotation, f'{rm.NODE}/convert')
     assert ros.spin_until(client.service_is_ready, 20.0), node.output()
-    good, expected = ru.good_request(3)
+    good, expected = rm.good_request(3)
     failures = []
     for spec in MALFORMED:
         req = _request(*spec)
@@ -491,19 +493,22 @@ def test_service_malformed_and_random_requests(ros, start_node):
 
 
 def _run_clients(ros, start_process, n_clients, calls, offset=0):
-    clients = [start_process(ru.child_command('client', {'calls': calls,
+    clients = [start_process(child_command('client', {'calls': calls,
                                                          'offset': offset + 100 * k}))
                for k in range(n_clients)]
     assert ros.spin_until(lambda: all(c.proc.poll() is not None for c in clients), 150.0), \
         [c.output()[-500:] for c in clients]
-    results = [ru.child_result(c) for c in clients]
+    results = [c.result() for c in clients]
     assert all(r is not None for r in results), [c.output()[-500:] for c in clients]
+    for r in results:  # the answers the clients got, against the values their requests must get
+        r['ok'] = sum(1 for index, success, values in r['answers']
+                      if success and ru.quaternions_close(values, rm.good_request(index)[1]))
     return results
 
 
 def _abandon_calls(ros, start_process, clients=3, calls=300):
     for k in range(clients):
-        quitter = start_process(ru.child_command('client', {
+        quitter = start_process(child_command('client', {
             'mode': 'abandon', 'calls': calls, 'big': k == 1}))
         assert ros.spin_until(lambda q=quitter: 'SENT' in q.output(), 30.0), quitter.output()
         quitter.stop(signal.SIGKILL)
@@ -519,10 +524,10 @@ def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, ab
     call is answered correctly, no pose message is lost, and a fresh client is served after.
     """
     node = _start_reliable_node(start_node)
-    received = ros.collect(PoseStamped, f'{ru.NODE}/out/pose', ru.reliable_qos(10000))
+    received = ros.collect(PoseStamped, f'{rm.NODE}/out/pose', rm.reliable_qos(10000))
     _wait_node_ready(ros, node, ('pose',))
     count = 2400
-    pub = start_process(ru.child_command('publish', {
+    pub = start_process(child_command('publish', {
         'topics': ['pose'], 'kind': 'good', 'count': count, 'rate': 200.0, 'prefix': 'svc',
         'linger': 2.0}))
     assert ros.spin_until(lambda: len(received) >= 50, 30.0), pub.output()
@@ -533,8 +538,8 @@ def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, ab
     ros.spin_until(lambda: len(received) >= count, 20.0)
     ros.spin_for(0.5)
     ids = sorted(int(m.header.frame_id.rsplit('/', 1)[1]) for m in received)
-    client = ros.node.create_client(ConvertRotation, f'{ru.NODE}/convert')
-    req, expected = ru.good_request(5)
+    client = ros.node.create_client(ConvertRotation, f'{rm.NODE}/convert')
+    req, expected = rm.good_request(5)
     res = ros.call(client, req)
     assert node.proc.poll() is None and 'Traceback' not in node.output()
     ok = sum(r['ok'] for r in results)
@@ -554,12 +559,12 @@ def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, ab
 def test_clean_exit_under_load(ros, start_node, start_process, sig):
     """Eight topics with hostile input at 8 x 100 Hz and a busy service client: exit 0 in 2 s."""
     node = _start_reliable_node(start_node)
-    received = ros.collect(PoseStamped, f'{ru.NODE}/out/pose', ru.reliable_qos(10000))
+    received = ros.collect(PoseStamped, f'{rm.NODE}/out/pose', rm.reliable_qos(10000))
     _wait_node_ready(ros, node, ('pose',))
-    pub = start_process(ru.child_command('publish', {
-        'topics': list(ru.INPUT_NAMES), 'kind': 'hostile', 'count': 3000, 'rate': 100.0,
+    pub = start_process(child_command('publish', {
+        'topics': list(rm.INPUT_NAMES), 'kind': 'hostile', 'count': 3000, 'rate': 100.0,
         'prefix': 'load'}))
-    client = start_process(ru.child_command('client', {'calls': 100000, 'timeout': 1.0}))
+    client = start_process(child_command('client', {'calls': 100000, 'timeout': 1.0}))
     assert ros.spin_until(lambda: len(received) >= 200, 30.0), pub.output()
     assert ros.spin_until(lambda: 'READY' in client.output(), 20.0), client.output()
     ros.spin_for(0.5)

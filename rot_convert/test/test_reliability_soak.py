@@ -15,7 +15,9 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 import psutil
 import pytest
-import reliability_util as ru
+
+from rot_convert.testing import ros_messages as rm
+from rot_convert.testing.children import child_command
 
 pytestmark = pytest.mark.ros
 
@@ -35,22 +37,22 @@ def _node_counts(diagnostics):
 
 
 def _soak(ros, start_node, start_process, seconds, rate=RATE):
-    node = start_node(*ru.node_args_reliable(inputs=('pose',)))
+    node = start_node(*rm.node_args_reliable(inputs=('pose',)))
     diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
     proc = psutil.Process(node.proc.pid)
     count = int(rate * seconds)
-    counter = start_process(ru.child_command('count', {
-        'topic': f'{ru.NODE}/out/pose', 'expect': count, 'idle': 10.0,
+    counter = start_process(child_command('count', {
+        'topic': f'{rm.NODE}/out/pose', 'expect': count, 'idle': 10.0,
         'timeout': seconds + 60.0}))
-    assert ru.wait_output(counter, 'READY', 30.0), counter.output() + node.output()
+    assert counter.wait_output('READY', 30.0), counter.output() + node.output()
     proc.cpu_percent(None)
     rss_start = proc.memory_info().rss
     cpu_start = proc.cpu_times()
-    pub = start_process(ru.child_command('publish', {
+    pub = start_process(child_command('publish', {
         'topics': ['pose'], 'kind': 'good', 'count': count, 'rate': rate, 'prefix': 'soak',
         'depth': 10000,
         'duration': seconds * 3 + 10, 'linger': 3.0}))
-    assert ru.wait_output(pub, 'READY', 30.0), pub.output()
+    assert pub.wait_output('READY', 30.0), pub.output()
     samples = []
     t0 = time.monotonic()
     deadline = t0 + seconds * 3 + 60
@@ -66,8 +68,8 @@ def _soak(ros, start_node, start_process, seconds, rate=RATE):
     assert pub.wait(30.0) == 0, pub.output()
     cpu_end = proc.cpu_times()
     rss_end = proc.memory_info().rss
-    published = ru.child_result(pub)
-    counted = ru.child_result(counter)
+    published = pub.result()
+    counted = counter.result()
     assert node.proc.poll() is None, node.output()
     busy = [c for t, c, _, _ in samples if t <= published['elapsed']]
     report = {

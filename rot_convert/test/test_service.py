@@ -6,7 +6,6 @@ Expectations come from scipy's Rotation (test-only oracle), never from rot_conve
 
 import math
 
-from conftest import wait_for_service
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -55,7 +54,7 @@ def node(start_module_node):
 @pytest.fixture(scope='module')
 def client(module_ros, node):
     client = module_ros.node.create_client(ConvertRotation, '/rot_convert/convert')
-    wait_for_service(module_ros, client, node)
+    module_ros.wait_for_service(client, node)
     return client
 
 
