@@ -1,13 +1,17 @@
 """
-Sections 3 and 4 of bench/speed.py: the node against the bare relay, and the node's memory.
+Sections 3 and 4 of bench/speed.py: the node against bare relays, its rejection cost, its memory.
 
 The system under test (the node, ``python -m rot_convert``, or ``bench/relay.py``) runs as its own
-process; this process is the driver. Both get the same executor (``ROT_CONVERT_EXECUTOR``) and a
-reliable, deep input queue. The driver itself always uses rclpy's EventsExecutor (measured: with
-the SingleThreadedExecutor the driver saturated a core at ~2k msg/s before the relay did, and
-capped both sides alike), so its own cost is the same in every measurement;
-``BENCH_DRIVER_EXECUTOR=single`` switches it back.
+process; this process is the driver. Processes, isolation and spinning come from the shared test
+harness (``rot_convert.testing.processes``). Every process under test gets the same executor
+(``ROT_CONVERT_EXECUTOR``) and a reliable, deep input queue. The driver itself always uses rclpy's
+EventsExecutor (measured: with the SingleThreadedExecutor the driver saturated a core at ~2k msg/s
+before the relay did, and capped both sides alike), so its own cost is the same in every
+measurement; ``BENCH_DRIVER_EXECUTOR=single`` switches it back.
 
+- Floors: the one-output relay (PoseStamped in, the same message out) is the floor of the node
+  with one output (Euler); the five-output relay (PoseStamped in, five precomputed messages of
+  the node's output types out, header copied) is the floor of the node with all five outputs.
 - Latency: ping-pong, one message in flight; the next PoseStamped goes out from the callback that
   received the last reply (for several outputs: the last of them). Relay and node pings are taken
   in alternating blocks, both processes up, so drift on the machine hits both alike.
@@ -15,92 +19,69 @@ capped both sides alike), so its own cost is the same in every measurement;
   the window plus a short grace; a rate passes when every output topic got every message. Rates
   step up by 1.5x until one fails (twice: one retry absorbs a hiccup), then bisect. If the driver
   cannot itself publish at the asked rate the result is marked driver-limited.
-- Memory: a fresh node, every output on; RSS (psutil) when it is ready, after 1k and after all the
+- Rejection cost: the node's own CPU time (/proc) per message, for good QuaternionStamped
+  (converted, all five outputs) and NaN ones (rejected, nothing published), sent at the same
+  rate in equal windows, alternating, with an idle window of the same length subtracted.
+- Memory: a fresh node, every output on; RSS (/proc) when it is ready, after 1k and after all the
   messages (flow-controlled: at most a few hundred in flight, so none is ever dropped).
 """
 
 import importlib
+import math
 import os
 import pathlib
-import random
-import signal
 import statistics
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 
-# Isolation as the tests do it: a private domain, localhost-only discovery; set before rclpy loads
-# so the children inherit it.
-os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(101, 200)))
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-os.environ.pop('ROS_STATIC_PEERS', None)
-os.environ['PYTHONUNBUFFERED'] = '1'
+from rot_convert.testing import processes
+
+# A private domain, localhost-only discovery; set before rclpy loads so the children inherit it.
+processes.isolate_ros_environment(range(101, 201), keep_domain=True)
 
 HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parent
 
-NODE_IN = '/rot_convert/in/pose'
+NODE_IN = '/rot_convert/in/'
 NODE_OUT = '/rot_convert/out/'
 ALL_OUTPUTS = ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')
 RELAY_IN = '/bench/relay/in'
 RELAY_OUT = '/bench/relay/out'
+RELAY5_IN = '/bench/relay5/in'
+RELAY5_OUT = '/bench/relay5/out'
 DEPTH = 1000  # input queue depth of node and relay, and the driver's queues
 
 
-class Child:
-    """A process under test, output kept in a temporary file."""
-
-    def __init__(self, cmd, env):
-        self.cmd = cmd
-        self.log = tempfile.NamedTemporaryFile(prefix='rot_convert_bench_', suffix='.log')
-        self.proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL, stdout=self.log,
-                                     stderr=subprocess.STDOUT, start_new_session=True)
-
-    def output(self):
-        with open(self.log.name, errors='replace') as f:
-            return f.read()
-
-    def rss_mb(self):
-        import psutil
-
-        return psutil.Process(self.proc.pid).memory_info().rss / 1e6
-
-    def stop(self):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait(timeout=5)
-        self.log.close()
-
-
 def child_env(executor):
-    env = dict(os.environ)
-    env['PYTHONPATH'] = os.pathsep.join(
-        p for p in (str(REPO / 'rot_convert'), env.get('PYTHONPATH', '')) if p)
-    env['ROT_CONVERT_EXECUTOR'] = executor  # 'single' or 'events', for the node and the relay
-    return env
+    """Return the environment of a process under test: the executor named as the node reads it."""
+    return processes.process_env(ROT_CONVERT_EXECUTOR=executor)  # 'single' or 'events'
 
 
-def start_relay(executor):
-    cmd = [sys.executable, str(HERE / 'relay.py'), '--in', RELAY_IN, '--out', RELAY_OUT,
-           '--reliable', '--depth', str(DEPTH), '--pub-depth', str(DEPTH)]
-    return Child(cmd, child_env(executor))
+def start_relay(executor, outputs=1):
+    """Start bench/relay.py with one output (the same message) or the node's five."""
+    topic_in, topic_out = (RELAY_IN, RELAY_OUT) if outputs == 1 else (RELAY5_IN, RELAY5_OUT)
+    cmd = [sys.executable, str(HERE / 'relay.py'), '--outputs', str(outputs), '--in', topic_in,
+           '--out', topic_out, '--reliable', '--depth', str(DEPTH), '--pub-depth', str(DEPTH)]
+    return processes.ChildProcess(cmd, child_env(executor))
 
 
-def start_node(executor, outputs):
-    # The relay's QoS: reliable subscription and publishers, depth DEPTH on every queue.
-    over = 'qos_overrides.%s.subscription.' % NODE_IN
-    cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
-           '-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs),
-           '-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
+def relay_topics(outputs):
+    """Return (input topic, output topics) of the relay with `outputs` outputs."""
+    if outputs == 1:
+        return RELAY_IN, [RELAY_OUT]
+    return RELAY5_IN, [f'{RELAY5_OUT}/{name}' for name in ALL_OUTPUTS]
+
+
+def start_node(executor, outputs, inputs=('pose',)):
+    """Start the node with the relay's QoS (reliable, depth DEPTH) on `inputs` and `outputs`."""
+    args = ['-p', 'outputs:=[%s]' % ','.join("'%s'" % o for o in outputs)]
+    for name in inputs:
+        over = 'qos_overrides.%s%s.subscription.' % (NODE_IN, name)
+        args += ['-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % DEPTH]
     for name in outputs:
-        cmd += ['-p', 'qos_overrides.%s%s.publisher.depth:=%d' % (NODE_OUT, name, DEPTH)]
-    return Child(cmd, child_env(executor))
+        args += ['-p', 'qos_overrides.%s%s.publisher.depth:=%d' % (NODE_OUT, name, DEPTH)]
+    return processes.ChildProcess(processes.node_command(*args), child_env(executor))
 
 
 def msg_class(type_name):
@@ -111,18 +92,20 @@ def msg_class(type_name):
 class Target:
     """The driver's view of one process under test: its input publisher and output counters."""
 
-    def __init__(self, driver, label, child, topic_in, topics_out):
+    def __init__(self, driver, label, child, topic_in, topics_out, msg=None):
         from geometry_msgs.msg import PoseStamped
         from rclpy.qos import QoSProfile, ReliabilityPolicy
 
         self.driver, self.label, self.child = driver, label, child
         node = driver.node
         qos = QoSProfile(depth=DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub = node.create_publisher(PoseStamped, topic_in, qos)
+        if msg is None:
+            msg = PoseStamped()
+            msg.pose.orientation.x, msg.pose.orientation.w = 0.1, 0.99498743710662
+        msg.header.frame_id = 'bench'
+        self.msg = msg
+        self.pub = node.create_publisher(type(msg), topic_in, qos)
         self.topic_in, self.topics_out = topic_in, list(topics_out)
-        self.msg = PoseStamped()
-        self.msg.header.frame_id = 'bench'
-        self.msg.pose.orientation.x, self.msg.pose.orientation.w = 0.1, 0.99498743710662
         self.phase = 0
         self.counts = [0] * len(self.topics_out)
         self.on_reply = None
@@ -215,6 +198,22 @@ class Target:
         """Publish at `rate` for `window` s; (all arrived in time, achieved send rate)."""
         self.new_phase()
         total = max(1, int(rate * window))
+        cpu0 = self._cpu()
+        elapsed = self.paced_send(total, rate, window * 3 + 10)
+        cpu1 = self._cpu()
+        self.cpu_log.append((rate, [(b - a) / elapsed for a, b in zip(cpu0, cpu1, strict=True)]))
+        d = self.driver
+        d.spin_until(lambda: min(self.counts) >= total, grace)
+        ok = min(self.counts) >= total
+        late = total - min(self.counts)
+        lost = self.drain(total)
+        achieved = total / elapsed if elapsed > 0 else float('inf')
+        self.trial_log.append({'rate': rate, 'ok': ok, 'sent_rate': achieved, 'late': late,
+                               'lost': lost})
+        return ok, achieved
+
+    def paced_send(self, total, rate, timeout):
+        """Send `total` messages at `rate` from a thread while spinning; return the seconds."""
         sent = [0]
         clock = time.perf_counter
 
@@ -230,27 +229,13 @@ class Target:
 
         thread = threading.Thread(target=sender, daemon=True)
         thread.start()
-        d = self.driver
-        cpu0 = self._cpu()
-        d.spin_until(lambda: not thread.is_alive(), window * 3 + 10)
+        self.driver.spin_until(lambda: not thread.is_alive(), timeout)
         thread.join()
-        cpu1 = self._cpu()
-        self.cpu_log.append((rate, [(b - a) / sent[1] for a, b in zip(cpu0, cpu1, strict=True)]))
-        elapsed = sent[1]
-        d.spin_until(lambda: min(self.counts) >= total, grace)
-        ok = min(self.counts) >= total
-        late = total - min(self.counts)
-        lost = self.drain(total)
-        achieved = total / elapsed if elapsed > 0 else float('inf')
-        self.trial_log.append({'rate': rate, 'ok': ok, 'sent_rate': achieved, 'late': late,
-                               'lost': lost})
-        return ok, achieved
+        return sent[1]
 
     def _cpu(self):
-        import psutil
-
-        return [sum(psutil.Process(pid).cpu_times()[:2])
-                for pid in (os.getpid(), self.child.proc.pid)]
+        """Return [driver, child] CPU seconds (user + system) so far."""
+        return [sum(os.times()[:2]), self.child.cpu_seconds()]
 
     def drain(self, total, quiet=0.5, limit=20.0):
         """Spin until every message of this phase is back or nothing has come for `quiet` s."""
@@ -317,14 +302,10 @@ class Target:
 
 class Driver:
     def __init__(self):
-        import rclpy
-        from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
 
-        self.context = Context()
-        rclpy.init(context=self.context,
-                   signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+        self.context = processes.init_context()
         self.node = Node('bench_driver_%d' % os.getpid(), context=self.context)
         if os.environ.get('BENCH_DRIVER_EXECUTOR', 'events') == 'events':
             from rclpy.experimental import EventsExecutor
@@ -335,19 +316,14 @@ class Driver:
         self.executor.add_node(self.node)
 
     def spin_until(self, predicate, timeout):
-        deadline = time.monotonic() + timeout
-        while not predicate():
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
-                return False
-            self.executor.spin_once(timeout_sec=min(0.05, remaining))
-        return True
+        """Spin until predicate() is true; return whether it was within `timeout` s."""
+        return processes.spin_until(self.executor, predicate, timeout)
 
     def wait_for_types(self, topics, child, timeout=30.0):
         found = {}
 
         def look():
-            if child.proc.poll() is not None:
+            if not child.running():
                 raise RuntimeError('process exited (%s)\n%s' % (child.proc.returncode,
                                                                  child.output()))
             for name, types in self.node.get_topic_names_and_types():
@@ -364,7 +340,7 @@ class Driver:
         for sub in target.subs:
             self.node.destroy_subscription(sub)
         self.node.destroy_publisher(target.pub)
-        target.child.stop()
+        target.child.close()
 
     def close(self):
         import rclpy
@@ -381,46 +357,103 @@ def _lat_stats(times):
             'latency_samples': len(us)}
 
 
+def _pair(driver, relay, node, pings, blocks, rate_args, notes, label):
+    """Ping-pong both in alternating blocks, then the rate search of each; (node, relay) stats."""
+    relay_times, node_times = [], []
+    for _ in range(blocks):
+        relay_times += relay.pingpong(pings)
+        node_times += node.pingpong(pings)
+    relay_rate = relay.max_rate(*rate_args)
+    node_rate = node.max_rate(*rate_args)
+    out = node.child.output()
+    if 'Traceback' in out:
+        notes.append('node [%s] printed a traceback:\n%s' % (label, out[-2000:]))
+    return ({**_lat_stats(node_times), **node_rate}, {**_lat_stats(relay_times), **relay_rate})
+
+
 def node_vs_relay(driver, executor, quick, notes):
-    """Latency and rate of the relay and of the node (Euler only, all five), one executor."""
+    """
+    Latency and rate of the node against its floor, one executor.
+
+    The node with the Euler output against the one-output relay, and the node with all five
+    outputs against the five-output relay; each pair measured side by side. Also the node with
+    five outputs against the one-output relay's figures of the first pair (the former floor).
+    """
     pings, blocks = (40, 2) if quick else (100, 4)   # per block; blocks alternate relay/node
-    window, grace, start_rate, bis = (0.3, 0.2, 400, 1) if quick else (2.0, 0.25, 500, 3)
-    relay = Target(driver, 'relay', start_relay(executor), RELAY_IN, [RELAY_OUT])
+    rate_args = (0.3, 0.2, 400, 1) if quick else (2.0, 0.25, 500, 3)
     results = []
-    relay_times, relay_rate = [], None
-    try:
-        relay.ready()
-        for outputs in (('euler',), ALL_OUTPUTS):
-            label = 'euler' if outputs == ('euler',) else 'all five'
-            node = Target(driver, 'node', start_node(executor, outputs), NODE_IN,
+    for outputs, relay_outputs in ((('euler',), 1), (ALL_OUTPUTS, 5)):
+        label = 'euler' if outputs == ('euler',) else 'all five'
+        relay = Target(driver, 'relay%d' % relay_outputs, start_relay(executor, relay_outputs),
+                       *relay_topics(relay_outputs))
+        try:
+            relay.ready()
+            node = Target(driver, 'node', start_node(executor, outputs), NODE_IN + 'pose',
                           [NODE_OUT + o for o in outputs])
             try:
                 node.ready()
-                node_times = []
-                for _ in range(blocks):
-                    relay_times += relay.pingpong(pings)
-                    node_times += node.pingpong(pings)
-                if relay_rate is None:
-                    relay_rate = relay.max_rate(window, grace, start_rate, bis)
-                node_rate = node.max_rate(window, grace, start_rate, bis)
-                out = node.child.output()
-                if 'Traceback' in out:
-                    notes.append('node [%s] printed a traceback:\n%s' % (label, out[-2000:]))
+                node_stats, relay_stats = _pair(driver, relay, node, pings, blocks, rate_args,
+                                                notes, label)
             finally:
                 driver.drop(node)
-            results.append({'executor': executor, 'outputs': label,
-                            'node': {**_lat_stats(node_times), **node_rate}})
-    finally:
-        driver.drop(relay)
-    relay_stats = {**_lat_stats(relay_times), **relay_rate}
-    for r in results:
-        r['relay'] = relay_stats
+        finally:
+            driver.drop(relay)
+        results.append({'executor': executor, 'outputs': label, 'relay_outputs': relay_outputs,
+                        'node': node_stats, 'relay': relay_stats})
+    results.append({**results[1], 'relay_outputs': 1, 'relay': results[0]['relay'],
+                    'earlier_run': True})
     return results
+
+
+def rejection_cost(driver, executor, quick):
+    """
+    Node CPU per message (/proc) for good and for NaN QuaternionStamped, all five outputs on.
+
+    Rounds of three equal windows (good, NaN, idle), each `count` messages at `rate` (none for
+    idle) plus a grace; the idle windows' CPU is subtracted, which removes the node's timers.
+    """
+    from geometry_msgs.msg import QuaternionStamped
+
+    count, rate, rounds = (600, 600.0, 2) if quick else (3000, 1000.0, 3)
+    msg = QuaternionStamped()
+    good = (0.1, 0.0, 0.0, 0.99498743710662)
+    node = Target(driver, 'node', start_node(executor, ALL_OUTPUTS, inputs=('quaternion',)),
+                  NODE_IN + 'quaternion', [NODE_OUT + o for o in ALL_OUTPUTS], msg=msg)
+    q = msg.quaternion
+    window = count / rate + 0.5
+    cpu = {'good': 0.0, 'nan': 0.0, 'idle': 0.0}
+    lost = published_for_nan = 0
+    try:
+        q.x, q.y, q.z, q.w = good
+        node.ready()
+        for _ in range(rounds):
+            for kind in ('good', 'nan', 'idle'):
+                q.x, q.y, q.z, q.w = good if kind == 'good' else (math.nan,) * 4
+                node.new_phase()
+                end = time.monotonic() + window
+                cpu0 = node.child.cpu_seconds()
+                if kind != 'idle':
+                    node.paced_send(count, rate, window * 3 + 10)
+                driver.spin_until(lambda: False, max(0.0, end - time.monotonic()))
+                cpu[kind] += node.child.cpu_seconds() - cpu0
+                if kind == 'good':
+                    lost += count - min(node.counts)
+                elif kind == 'nan':
+                    published_for_nan += max(node.counts)
+    finally:
+        driver.drop(node)
+    n = count * rounds
+    good_us = (cpu['good'] - cpu['idle']) / n * 1e6
+    nan_us = (cpu['nan'] - cpu['idle']) / n * 1e6
+    return {'executor': executor, 'messages_per_kind': n, 'rate_hz': rate,
+            'good_cpu_us': good_us, 'nan_cpu_us': nan_us, 'idle_cpu_s': cpu['idle'],
+            'good_lost': lost, 'published_for_nan': published_for_nan,
+            'clock_tick_us': 1e6 / os.sysconf('SC_CLK_TCK')}
 
 
 def measure_memory(driver, executor, quick):
     total = 2000 if quick else 100000
-    node = Target(driver, 'node', start_node(executor, ALL_OUTPUTS), NODE_IN,
+    node = Target(driver, 'node', start_node(executor, ALL_OUTPUTS), NODE_IN + 'pose',
                   [NODE_OUT + 'euler'])
     try:
         node.ready()
@@ -464,6 +497,10 @@ def run(quick, executors, node=True, memory=True):
                 except RuntimeError as exc:  # a process that never answered: say so, go on
                     notes.append('section 3 [%s] failed: %s' % (executor, str(exc)[-1500:]))
             out['executors'] = _compare_executors(out['node'])
+            try:
+                out['rejection'] = rejection_cost(driver, executors[0], quick)
+            except RuntimeError as exc:
+                notes.append('section 3 rejection cost failed: %s' % str(exc)[-1500:])
         if memory:
             try:
                 out['memory'] = measure_memory(driver, executors[0], quick)
@@ -476,7 +513,7 @@ def run(quick, executors, node=True, memory=True):
 
 def _compare_executors(rows):
     """Events vs single-threaded executor, for the relay and for the node, where both were run."""
-    by = {(r['executor'], r['outputs']): r for r in rows}
+    by = {(r['executor'], r['outputs']): r for r in rows if not r.get('earlier_run')}
     out = []
     for outputs in ('euler', 'all five'):
         a, b = by.get(('single', outputs)), by.get(('events', outputs))
@@ -487,9 +524,8 @@ def _compare_executors(rows):
             node_ratio = b['node'][key] / a['node'][key]
             relay_ratio = b['relay'][key] / a['relay'][key]
             entry = {'what': 'events/single %s [%s]' % (what, outputs), 'unit': 'ratio',
+                     'relay_outputs': b['relay_outputs'],
                      'node': node_ratio, 'relay': relay_ratio,
                      'ratio': 'node %.2fx relay %.2fx' % (node_ratio, relay_ratio)}
-            if outputs == 'all five' and key == 'latency_median_us':
-                continue  # the relay row is the same as for euler; keep the table short
             out.append(entry)
     return out

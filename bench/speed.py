@@ -12,9 +12,12 @@ Sections (every number is the median of repeats measured in this one run):
    reordering is done once, outside the timing. Repeats are interleaved library by library so a
    noisy neighbour hits every library alike.
 2. arrays, ns per rotation at 1e3, 1e5 and 1e6 rotations: rot_convert against scipy.
-3. the node against the bare rclpy relay (``bench/relay.py``), both separate processes with the
-   same executor and QoS: ping-pong latency, and the highest publish rate at which every message
-   comes out within the window (reliable QoS, deep queues).
+3. the node against the bare rclpy relays (``bench/relay.py``), its floors: the node with the
+   Euler output against the one-output relay, and with all five outputs against the five-output
+   relay (five precomputed messages, header copied); separate processes with the same executor
+   and QoS: ping-pong latency, and the highest publish rate at which every message comes out
+   within the window (reliable QoS, deep queues). Also the node's CPU time per message (/proc)
+   for good and for rejected (NaN) QuaternionStamped, same run.
 4. the node's resident memory (psutil RSS) at start and after 100k messages.
 
 ``--quick`` shrinks every size so a smoke test finishes in well under a minute; its figures are
@@ -46,8 +49,9 @@ SECTIONS = ('single', 'arrays', 'node', 'memory')
 SINGLE_VS_SCIPY = 10.0      # rot_convert at least this many times faster than scipy
 SINGLE_VS_TRANSFORMATIONS = 1.2   # quaternion -> euler: at most this many times transformations
 ARRAY_VS_SCIPY = 3.0        # at 1e6 rotations
-LATENCY_VS_RELAY = 1.1
-RATE_VS_RELAY = 0.9
+LATENCY_VS_RELAY = 1.1     # node median latency against its floor (the relay with its outputs)
+RATE_VS_RELAY = 0.9        # node loss-free rate against its floor
+REJECTED_VS_GOOD = 1.0     # node CPU per rejected NaN message against a converted one (issue 13)
 MEMORY_GROWTH_MB = 5.0
 
 
@@ -304,18 +308,21 @@ def table_rows(results):
                          target='>= 3x vs scipy' if is_top else '-',
                          met=(speedup >= ARRAY_VS_SCIPY) if is_top else None))
     for r in results.get('node', []):
-        tag = '[%s] %s' % (r['executor'], r['outputs'])
-        euler_only = r['outputs'] == 'euler'
+        floor = '%d-output relay' % r.get('relay_outputs', 1)
+        tag = '[%s] %s vs %s%s' % (r['executor'], r['outputs'], floor,
+                                   ' (its euler-pair run)' if r.get('earlier_run') else '')
+        # Gated: each node against its own floor, measured side by side with it.
+        gated = not r.get('earlier_run')
         node, relay = r['node'], r['relay']
         for key, label in (('latency_median_us', 'latency median'),
                            ('latency_p99_us', 'latency p99')):
             ratio = node[key] / relay[key]
-            gated = euler_only and key == 'latency_median_us'
+            gate = gated and key == 'latency_median_us'
             rows.append(dict(section='3 node', what='%s %s' % (label, tag), unit='us',
                              values={'rot_convert': node[key], 'relay': relay[key]},
                              ratio='node/relay %sx' % _fmt(ratio),
-                             target='<= 1.1x relay' if gated else '-',
-                             met=(ratio <= LATENCY_VS_RELAY) if gated else None))
+                             target='<= 1.1x relay' if gate else '-',
+                             met=(ratio <= LATENCY_VS_RELAY) if gate else None))
         ratio = node['max_rate_hz'] / relay['max_rate_hz']
         note = ''
         if node.get('driver_limited') or relay.get('driver_limited'):
@@ -324,12 +331,24 @@ def table_rows(results):
                          unit='msg/s', values={'rot_convert': node['max_rate_hz'],
                                                'relay': relay['max_rate_hz']},
                          ratio='node/relay %sx' % _fmt(ratio),
-                         target='>= 0.9x relay' if euler_only else '-',
-                         met=(ratio >= RATE_VS_RELAY) if euler_only else None))
+                         target='>= 0.9x relay' if gated else '-',
+                         met=(ratio >= RATE_VS_RELAY) if gated else None))
     for r in results.get('executors', []):
         rows.append(dict(section='3 node', what=r['what'], unit=r['unit'],
                          values={'rot_convert': r.get('node'), 'relay': r.get('relay')},
                          ratio=r['ratio'], target='-', met=None))
+    rej = results.get('rejection')
+    if rej:
+        tag = '[%s] %s msgs at %s Hz' % (rej['executor'], _count(rej['messages_per_kind']),
+                                         _fmt(rej['rate_hz']))
+        rows.append(dict(section='3 node', what='node CPU/msg, good QuaternionStamped -> 5 '
+                         'outputs %s' % tag, unit='us', values={'rot_convert': rej['good_cpu_us']},
+                         ratio='-', target='-', met=None))
+        ratio = rej['nan_cpu_us'] / rej['good_cpu_us'] if rej['good_cpu_us'] > 0 else math.inf
+        rows.append(dict(section='3 node', what='node CPU/msg, NaN QuaternionStamped rejected %s'
+                         % tag, unit='us', values={'rot_convert': rej['nan_cpu_us']},
+                         ratio='rejected/good %sx' % _fmt(ratio), target='<= 1x good',
+                         met=ratio <= REJECTED_VS_GOOD))
     mem = results.get('memory')
     if mem:
         n = _count(mem['messages'])

@@ -67,13 +67,25 @@ def test_arrays_every_case_at_three_sizes(report):
 
 
 @pytest.mark.ros
-def test_node_against_relay_euler_and_all_outputs(report):
+def test_node_against_its_floors_the_one_and_five_output_relays(report):
     data, _ = report
-    assert {r['outputs'] for r in data['node']} == {'euler', 'all five'}
+    pairs = {(r['outputs'], r['relay_outputs'], bool(r.get('earlier_run'))) for r in data['node']}
+    assert pairs == {('euler', 1, False), ('all five', 5, False), ('all five', 1, True)}
     for row in data['node']:
         for side in ('node', 'relay'):
             for key in ('latency_median_us', 'latency_p99_us', 'max_rate_hz'):
                 assert _positive(row[side][key]), (row['outputs'], side, key)
+
+
+@pytest.mark.ros
+def test_rejected_and_good_message_cost_side_by_side(report):
+    data, stdout = report
+    rejection = data['rejection']
+    assert rejection['messages_per_kind'] > 0
+    assert rejection['good_lost'] == 0 and rejection['published_for_nan'] == 0
+    for key in ('good_cpu_us', 'nan_cpu_us'):
+        assert math.isfinite(rejection[key]), key
+    assert 'NaN QuaternionStamped rejected' in stdout
 
 
 @pytest.mark.ros
