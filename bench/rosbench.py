@@ -17,8 +17,9 @@ measurement; ``BENCH_DRIVER_EXECUTOR=single`` switches it back.
   in alternating blocks, both processes up, so drift on the machine hits both alike.
 - Rate: the driver publishes at a fixed rate for a fixed window and counts what comes back within
   the window plus a short grace; a rate passes when every output topic got every message. Rates
-  step up by 1.5x until one fails (twice: one retry absorbs a hiccup), then bisect. If the driver
-  cannot itself publish at the asked rate the result is marked driver-limited.
+  step up by 1.5x until one fails (twice: one retry absorbs a hiccup), then bisect. The relay's
+  and the node's searches run interleaved, trial by trial. If the driver cannot itself publish at
+  the asked rate the result is marked driver-limited.
 - Rejection cost: the node's own CPU time (/proc) per message, for good QuaternionStamped
   (converted, all five outputs) and NaN ones (rejected, nothing published), sent at the same
   rate in equal windows, alternating, with an idle window of the same length subtracted.
@@ -252,13 +253,19 @@ class Target:
         self.new_phase()
         return lost
 
-    def max_rate(self, window, grace, start_rate, bisections):
+    def rate_search(self, window, grace, start_rate, bisections):
+        """
+        Search the highest loss-free rate: a generator of the rates to try.
+
+        It yields a rate, is sent back (ok, achieved send rate) of a trial at it, and returns
+        the result dict. Steps of 1.5x until a rate fails twice in a row, then bisections.
+        """
         best, fail, rate, limited = 0.0, None, start_rate, False
         self.trial_log, self.cpu_log = [], []
         while True:
-            ok, achieved = self.trial(rate, window, grace)
+            ok, achieved = yield rate
             if not ok:
-                ok, achieved = self.trial(rate, window, grace)
+                ok, achieved = yield rate
             if ok and achieved < 0.97 * rate:  # passed, but the driver could not send faster
                 limited = True
                 best = max(best, achieved)
@@ -272,15 +279,19 @@ class Target:
         if lo > 0 and hi is not None and not limited:
             for _ in range(bisections):
                 mid = (lo * hi) ** 0.5
-                ok, achieved = self.trial(mid, window, grace)
+                ok, _achieved = yield mid
                 if not ok:
-                    ok, achieved = self.trial(mid, window, grace)
+                    ok, _achieved = yield mid
                 if ok:
                     lo = mid
                 else:
                     hi = mid
         return {'max_rate_hz': lo, 'first_failing_hz': hi, 'driver_limited': limited,
                 'trials': self.trial_log, 'cpu': self.cpu_log}
+
+    def max_rate(self, window, grace, start_rate, bisections):
+        """Return the rate search's result for this target alone."""
+        return max_rates([self], window, grace, start_rate, bisections)[0]
 
     # ---------------------------------------------------------------- bulk
 
@@ -350,6 +361,27 @@ class Driver:
         rclpy.try_shutdown(context=self.context)
 
 
+def max_rates(targets, window, grace, start_rate, bisections):
+    """
+    Run the rate searches of `targets` interleaved, trial by trial; return their results.
+
+    Each target's trial at its next rate follows the other's, so a noisy moment on the machine
+    hits both searches alike instead of one of them.
+    """
+    searches = [t.rate_search(window, grace, start_rate, bisections) for t in targets]
+    pending = {i: next(search) for i, search in enumerate(searches)}
+    results = [None] * len(targets)
+    while pending:
+        for i in list(pending):
+            outcome = targets[i].trial(pending[i], window, grace)
+            try:
+                pending[i] = searches[i].send(outcome)
+            except StopIteration as done:
+                results[i] = done.value
+                del pending[i]
+    return results
+
+
 def _lat_stats(times):
     us = sorted(t * 1e6 for t in times)
     p99 = us[min(len(us) - 1, int(round(0.99 * (len(us) - 1))))]
@@ -363,8 +395,7 @@ def _pair(driver, relay, node, pings, blocks, rate_args, notes, label):
     for _ in range(blocks):
         relay_times += relay.pingpong(pings)
         node_times += node.pingpong(pings)
-    relay_rate = relay.max_rate(*rate_args)
-    node_rate = node.max_rate(*rate_args)
+    relay_rate, node_rate = max_rates([relay, node], *rate_args)
     out = node.child.output()
     if 'Traceback' in out:
         notes.append('node [%s] printed a traceback:\n%s' % (label, out[-2000:]))
