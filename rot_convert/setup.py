@@ -24,7 +24,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'converter = rot_convert.ros.node:main',
+            'converter = rot_convert.ros.lifecycle:converter',
+            'demo = rot_convert.ros.demo:main',
             'rot-convert = rot_convert.cli:main',
         ],
     },

@@ -6,8 +6,9 @@ Launch the rot_convert converter node.
 
 Arguments: ``namespace`` (default none), ``node_name`` (default rot_convert), ``params_file``
 (default the installed config/converter.yaml), ``log_level`` (default info), and one remap
-argument per topic, ``in_<name>`` / ``out_<name>`` (default empty: no remap), e.g.
-``in_imu:=/imu/data`` subscribes ``~/in/imu`` to ``/imu/data``.
+argument per topic of the node's topic table (rot_convert.ros.topics), ``in_<name>`` /
+``out_<name>`` (default empty: no remap), e.g. ``in_imu:=/imu/data`` subscribes ``~/in/imu`` to
+``/imu/data``.
 """
 
 import os
@@ -18,18 +19,15 @@ from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-INPUTS = ('pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-          'transform')
-OUTPUTS = ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')
-REMAPS = tuple(('in', name) for name in INPUTS) + tuple(('out', name) for name in OUTPUTS)
+from rot_convert.ros.topics import TOPICS
 
 
 def _converter(context):
     remappings = []
-    for direction, name in REMAPS:
-        target = LaunchConfiguration(f'{direction}_{name}').perform(context)
+    for topic in TOPICS:
+        target = LaunchConfiguration(topic.launch_argument).perform(context)
         if target:
-            remappings.append((f'~/{direction}/{name}', target))
+            remappings.append((topic.relative, target))
     return [Node(
         package='rot_convert',
         executable='converter',
@@ -57,8 +55,9 @@ def generate_launch_description():
         DeclareLaunchArgument('log_level', default_value='info',
                               description='Log level: debug, info, warn, error or fatal.'),
     ]
-    for direction, name in REMAPS:
+    for topic in TOPICS:
         arguments.append(DeclareLaunchArgument(
-            f'{direction}_{name}', default_value='',
-            description=f'Remap ~/{direction}/{name} to this topic (empty: no remap).'))
+            topic.launch_argument, default_value='',
+            description=f'Remap {topic.relative} ({topic.type_name}) to this topic (empty: no '
+                        'remap).'))
     return LaunchDescription(arguments + [OpaqueFunction(function=_converter)])

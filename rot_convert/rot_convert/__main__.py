@@ -2,6 +2,6 @@
 
 import sys
 
-from rot_convert.ros.node import main
+from rot_convert.ros.lifecycle import converter
 
-sys.exit(main())
+sys.exit(converter())

@@ -27,16 +27,19 @@ def test_launch_file_compiles_and_defines_generate_launch_description():
 
 
 def test_launch_file_offers_a_remap_argument_per_topic():
-    namespace = {}
+    # The launch file takes its remap arguments from the node's topic table.
     tree = ast.parse(LAUNCH.read_text())
-    # Evaluate only the module's constant tables (INPUTS, OUTPUTS, REMAPS), not its imports.
-    tables = [n for n in tree.body if isinstance(n, ast.Assign)]
-    exec(compile(ast.Module(body=tables, type_ignores=[]), str(LAUNCH), 'exec'), namespace)
-    assert namespace['INPUTS'] == ('pose', 'quaternion', 'euler', 'rodrigues',
-                                   'rotation_vector', 'imu', 'odom', 'transform')
-    assert namespace['OUTPUTS'] == ('quaternion', 'euler', 'rodrigues', 'rotation_vector',
-                                    'pose')
-    assert len(namespace['REMAPS']) == 13
+    imports = {(n.module, a.name) for n in tree.body if isinstance(n, ast.ImportFrom)
+               for a in n.names}
+    assert ('rot_convert.ros.topics', 'TOPICS') in imports
+    from rot_convert.ros.topics import TOPICS
+
+    assert [(t.launch_argument, t.relative) for t in TOPICS] == [
+        (f'{d}_{n}', f'~/{d}/{n}') for d, names in (
+            ('in', ('pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
+                    'transform')),
+            ('out', ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')))
+        for n in names]
 
 
 def test_params_file_holds_the_documented_defaults():

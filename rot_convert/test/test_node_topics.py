@@ -201,7 +201,7 @@ def test_180_degree_rotation_skips_only_rodrigues(module_ros, publishers, output
                      make_input('transform', ROTATION))
     check_outputs(after, ROTATION)
     assert not with_stamp(outputs['rodrigues'], sec)
-    assert module_ros.spin_until(lambda: '~/out/rodrigues skipped' in node.output(), 5.0)
+    assert module_ros.spin_until(lambda: f'{NS}/out/rodrigues skipped' in node.output(), 5.0)
     assert 'not representable' in node.output()
 
 

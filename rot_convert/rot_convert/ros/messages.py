@@ -1,141 +1,109 @@
 """
-Message <-> tuple adapters of the converter node: they only move fields, they do no math.
+Message <-> tuple adapters of the converter node: they move fields and check them, no math.
 
-Each input topic has an extractor ``extract(msg) -> (values, position)``: ``values`` is a tuple of
-plain floats in the core's order for the topic's representation (quaternions x, y, z, w), and
-``position`` a tuple (x, y, z) for pose-like inputs or None. Each output topic has a writer
-``write(out, values, position)`` that fills a (reused) output message; every number is cast to a
-plain ``float`` first, since a numpy scalar in a message field can abort the process in the
-generated C code. Headers are copied by the node (``out.header = msg.header``), exactly.
+An **extractor** ``extract(msg) -> (values, position, norm)`` reads one input message:
+
+- ``values``: a tuple of plain floats in the core's order for the topic's representation
+  (quaternions x, y, z, w);
+- ``position``: a tuple (x, y, z) for pose-like inputs, None otherwise; checked finite here;
+- ``norm``: for quaternion inputs whose norm is off 1 by more than
+  :data:`QUATERNION_NORM_TOLERANCE`, that norm (the node warns and converts the normalised
+  quaternion, as tf2 does); None otherwise.
+
+It raises :class:`MessageError` for what the core cannot see (a non-finite position, an Imu
+without orientation); what the core rejects (NaN, a zero quaternion) is the core's
+``ConversionError``.
+
+A **writer** ``write(out, values, position)`` fills a (reused) output message; every number is
+cast to a plain ``float`` first, since a numpy scalar in a message field can abort the process in
+the generated C code. Headers are copied by the node (``out.header = msg.header``), exactly.
+
+Extractors are built from attribute paths (:func:`quaternion_input`, :func:`vector_input`), so a
+new input type is one line of :mod:`rot_convert.ros.topics`.
+
 """
 
-from geometry_msgs.msg import (
-    PoseStamped,
-    QuaternionStamped,
-    TransformStamped,
-    Vector3Stamped,
-)
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu
+import math
+from operator import attrgetter
+
+#: A quaternion input whose norm is off 1 by more than this gets a warning (tf2 does the same).
+QUATERNION_NORM_TOLERANCE = 1e-3
+
+_isfinite = math.isfinite
+_hypot = math.hypot
 
 
 class MessageError(ValueError):
     """A message the node cannot convert, for a reason found before the core sees it."""
 
 
-#: Input topic suffix -> message type.
-INPUT_TYPES = {
-    'pose': PoseStamped,
-    'quaternion': QuaternionStamped,
-    'euler': Vector3Stamped,
-    'rodrigues': Vector3Stamped,
-    'rotation_vector': Vector3Stamped,
-    'imu': Imu,
-    'odom': Odometry,
-    'transform': TransformStamped,
-}
+def _position_getter(path):
+    """Return ``msg -> (x, y, z)`` of the Point/Vector3 at `path`, or None (no position)."""
+    if path is None:
+        return None
+    get = attrgetter(path)
 
-#: Input topic suffix -> the core representation its values are in.
-INPUT_REPRESENTATIONS = {
-    'pose': 'quaternion',
-    'quaternion': 'quaternion',
-    'euler': 'euler',
-    'rodrigues': 'rodrigues',
-    'rotation_vector': 'rotation_vector',
-    'imu': 'quaternion',
-    'odom': 'quaternion',
-    'transform': 'quaternion',
-}
+    def position(msg):
+        p = get(msg)
+        x, y, z = p.x, p.y, p.z
+        if not (_isfinite(x) and _isfinite(y) and _isfinite(z)):
+            raise MessageError(f'position is not finite: {(x, y, z)}')
+        return (x, y, z)
 
-#: Output topic suffix -> message type.
-OUTPUT_TYPES = {
-    'quaternion': QuaternionStamped,
-    'euler': Vector3Stamped,
-    'rodrigues': Vector3Stamped,
-    'rotation_vector': Vector3Stamped,
-    'pose': PoseStamped,
-}
-
-#: Output topic suffix -> the core representation it carries.
-OUTPUT_REPRESENTATIONS = {
-    'quaternion': 'quaternion',
-    'euler': 'euler',
-    'rodrigues': 'rodrigues',
-    'rotation_vector': 'rotation_vector',
-    'pose': 'quaternion',
-}
+    return position
 
 
-def _quaternion(q):
-    return (q.x, q.y, q.z, q.w)
-
-
-def _point(p):
-    return (p.x, p.y, p.z)
-
-
-def extract_pose(msg):
-    """PoseStamped -> (pose.orientation, pose.position)."""
-    pose = msg.pose
-    return _quaternion(pose.orientation), _point(pose.position)
-
-
-def extract_quaternion(msg):
-    """QuaternionStamped -> (quaternion, None)."""
-    return _quaternion(msg.quaternion), None
-
-
-def extract_vector(msg):
-    """Vector3Stamped -> ((x, y, z), None)."""
-    v = msg.vector
-    return (v.x, v.y, v.z), None
-
-
-def extract_imu(msg):
+def quaternion_input(orientation, position=None, check=None):
     """
-    Imu -> (orientation, None).
+    Return the extractor of a message with a geometry_msgs/Quaternion at path `orientation`.
 
-    REP 145: orientation_covariance[0] == -1 means the IMU gives no orientation; that is an error
-    here (the orientation fields are not a rotation), not a zero quaternion.
+    `position` is the path of the message's Point or translation (None: no position); `check`
+    an optional ``check(msg)`` that raises :class:`MessageError` before anything is read.
+
+    """
+    get_q = attrgetter(orientation)
+    get_position = _position_getter(position)
+    tolerance = QUATERNION_NORM_TOLERANCE
+
+    def extract(msg):
+        if check is not None:
+            check(msg)
+        q = get_q(msg)
+        values = (q.x, q.y, q.z, q.w)
+        norm = _hypot(*values)
+        # NaN and inf compare False here: the core rejects those with its own reason.
+        off = norm if abs(norm - 1.0) > tolerance and _isfinite(norm) and norm else None
+        return values, (get_position(msg) if get_position is not None else None), off
+
+    return extract
+
+
+def vector_input(path):
+    """Return the extractor of a message with a geometry_msgs/Vector3 at `path` (no position)."""
+    get_v = attrgetter(path)
+
+    def extract(msg):
+        v = get_v(msg)
+        return (v.x, v.y, v.z), None, None
+
+    return extract
+
+
+def check_imu_orientation(msg):
+    """
+    Raise MessageError if an Imu says it gives no orientation.
+
+    REP 145: orientation_covariance[0] == -1 means the IMU provides no orientation; its
+    orientation fields are then not a rotation (often all zero), which is an error here.
 
     """
     if msg.orientation_covariance[0] == -1.0:
         raise MessageError('orientation not provided (orientation_covariance[0] == -1, REP 145)')
-    return _quaternion(msg.orientation), None
-
-
-def extract_odom(msg):
-    """Odometry -> (pose.pose.orientation, pose.pose.position)."""
-    pose = msg.pose.pose
-    return _quaternion(pose.orientation), _point(pose.position)
-
-
-def extract_transform(msg):
-    """TransformStamped -> (transform.rotation, transform.translation)."""
-    t = msg.transform
-    return _quaternion(t.rotation), _point(t.translation)
-
-
-#: Input topic suffix -> extractor.
-EXTRACTORS = {
-    'pose': extract_pose,
-    'quaternion': extract_quaternion,
-    'euler': extract_vector,
-    'rodrigues': extract_vector,
-    'rotation_vector': extract_vector,
-    'imu': extract_imu,
-    'odom': extract_odom,
-    'transform': extract_transform,
-}
 
 
 def write_quaternion(out, q, position):
     """Fill a QuaternionStamped from (x, y, z, w)."""
-    o = out.quaternion
-    o.x = float(q[0])
-    o.y = float(q[1])
-    o.z = float(q[2])
-    o.w = float(q[3])
+    fill_quaternion(out.quaternion, q)
 
 
 def write_vector(out, v, position):
@@ -149,11 +117,7 @@ def write_vector(out, v, position):
 def write_pose(out, q, position):
     """Fill a PoseStamped from (x, y, z, w) and a position (None: the origin)."""
     pose = out.pose
-    o = pose.orientation
-    o.x = float(q[0])
-    o.y = float(q[1])
-    o.z = float(q[2])
-    o.w = float(q[3])
+    fill_quaternion(pose.orientation, q)
     p = pose.position
     if position is None:
         p.x = p.y = p.z = 0.0
@@ -161,16 +125,6 @@ def write_pose(out, q, position):
         p.x = float(position[0])
         p.y = float(position[1])
         p.z = float(position[2])
-
-
-#: Output topic suffix -> writer.
-WRITERS = {
-    'quaternion': write_quaternion,
-    'euler': write_vector,
-    'rodrigues': write_vector,
-    'rotation_vector': write_vector,
-    'pose': write_pose,
-}
 
 
 def fill_quaternion(msg, q):
