@@ -11,42 +11,36 @@ The bare rclpy relays the node is measured against: the floors of a node with on
   (``out.header = msg.header`` on a reused message), and each is published. Nothing is
   converted: this is the floor of any node with the node's five outputs.
 
-It uses the same executor choice as the node (``ROT_CONVERT_EXECUTOR``: events by default, or
-single) and takes the QoS on the command line so the benchmark can give it the node's QoS.
+It runs on the node's own executor choice and spin code (``rot_convert.ros.executors``:
+``ROT_CONVERT_EXECUTOR``, events by default, or single) and takes the QoS on the command line so
+the benchmark can give it the node's QoS. Its outputs are the node's topic table's.
 
     python bench/relay.py --in /bench/relay/in --out /bench/relay/out --reliable --depth 1000
     python bench/relay.py --outputs 5 --in /bench/relay5/in --out /bench/relay5/out --reliable
 """
 
 import argparse
-import os
+import pathlib
 import sys
 
-from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import PoseStamped, QuaternionStamped
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'rot_convert'))
+from rot_convert.ros import executors  # noqa: E402 - the source tree, ahead of any installed copy
+from rot_convert.ros.topics import OUTPUTS  # noqa: E402
+
 #: The node's five outputs (topic suffix, message type), in its order.
-FIVE_OUTPUTS = (('quaternion', QuaternionStamped), ('euler', Vector3Stamped),
-                ('rodrigues', Vector3Stamped), ('rotation_vector', Vector3Stamped),
-                ('pose', PoseStamped))
+FIVE_OUTPUTS = tuple((topic.name, topic.msg_type) for topic in OUTPUTS)
 #: What the five-output relay publishes: the rotation of 0.2 rad about x, in every output (sxyz
 #: Euler angles, Gibbs vector tan(0.1) x, rotation vector 0.2 x), precomputed.
 _X, _W = 0.09983341664682815, 0.9950041652780258  # sin(0.1), cos(0.1)
 FIVE_VALUES = {'quaternion': (_X, 0.0, 0.0, _W), 'euler': (0.2, 0.0, 0.0),
                'rodrigues': (0.10033467208545055, 0.0, 0.0), 'rotation_vector': (0.2, 0.0, 0.0),
                'pose': (_X, 0.0, 0.0, _W)}
-
-
-def make_executor():
-    """Return the executor named by ROT_CONVERT_EXECUTOR, as the node picks it."""
-    if os.environ.get('ROT_CONVERT_EXECUTOR', '').strip().lower() in ('', 'events'):
-        from rclpy.experimental import EventsExecutor
-
-        return EventsExecutor()
-    return SingleThreadedExecutor()
 
 
 def _filled(name, msg_type):
@@ -108,17 +102,14 @@ def main(argv=None):
     pub_qos = QoSProfile(depth=args.pub_depth, reliability=ReliabilityPolicy.RELIABLE)
     rclpy.init(args=argv)
     node = None
-    executor = make_executor()  # after init: EventsExecutor binds the context it finds
+    executor = executors.make_executor()  # after init: EventsExecutor binds the context
     try:
         relay = Relay if args.outputs == 1 else FiveRelay
         node = relay(args.topic_in, args.topic_out, sub_qos, pub_qos)
         executor.add_node(node)
         print('relay ready: %d output(s), %s' % (args.outputs, type(executor).__name__),
               flush=True)
-        # A spin_once loop, not spin(): EventsExecutor.spin() of this rclpy delivers nothing from
-        # other processes (as the node's main() notes); the same loop for both executors.
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.5)
+        executors.spin(executor)  # the node's spin: EventsExecutor in slices, others spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,14 +1,16 @@
 """
 One source for the node's reference tables (issue 17.5): the docs and shipped files are checked.
 
-The sources are the node's topic table (names and message types of ``~/in/*`` and ``~/out/*``)
-and its parameter descriptors with their defaults. Checked against them, so that a change in one
+The sources are the node's topic table (``rot_convert.ros.topics``: names, message types and
+contents of ``~/in/*`` and ``~/out/*``) and its parameter records (``rot_convert.ros.parameters``:
+the descriptors, defaults and read-only flags). Checked against them, so that a change in one
 place without the others fails here:
 
 - the topic and parameter tables of README.md and docs/node.md (names, order, message types,
-  parameter types, defaults, read-only flags);
+  contents; parameter types, defaults, read-only flags);
 - config/converter.yaml (every parameter, its default, a comment above it);
-- the launch file (a remap argument for every topic; parameters come from the params file).
+- the launch file (its remap arguments come from the topic table; parameters from the params
+  file).
 """
 
 import ast
@@ -25,34 +27,26 @@ REPO = repository_root()
 DOCS = ('README.md', 'docs/node.md')
 NUMBER_WORDS = {1: 'one', 2: 'two', 3: 'three', 4: 'four', 5: 'five', 6: 'six', 7: 'seven',
                 8: 'eight', 9: 'nine', 10: 'ten'}
-PARAMETER_TYPES = {'PARAMETER_BOOL': 'bool', 'PARAMETER_STRING': 'string',
-                   'PARAMETER_STRING_ARRAY': 'string[]', 'PARAMETER_DOUBLE': 'double',
-                   'PARAMETER_INTEGER': 'integer'}
 
 
 # -- the sources ---------------------------------------------------------------------------------
 
-def _type_name(msg_class):
-    return '%s/%s' % (msg_class.__module__.split('.')[0], msg_class.__name__)
-
-
 def topic_table():
-    """Return {'in': [(name, 'pkg/Type')...], 'out': [...]} from the node's topic table."""
-    from rot_convert.ros import messages, settings
+    """Return {'in': [Topic...], 'out': [Topic...]}: the node's topic table."""
+    from rot_convert.ros.topics import INPUTS, OUTPUTS
 
-    return {'in': [(name, _type_name(messages.INPUT_TYPES[name])) for name in settings.INPUTS],
-            'out': [(name, _type_name(messages.OUTPUT_TYPES[name])) for name in settings.OUTPUTS]}
+    return {'in': list(INPUTS), 'out': list(OUTPUTS)}
 
 
 def parameter_table():
-    """Return {name: (type, default, read_only)} from the node's descriptors and defaults."""
-    from rcl_interfaces.msg import ParameterType
+    """Return {name: Parameter}: the node's parameter records (the descriptors' source)."""
+    from rot_convert.ros.parameters import PARAMETERS
 
-    from rot_convert.ros import node, settings
+    return {p.name: p for p in PARAMETERS}
 
-    names = {getattr(ParameterType, k): v for k, v in PARAMETER_TYPES.items()}
-    return {name: (names[d.type], settings.DEFAULTS[name], bool(d.read_only))
-            for name, d in node._parameter_descriptors().items()}
+
+def _docs_type(topic):
+    return topic.type_name.replace('/msg/', '/')  # the docs write geometry_msgs/PoseStamped
 
 
 # -- reading the docs ----------------------------------------------------------------------------
@@ -79,6 +73,10 @@ def _doc(path):
     return (REPO / path).read_text()
 
 
+def _yaml_value(value):
+    return list(value) if isinstance(value, tuple) else value
+
+
 def _render(value):
     if isinstance(value, bool):
         return str(value).lower()
@@ -91,13 +89,12 @@ def _render(value):
 
 @pytest.mark.parametrize('path', DOCS)
 @pytest.mark.parametrize('direction,header', [('in', 'input'), ('out', 'output')])
-def test_topic_tables_name_every_topic_in_order_with_its_type(path, direction, header):
+def test_topic_tables_match_the_topic_table(path, direction, header):
     rows = _tables(_section(_doc(path), 'Topics')).get(header)
     assert rows, f'{path}: no "{header}" table under ## Topics'
-    documented = [(row[0], row[1]) for row in rows]
-    expected = [(f'`~/{direction}/{name}`', msg_type)
-                for name, msg_type in topic_table()[direction]]
-    assert documented == expected, f'{path} ## Topics drifted from the topic table'
+    documented = [tuple(row[:3]) for row in rows]
+    expected = [(f'`{t.relative}`', _docs_type(t), t.content) for t in topic_table()[direction]]
+    assert documented == expected, f'{path} ## Topics drifted from rot_convert.ros.topics'
 
 
 @pytest.mark.parametrize('path', DOCS)
@@ -107,15 +104,14 @@ def test_parameter_tables_match_the_descriptors_and_defaults(path):
     params = parameter_table()
     assert [row[0] for row in rows] == [f'`{name}`' for name in params], path
     for row in rows:
-        name = row[0].strip('`')
-        param_type, default, read_only = params[name]
-        assert row[1] == param_type, (path, name, row[1])
-        assert f'`{_render(default)}`' in row[2], (path, name, row[2], default)
-        if isinstance(default, list):  # "all eight: [...]" must count right
+        p = params[row[0].strip('`')]
+        assert row[1] == p.type_name, (path, p.name, row[1])
+        assert f'`{_render(p.default)}`' in row[2], (path, p.name, row[2], p.default)
+        if isinstance(p.default, (list, tuple)):  # "all eight: [...]" must count right
             words = re.match(r'all (\w+):', row[2])
-            assert words and words.group(1) == NUMBER_WORDS[len(default)], (path, name, row[2])
-        assert row[3].startswith('no') is read_only, (path, name, row[3], read_only)
-        assert ('read-only' in row[3]) is read_only, (path, name, row[3])
+            assert words and words.group(1) == NUMBER_WORDS[len(p.default)], (path, row[2])
+        assert row[3].startswith('no') is p.read_only, (path, p.name, row[3])
+        assert ('read-only' in row[3]) is p.read_only, (path, p.name, row[3])
 
 
 def test_params_file_holds_every_parameter_with_its_default_and_a_comment():
@@ -123,10 +119,10 @@ def test_params_file_holds_every_parameter_with_its_default_and_a_comment():
     text = path.read_text()
     params = parameter_table()
     values = yaml.safe_load(text)['/**']['ros__parameters']
-    assert values == {name: default for name, (_, default, _) in params.items()}
+    assert values == {name: _yaml_value(p.default) for name, p in params.items()}
     lines = [line.strip() for line in text.splitlines()]
     keys = [f'{name}:' for name in params]
-    for name, (_, _, read_only) in params.items():
+    for name, p in params.items():
         index = next(i for i, line in enumerate(lines) if line.startswith(f'{name}:'))
         # The comment block above the key, or above the group of keys it belongs to.
         while index > 0 and any(lines[index - 1].startswith(k) for k in keys):
@@ -136,12 +132,12 @@ def test_params_file_holds_every_parameter_with_its_default_and_a_comment():
             index -= 1
             comment.insert(0, lines[index])
         assert comment, f'config/converter.yaml: no comment above {name}'
-        assert ('read-only' in ' '.join(comment)) is read_only, (name, comment)
+        assert ('read-only' in ' '.join(comment)) is p.read_only, (name, comment)
 
 
 def test_params_file_comments_name_only_real_topics_in_its_qos_example():
     text = package_file('config', 'converter.yaml').read_text()
-    topics = {f'/rot_convert/{d}/{n}' for d, rows in topic_table().items() for n, _ in rows}
+    topics = {t.relative.replace('~', '/rot_convert') for ts in topic_table().values() for t in ts}
     for name in re.findall(r'/rot_convert/(?:in|out)/\w+', text):
         assert name in topics, name
 
@@ -151,24 +147,20 @@ def _launch_tree():
     return ast.parse(path.read_text(), str(path))
 
 
-def test_launch_file_offers_a_remap_argument_for_every_topic_of_the_table():
+def test_launch_file_takes_its_remap_arguments_from_the_topic_table():
     tree = _launch_tree()
     strings = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
                and isinstance(n.value, str)}
     assert {'namespace', 'node_name', 'params_file', 'log_level'} <= strings
-    tables = {n.targets[0].id: n.value for n in tree.body
-              if isinstance(n, ast.Assign) and isinstance(n.targets[0], ast.Name)}
-    if 'INPUTS' in tables and isinstance(tables['INPUTS'], ast.Tuple):
-        # The launch file keeps its own copy of the topic names: it must equal the table.
-        assert ast.literal_eval(tables['INPUTS']) == tuple(n for n, _ in topic_table()['in'])
-        assert ast.literal_eval(tables['OUTPUTS']) == tuple(n for n, _ in topic_table()['out'])
-    else:
-        imported = {alias.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
-                    and (n.module or '').startswith('rot_convert') for alias in n.names}
-        assert imported, 'the launch file neither lists the topics nor imports the topic table'
-    # One argument per topic, named <direction>_<name>, declared from the REMAPS table.
-    assert "f'{direction}_{name}'" in ast.unparse(tree) or all(
-        f'{d}_{n}' in strings for d, rows in topic_table().items() for n, _ in rows)
+    imports = {(n.module, a.name) for n in tree.body if isinstance(n, ast.ImportFrom)
+               for a in n.names}
+    assert ('rot_convert.ros.topics', 'TOPICS') in imports
+    # No copy of a topic name in the launch file: every remap argument comes from the table.
+    names = {t.name for ts in topic_table().values() for t in ts}
+    arguments = {t.launch_argument for ts in topic_table().values() for t in ts}
+    assert not (strings & (names | arguments)), strings & (names | arguments)
+    source = ast.unparse(tree)
+    assert 'topic.launch_argument' in source and 'topic.relative' in source
 
 
 def test_launch_file_passes_parameters_only_through_the_params_file():

@@ -8,25 +8,23 @@ import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, QuaternionStamped, TransformStamped, Vector3Stamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
+from rot_convert.ros.topics import INPUTS, OUTPUTS
 from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
 
 pytestmark = pytest.mark.ros
 
 NS = '/rot_convert'
 ROTATION = Rotation.from_euler('xyz', [0.3, -0.4, 0.5])
-OUTPUT_TYPES = {'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-                'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped,
-                'pose': PoseStamped}
-INPUT_TYPES = {'pose': PoseStamped, 'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-               'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped, 'imu': Imu,
-               'odom': Odometry, 'transform': TransformStamped}
+# The node's topic table (its names and types are checked against the docs in
+# test_docs_reference.py); which field holds what is this test's own reading below.
+OUTPUT_TYPES = {topic.name: topic.msg_type for topic in OUTPUTS}
+INPUT_TYPES = {topic.name: topic.msg_type for topic in INPUTS}
 
 
 def canonical(q):

@@ -28,10 +28,6 @@ from rot_convert_interfaces.srv import ConvertRotation
 
 pytestmark = pytest.mark.ros
 
-OUT_TYPES = {'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-             'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped,
-             'pose': PoseStamped}
-
 
 def _start_reliable_node(start_node, *extra):
     node = start_node(*rm.node_args_reliable(), *extra)
@@ -40,7 +36,8 @@ def _start_reliable_node(start_node, *extra):
 
 def _collect_outputs(ros, names=rm.OUTPUT_NAMES):
     qos = rm.reliable_qos(10000)
-    return {name: ros.collect(OUT_TYPES[name], f'{rm.NODE}/out/{name}', qos) for name in names}
+    return {name: ros.collect(rm.output_class(name), f'{rm.NODE}/out/{name}', qos)
+            for name in names}
 
 
 def _wait_node_ready(ros, node, names=rm.OUTPUT_NAMES):
@@ -130,8 +127,8 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
         if any(not math.isfinite(v) for _, v in rm.msg_floats(msg)):
             assert q is None, f'oracle thinks {fid} is good'
 
-    def done():
-        return all(len(outputs[n]) >= len(good) for n in ('quaternion', 'pose'))
+    def done():  # rodrigues may skip 180-degree rotations: not waited for
+        return all(len(outputs[n]) >= len(good) for n in outputs if n != 'rodrigues')
 
     ros.spin_until(lambda: done() or all(p.proc.poll() is not None for p in pubs), 60.0)
     ros.spin_until(done, 20.0)

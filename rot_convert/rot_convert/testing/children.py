@@ -53,13 +53,28 @@ def _finish(node):
     rclpy.try_shutdown()
 
 
+def _wait_acked(publishers, timeout):
+    """
+    Wait until every reliable publisher's messages are acknowledged; return whether they were.
+
+    A loaded node may still be taking messages when the last one is sent: exiting before the
+    acknowledgements would drop what is still in the writer's queue.
+    """
+    from rclpy.duration import Duration
+
+    deadline = time.monotonic() + timeout
+    return all(p.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+               for p in publishers)
+
+
 def run_publisher(spec):
     """
     Publish on NODE/in/<name> for each name in spec['topics'].
 
     spec: topics, kind ('hostile' | 'good' | 'params'), count (per topic, or None), rate (per
     topic, Hz), duration (max s), prefix, reliable, depth, settle and linger (s before the first
-    and after the last message).
+    and after the last message), ack_timeout (s to wait, reliable only, until every message is
+    acknowledged by the subscribers, before the linger).
     """
     node, executor = _start('reliability_publisher')
     qos = rm.reliable_qos(spec.get('depth', 1000), spec.get('reliable', True))
@@ -103,10 +118,12 @@ def run_publisher(spec):
             executor.spin_once(timeout_sec=0)
             print(f'PUBLISHED {i}', flush=True)
     elapsed = time.perf_counter() - start
+    acked = _wait_acked(pubs.values(), spec.get('ack_timeout', 30.0)) if spec.get(
+        'reliable', True) else None
     processes.spin_for(executor, spec.get('linger', 2.0), step=0.01)
     _print_result({'published': sum(per_topic.values()), 'per_topic': per_topic,
                    'elapsed': elapsed, 'rate': i / elapsed if elapsed else 0.0,
-                   'matched': matched})
+                   'matched': matched, 'acked': acked})
     _finish(node)
 
 

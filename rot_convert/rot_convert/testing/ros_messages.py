@@ -7,22 +7,21 @@ Messages for the real-process ROS tests: what is sent to the node and how its an
   (:func:`build_message`, :func:`expected_quaternion`).
 - Stamping and picking messages by stamp, reading /diagnostics, QoS of the reliable set-ups.
 
-Message classes and rclpy are imported inside the functions: importing this module needs
-neither. Topic names are the node's defaults under its node name :data:`NODE`.
+Topic names, types and representations come from the node's topic table
+(:mod:`rot_convert.ros.topics`), under the node's default name :data:`NODE`; which fields hold
+the orientation and position is the tests' own reading of the message definitions. Only ROS
+tests and the child processes import this module (it imports the message packages).
 """
 
 import itertools
 import math
 
+from rot_convert.ros.topics import INPUT, INPUT_NAMES, OUTPUT, OUTPUT_NAMES  # noqa: F401
+
 NODE = '/rot_convert'
-INPUT_NAMES = ('pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-               'transform')
-OUTPUT_NAMES = ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')
-QUATERNION_INPUTS = ('pose', 'quaternion', 'imu', 'odom', 'transform')
-POSITION_INPUTS = ('pose', 'odom', 'transform')
-INPUT_REPRESENTATION = {'pose': 'quaternion', 'quaternion': 'quaternion', 'euler': 'euler',
-                        'rodrigues': 'rodrigues', 'rotation_vector': 'rotation_vector',
-                        'imu': 'quaternion', 'odom': 'quaternion', 'transform': 'quaternion'}
+INPUT_REPRESENTATION = {name: topic.representation for name, topic in INPUT.items()}
+QUATERNION_INPUTS = tuple(n for n in INPUT_NAMES if INPUT_REPRESENTATION[n] == 'quaternion')
+POSITION_INPUTS = tuple(n for n in INPUT_NAMES if INPUT[n].carries_position)
 
 NAN, INF = math.nan, math.inf
 MAX = 1.7976931348623157e308
@@ -140,13 +139,12 @@ def message_kind(i):
 
 def input_class(name):
     """Return the message class of input topic `name`."""
-    from geometry_msgs.msg import PoseStamped, QuaternionStamped, TransformStamped, Vector3Stamped
-    from nav_msgs.msg import Odometry
-    from sensor_msgs.msg import Imu
+    return INPUT[name].msg_type
 
-    return {'pose': PoseStamped, 'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-            'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped, 'imu': Imu,
-            'odom': Odometry, 'transform': TransformStamped}[name]
+
+def output_class(name):
+    """Return the message class of output topic `name`."""
+    return OUTPUT[name].msg_type
 
 
 def _orientation_field(name, msg):
