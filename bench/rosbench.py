@@ -22,7 +22,8 @@ measurement; ``BENCH_DRIVER_EXECUTOR=single`` switches it back.
   the asked rate the result is marked driver-limited.
 - Rejection cost: the node's own CPU time (/proc) per message, for good QuaternionStamped
   (converted, all five outputs) and NaN ones (rejected, nothing published), sent at the same
-  rate in equal windows, alternating, with an idle window of the same length subtracted.
+  rate in alternating windows that last until the node's CPU is quiet again; its idle CPU per
+  second (timers), from idle windows, is subtracted.
 - Memory: a fresh node, every output on; RSS (/proc) when it is ready, after 1k and after all the
   messages (flow-controlled: at most a few hundred in flight, so none is ever dropped).
 """
@@ -258,13 +259,15 @@ class Target:
         Search the highest loss-free rate: a generator of the rates to try.
 
         It yields a rate, is sent back (ok, achieved send rate) of a trial at it, and returns
-        the result dict. Steps of 1.5x until a rate fails twice in a row, then bisections.
+        the result dict. Steps of 1.5x until a rate fails twice in a row, then bisections. A
+        trial in which the driver itself fell behind the rate is repeated once too; if it falls
+        behind again the search ends there, marked driver-limited.
         """
         best, fail, rate, limited = 0.0, None, start_rate, False
         self.trial_log, self.cpu_log = [], []
         while True:
             ok, achieved = yield rate
-            if not ok:
+            if not ok or achieved < 0.97 * rate:  # failed, or the driver fell behind: once more
                 ok, achieved = yield rate
             if ok and achieved < 0.97 * rate:  # passed, but the driver could not send faster
                 limited = True
@@ -436,37 +439,62 @@ def node_vs_relay(driver, executor, quick, notes):
     return results
 
 
+def _drain_cpu(driver, target, need=None, quiet=0.3, limit=30.0):
+    """
+    Spin until the process under test is quiet: no CPU tick in `quiet` s (and `need` replies).
+
+    The CPU a message costs is spent when the node takes it, which on a loaded machine can be
+    after the last one was sent; waiting for quiet keeps it in the window of its own kind.
+    """
+    tick = 1.0 / os.sysconf('SC_CLK_TCK')
+    deadline = time.monotonic() + limit
+    last = target.child.cpu_seconds()
+    while time.monotonic() < deadline:
+        driver.spin_until(lambda: False, quiet)
+        now = target.child.cpu_seconds()
+        done = need is None or min(target.counts) >= need
+        if now - last < tick / 2 and done:
+            return
+        last = now
+
+
 def rejection_cost(driver, executor, quick):
     """
     Node CPU per message (/proc) for good and for NaN QuaternionStamped, all five outputs on.
 
-    Rounds of three equal windows (good, NaN, idle), each `count` messages at `rate` (none for
-    idle) plus a grace; the idle windows' CPU is subtracted, which removes the node's timers.
+    Rounds of three windows (good, NaN, idle): `count` messages at `rate` (none for idle), then
+    until the node's CPU is quiet (and every good message is back on every output). The idle
+    windows give the node's CPU per second without traffic (its timers), subtracted for each
+    window's length.
     """
     from geometry_msgs.msg import QuaternionStamped
 
-    count, rate, rounds = (600, 600.0, 2) if quick else (3000, 1000.0, 3)
+    count, rate, rounds = (600, 500.0, 2) if quick else (2000, 500.0, 3)
     msg = QuaternionStamped()
     good = (0.1, 0.0, 0.0, 0.99498743710662)
     node = Target(driver, 'node', start_node(executor, ALL_OUTPUTS, inputs=('quaternion',)),
                   NODE_IN + 'quaternion', [NODE_OUT + o for o in ALL_OUTPUTS], msg=msg)
     q = msg.quaternion
-    window = count / rate + 0.5
-    cpu = {'good': 0.0, 'nan': 0.0, 'idle': 0.0}
+    cpu = dict.fromkeys(('good', 'nan', 'idle'), 0.0)
+    seconds = dict.fromkeys(cpu, 0.0)
     lost = published_for_nan = 0
     try:
         q.x, q.y, q.z, q.w = good
         node.ready()
+        _drain_cpu(driver, node)
         for _ in range(rounds):
             for kind in ('good', 'nan', 'idle'):
                 q.x, q.y, q.z, q.w = good if kind == 'good' else (math.nan,) * 4
                 node.new_phase()
-                end = time.monotonic() + window
+                t0 = time.monotonic()
                 cpu0 = node.child.cpu_seconds()
-                if kind != 'idle':
-                    node.paced_send(count, rate, window * 3 + 10)
-                driver.spin_until(lambda: False, max(0.0, end - time.monotonic()))
+                if kind == 'idle':
+                    driver.spin_until(lambda: False, count / rate + 0.3)
+                else:
+                    node.paced_send(count, rate, count / rate * 3 + 10)
+                    _drain_cpu(driver, node, need=count if kind == 'good' else None)
                 cpu[kind] += node.child.cpu_seconds() - cpu0
+                seconds[kind] += time.monotonic() - t0
                 if kind == 'good':
                     lost += count - min(node.counts)
                 elif kind == 'nan':
@@ -474,10 +502,14 @@ def rejection_cost(driver, executor, quick):
     finally:
         driver.drop(node)
     n = count * rounds
-    good_us = (cpu['good'] - cpu['idle']) / n * 1e6
-    nan_us = (cpu['nan'] - cpu['idle']) / n * 1e6
+    idle_rate = cpu['idle'] / seconds['idle']
+
+    def per_message(kind):
+        return (cpu[kind] - idle_rate * seconds[kind]) / n * 1e6
+
     return {'executor': executor, 'messages_per_kind': n, 'rate_hz': rate,
-            'good_cpu_us': good_us, 'nan_cpu_us': nan_us, 'idle_cpu_s': cpu['idle'],
+            'good_cpu_us': per_message('good'), 'nan_cpu_us': per_message('nan'),
+            'idle_cpu_per_s': idle_rate, 'window_s': seconds,
             'good_lost': lost, 'published_for_nan': published_for_nan,
             'clock_tick_us': 1e6 / os.sysconf('SC_CLK_TCK')}
 
