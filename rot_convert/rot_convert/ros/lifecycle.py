@@ -93,6 +93,7 @@ def run(make_node, *, args=None, executor=None, name='node', after_start=None):
     stop = STOP.install()
     import rclpy  # after the handlers: a signal during these slow imports is a clean stop
     from rclpy.executors import ExternalShutdownException
+    import rclpy.signals
 
     from rot_convert.ros import executors
 
@@ -124,14 +125,20 @@ def run(make_node, *, args=None, executor=None, name='node', after_start=None):
         # set: the given context is not valid"): still a clean stop.
     finally:
         StopSignals.ignore()
+        # rclpy handles signals in a thread of its own; stop it before tearing anything down, or
+        # a late signal races the clean-up (seen: the EventsExecutor aborting with "Destroying
+        # callback manager with callbacks remaining").
+        rclpy.signals.uninstall_signal_handlers()
         _clean_up(spinner, node)
         rclpy.try_shutdown()
     return code
 
 
 def _clean_up(spinner, node):
-    """Shut the executor down and destroy the node."""
+    """Take the node off the executor, destroy it, then shut the executor down."""
+    if node is not None:
+        if spinner is not None:
+            spinner.remove_node(node)
+        node.destroy_node()
     if spinner is not None:
         spinner.shutdown(timeout_sec=0.5)
-    if node is not None:
-        node.destroy_node()
