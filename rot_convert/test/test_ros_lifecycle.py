@@ -69,13 +69,13 @@ def _run_batches(start_process, cases, ready):
         for child in children:
             assert _wait(lambda c=child: ready(c)), child.output()
         threads = [threading.Thread(target=_send, args=(child, pattern, spacing))
-                   for child, (pattern, spacing, _) in zip(children, batch)]
-        for (_, _, delay), thread in zip(batch, threads):
+                   for child, (pattern, spacing, _) in zip(children, batch, strict=True)]
+        for (_, _, delay), thread in zip(batch, threads, strict=True):
             time.sleep(delay)
             thread.start()
         for thread in threads:
             thread.join(TIMEOUT)
-        for child, (pattern, spacing, delay) in zip(children, batch):
+        for child, (pattern, spacing, delay) in zip(children, batch, strict=True):
             code = child.wait(TIMEOUT)
             output = child.output()
             names = '+'.join(signal.Signals(s).name for s in pattern)

@@ -41,8 +41,8 @@ def executor_name(name=None):
     if name is None:
         name = os.environ.get(ENVIRONMENT, '').strip().lower() or DEFAULT
     if name not in EXECUTORS:
-        raise UnknownExecutorError(f'unknown executor {name!r} ({ENVIRONMENT}); accepted: '
-                              f'{", ".join(EXECUTORS)}')
+        raise UnknownExecutorError(
+            f'unknown executor {name!r} ({ENVIRONMENT}); accepted: {", ".join(EXECUTORS)}')
     return name
 
 
