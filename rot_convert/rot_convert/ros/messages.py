@@ -73,9 +73,13 @@ def quaternion_input(orientation, position=None, check=None):
         norm = _hypot(*values)
         # NaN and inf compare False here: the core rejects those with its own reason.
         off = norm if abs(norm - 1.0) > tolerance and _isfinite(norm) and norm else None
-        return values, (get_position(msg) if get_position is not None else None), off
+        return values, None, off
 
-    return extract
+    def extract_posed(msg):
+        values, _, off = extract(msg)
+        return values, get_position(msg), off
+
+    return extract if get_position is None else extract_posed
 
 
 def vector_input(path):
@@ -103,7 +107,11 @@ def check_imu_orientation(msg):
 
 def write_quaternion(out, q, position):
     """Fill a QuaternionStamped from (x, y, z, w)."""
-    fill_quaternion(out.quaternion, q)
+    o = out.quaternion
+    o.x = float(q[0])
+    o.y = float(q[1])
+    o.z = float(q[2])
+    o.w = float(q[3])
 
 
 def write_vector(out, v, position):
@@ -117,7 +125,11 @@ def write_vector(out, v, position):
 def write_pose(out, q, position):
     """Fill a PoseStamped from (x, y, z, w) and a position (None: the origin)."""
     pose = out.pose
-    fill_quaternion(pose.orientation, q)
+    o = pose.orientation
+    o.x = float(q[0])
+    o.y = float(q[1])
+    o.z = float(q[2])
+    o.w = float(q[3])
     p = pose.position
     if position is None:
         p.x = p.y = p.z = 0.0

@@ -186,7 +186,7 @@ class ConverterNode(Node):
                 norm_warn.warning('%s: quaternion norm %.6g is not 1 (tolerance %g); normalised',
                                   topic, norm, QUATERNION_NORM_TOLERANCE)
             header = msg.header
-            for from_q, write, out, publisher, output in plan.outputs:
+            for from_q, write, out, publisher, output in plan.loop:  # OutputRow fields
                 try:
                     write(out, from_q(q), position)
                     out.header = header

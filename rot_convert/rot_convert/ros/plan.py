@@ -68,13 +68,16 @@ class Plan:
     The immutable conversion plan built from one Settings.
 
     ``to_q[input name]`` maps the input's values to the canonical unit quaternion; ``outputs``
-    is a tuple of :class:`OutputRow`, one per enabled output, in table order.
+    is a tuple of :class:`OutputRow`, one per enabled output, in table order. ``loop`` holds the
+    same rows as plain tuples for the message callback: CPython unpacks only exact tuples on its
+    fast path, and a NamedTuple row costs about 0.1 us more per output and message.
 
     """
 
     settings: object
     to_q: MappingProxyType
     outputs: tuple
+    loop: tuple
 
     @classmethod
     def build(cls, settings, outputs=()):
@@ -85,4 +88,4 @@ class Plan:
             OutputRow(from_q(OUTPUT[o.name].representation, conv, deg), o.write, o.message,
                       o.publisher, o)
             for o in outputs)
-        return cls(settings, MappingProxyType(inputs), rows)
+        return cls(settings, MappingProxyType(inputs), rows, tuple(map(tuple, rows)))
