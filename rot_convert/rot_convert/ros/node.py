@@ -137,8 +137,8 @@ class ConverterNode(Node):
         settings = self._plan.settings
         names = {expand(INPUT[n].relative) for n in settings.inputs}
         names |= {expand(OUTPUT[n].relative) for n in settings.outputs}
-        names |= {expand(SERVICE), DIAGNOSTICS}
-        # rclpy's own entities (parameter services, /rosout, /parameter_events), as resolved.
+        names |= {expand(SERVICE), DIAGNOSTICS, '/rosout'}  # /rosout: rcl's, not in publishers
+        # rclpy's own entities (parameter services, /parameter_events), as resolved.
         names |= {p.topic_name for p in self.publishers}
         names |= {expand(s.srv_name) for s in self.services}
         return names
