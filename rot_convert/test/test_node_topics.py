@@ -7,25 +7,24 @@ Expected values come from scipy's Rotation (test-only oracle), never from rot_co
 import math
 import time
 
-from conftest import latest_diagnostics, publish_until, stamp, with_stamp
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, QuaternionStamped, TransformStamped, Vector3Stamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
+from rot_convert.ros.topics import INPUTS, OUTPUTS
+from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
+
 pytestmark = pytest.mark.ros
 
 NS = '/rot_convert'
 ROTATION = Rotation.from_euler('xyz', [0.3, -0.4, 0.5])
-OUTPUT_TYPES = {'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-                'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped,
-                'pose': PoseStamped}
-INPUT_TYPES = {'pose': PoseStamped, 'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
-               'rodrigues': Vector3Stamped, 'rotation_vector': Vector3Stamped, 'imu': Imu,
-               'odom': Odometry, 'transform': TransformStamped}
+# The node's topic table (its names and types are checked against the docs in
+# test_docs_reference.py); which field holds what is this test's own reading below.
+OUTPUT_TYPES = {topic.name: topic.msg_type for topic in OUTPUTS}
+INPUT_TYPES = {topic.name: topic.msg_type for topic in INPUTS}
 
 
 def canonical(q):
@@ -119,7 +118,7 @@ def exchange(ros, publishers, outputs, name, msg, frame_id='test_frame', wanted=
     def done():
         return all(with_stamp(outputs[o], sec) for o in wanted)
 
-    assert publish_until(ros, publishers[name], msg, done), f'no answer on {wanted} to {name}'
+    assert ros.publish_until(publishers[name], msg, done), f'no answer on {wanted} to {name}'
     return {o: with_stamp(outputs[o], sec)[0] for o in OUTPUT_TYPES if with_stamp(outputs[o], sec)}
 
 
@@ -201,7 +200,7 @@ def test_180_degree_rotation_skips_only_rodrigues(module_ros, publishers, output
                      make_input('transform', ROTATION))
     check_outputs(after, ROTATION)
     assert not with_stamp(outputs['rodrigues'], sec)
-    assert module_ros.spin_until(lambda: '~/out/rodrigues skipped' in node.output(), 5.0)
+    assert module_ros.spin_until(lambda: f'{NS}/out/rodrigues skipped' in node.output(), 5.0)
     assert 'not representable' in node.output()
 
 
