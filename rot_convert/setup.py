@@ -26,6 +26,7 @@ setup(
         'console_scripts': [
             'converter = rot_convert.ros.node:main',
             'rot-convert = rot_convert.cli:main',
+            'echo = rot_convert.ros.echo:main',
         ],
     },
 )

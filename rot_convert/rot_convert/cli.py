@@ -6,6 +6,7 @@ Usage::
     rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C] [--degrees]
                 [--json] [--precision N] [--keep-going]
     rot-convert --list [--json]
+    rot-convert echo TOPIC [...]      (a live ROS topic's orientations: rot_convert.ros.echo)
 
 With VALUES (spaces or commas, negative numbers need no ``--``) one rotation is converted. Without
 VALUES one rotation per line is read from standard input (spaces and/or commas between numbers;
@@ -56,6 +57,7 @@ examples:
   rot-convert euler matrix -1.2 0 0              (negative values need no --)
   rot-convert rotation_vector quaternion --json < vectors.txt
   rot-convert --list
+  rot-convert echo /imu/data --degrees        (live topic; rot-convert echo --help)
 
 exit codes: 0 all converted; 2 usage error or any rotation not converted (message on
 stderr, with the line number for standard input; --keep-going converts the other lines).
@@ -317,8 +319,11 @@ def _list(out, as_json):
 
 def main(argv=None):
     """Run rot-convert; return the process exit code (0 ok, 2 bad input or usage)."""
-    parser = _parser()
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['echo']:
+        from rot_convert.ros.echo import main as echo_main  # imports rclpy only when run
+        return echo_main(argv[1:])
+    parser = _parser()
     args = parser.parse_intermixed_args(_protect_negative_numbers(argv))
     out, err = sys.stdout, sys.stderr
     try:

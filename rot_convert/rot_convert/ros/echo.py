@@ -1,0 +1,629 @@
+"""
+rot-convert echo: print the orientations of a live ROS topic in the form you think in.
+
+Usage::
+
+    rot-convert echo TOPIC [--to REPR] [--to-convention C] [--degrees] [--once | --count N]
+                     [--json] [--field PATH] [--timeout S] [--precision N] [--rate HZ]
+                     [--from euler|rodrigues|rotation_vector] [--from-convention C]
+
+also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to euler in ``sxyz``
+(roll, pitch, yaw), radians unless ``--degrees``.
+
+- The topic's type comes from the ROS graph (waited for up to ``--timeout`` seconds). Every
+  geometry_msgs/msg/Quaternion in the message is an orientation (found by
+  :mod:`rot_convert.orientations`, recursively and through arrays); Vector3 / Vector3Stamped
+  topics are read only with ``--from``, since a vector alone does not say what it is.
+- The subscription's QoS matches the publishers, as ``ros2 topic echo`` does: best effort if
+  any publisher is best effort, transient local if all of them are.
+- Text output: one line per orientation, ``STAMP FRAME_ID FIELD VALUES`` (STAMP and FRAME_ID
+  when the message has a header), then ``GIMBAL-LOCK`` at gimbal lock of the output convention,
+  or a short reason instead of VALUES (REP 145 "no orientation", NaN, zero quaternion). A summary
+  of what is printed goes to stderr first. ``--json``: one object per message.
+- Output is flushed line by line when stdout is a terminal; to a pipe or file it is buffered and
+  flushed every 0.2 s and at exit, so a 1 kHz topic is printed whole.
+
+Exit codes: 0 on SIGINT/SIGTERM (any number of them, at any moment) and after ``--once`` /
+``--count``; 2 with a message on stderr for a bad option, a topic that does not appear within
+the timeout, a type without orientation, or a message package that cannot be imported; 141 when
+the reader of stdout goes away (``| head``). rclpy is imported only after the signal handlers
+are installed, so no Ctrl-C ends in a traceback.
+
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import signal
+import sys
+import time
+
+from rot_convert import (
+    ConversionError,
+    convert,
+    is_gimbal_lock,
+    parse_convention,
+    REPRESENTATIONS,
+)
+from rot_convert.orientations import (
+    HEADER_TYPE,
+    message_class,
+    normalise_type,
+    orientation_problem,
+    quaternion_paths,
+    rclpy_fields_of,
+    read_quaternions,
+)
+
+PROG = 'rot-convert echo'
+#: Exit code for a usage error or a topic that cannot be echoed (as argparse uses).
+EXIT_ERROR = 2
+#: Exit code when the reader of stdout went away (as rot-convert and shells use for SIGPIPE).
+EXIT_BROKEN_PIPE = 141
+#: Seconds to wait for the topic to appear in the graph.
+DEFAULT_TIMEOUT = 5.0
+#: Default decimals in text output (as rot-convert).
+DEFAULT_PRECISION = 6
+#: Subscription depth: room for bursts of a 1 kHz topic while stdout is busy.
+QUEUE_DEPTH = 100
+#: Seconds between flushes of buffered (non-terminal) output, and the spin slice.
+FLUSH_PERIOD = 0.2
+#: Seconds between graph polls while waiting for the topic.
+POLL_PERIOD = 0.05
+
+#: Vector types readable with --from, and the field that holds the vector ('' = the message).
+VECTOR_TYPES = {
+    'geometry_msgs/msg/Vector3': '',
+    'geometry_msgs/msg/Vector3Stamped': 'vector',
+}
+#: What a vector on a Vector3(Stamped) topic may be.
+VECTOR_REPRESENTATIONS = ('euler', 'rodrigues', 'rotation_vector')
+
+#: How an empty frame_id is printed in text output.
+EMPTY_FRAME_ID = "''"
+
+_INDEX = re.compile(r'\[\d+\]')
+
+
+class EchoError(Exception):
+    """A reason to stop with exit code 2; the text is printed as it is."""
+
+
+class StopFlag:
+    """A signal handler that only records that a stop was asked for (safe at any moment)."""
+
+    def __init__(self):
+        self.requested = False
+
+    def __call__(self, signum, frame):
+        self.requested = True
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description='Print the orientations of a live ROS topic (any message type with a '
+                    'geometry_msgs/Quaternion, or a Vector3 topic with --from).',
+        epilog='exit codes: 0 stopped (Ctrl-C, SIGTERM, --once, --count); 2 bad option, topic '
+               'not found, no orientation, message package not importable; 141 stdout closed.')
+    parser.add_argument('topic', metavar='TOPIC', help='the topic to echo (e.g. /imu/data)')
+    parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
+                        help='output representation (default euler; see rot-convert --list)')
+    parser.add_argument('--to-convention', metavar='C', default=None,
+                        help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
+    parser.add_argument('--degrees', action='store_true',
+                        help='angles in degrees, in (--from) and out (default radians)')
+    count = parser.add_mutually_exclusive_group()
+    count.add_argument('--once', action='store_const', const=1, dest='count',
+                       help='print one message, then exit 0')
+    count.add_argument('--count', metavar='N', type=_positive_int, default=None,
+                       help='print N messages, then exit 0')
+    parser.add_argument('--json', action='store_true',
+                        help='one JSON object per message (full precision unless --precision)')
+    parser.add_argument('--field', metavar='PATH', default=None,
+                        help='only this orientation, e.g. pose.pose.orientation, '
+                             'poses[].orientation or poses[2].orientation')
+    parser.add_argument('--timeout', metavar='S', type=_non_negative_float,
+                        default=DEFAULT_TIMEOUT,
+                        help='seconds to wait for the topic to appear (default %(default)s)')
+    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+                        help='decimals (0-17; default %d for text, full precision for --json)'
+                             % DEFAULT_PRECISION)
+    parser.add_argument('--rate', metavar='HZ', type=_positive_float, default=None,
+                        help='print at most HZ messages per second (the others are skipped)')
+    parser.add_argument('--from', metavar='REPR', dest='from_repr', default=None,
+                        choices=VECTOR_REPRESENTATIONS,
+                        help='Vector3/Vector3Stamped topics: what the vector is (%s)'
+                             % ', '.join(VECTOR_REPRESENTATIONS))
+    parser.add_argument('--from-convention', metavar='C', default=None,
+                        help='Euler convention of the vector with --from euler (default sxyz)')
+    return parser
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected a positive integer, got {text!r}') from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f'expected a positive integer, got {value}')
+    return value
+
+
+def _float_where(text, ok, what):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected {what}, got {text!r}') from None
+    if not (math.isfinite(value) and ok(value)):
+        raise argparse.ArgumentTypeError(f'expected {what}, got {text!r}')
+    return value
+
+
+def _positive_float(text):
+    return _float_where(text, lambda v: v > 0, 'a positive number')
+
+
+def _non_negative_float(text):
+    return _float_where(text, lambda v: v >= 0, 'a number >= 0')
+
+
+def _precision(text):
+    try:
+        digits = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {text!r}') from None
+    if not 0 <= digits <= 17:
+        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {digits}')
+    return digits
+
+
+def _check_options(args):
+    """Validate conventions against representations before anything touches ROS."""
+    if args.to_convention is not None:
+        parse_convention(args.to_convention)  # ConversionError lists the accepted spellings
+        if args.to != 'euler':
+            raise EchoError(f'--to-convention applies only with --to euler, not --to {args.to}')
+    if args.from_convention is not None:
+        parse_convention(args.from_convention)
+        if args.from_repr != 'euler':
+            raise EchoError('--from-convention applies only with --from euler')
+
+
+def output_description(args):
+    """Return what the values are, for the summary on stderr (e.g. 'euler sxyz ... degrees')."""
+    unit = 'degrees' if args.degrees else 'radians'
+    if args.to == 'euler':
+        conv = parse_convention(args.to_convention)
+        axes = conv.name[1:]
+        if conv.name == 'sxyz':
+            angles = 'roll pitch yaw'
+        else:
+            frame = 'static' if conv.extrinsic else 'rotating'
+            angles = f'about {" ".join(axes)}, {frame} axes'
+        return f'euler {conv.name} ({angles}) in {unit}'
+    if args.to in ('rotation_vector', 'axis_angle'):
+        return f'{args.to} ({"angle" if args.to == "axis_angle" else "norm"} in {unit})'
+    if args.to == 'quaternion':
+        return 'quaternion (x y z w, w >= 0)'
+    return args.to
+
+
+# -- Where the values are in a message --------------------------------------------------------
+
+class QuaternionReader:
+    """Read the orientations at some quaternion paths of a message: (label, xyzw, problem)."""
+
+    from_repr = 'quaternion'
+
+    def __init__(self, paths, label=None):
+        self.paths = paths
+        self.label = label  # one element of a sequence (--field poses[2].orientation), or None
+
+    def __call__(self, msg):
+        items = []
+        for path in self.paths:
+            for label, q in read_quaternions(msg, path):
+                if self.label is None or label == self.label:
+                    items.append((label, q, orientation_problem(msg, path, q)))
+        return items
+
+
+class VectorReader:
+    """Read the vector of a Vector3 or Vector3Stamped message: [(label, xyz, problem)]."""
+
+    def __init__(self, field, from_repr):
+        self.field = field
+        self.from_repr = from_repr
+
+    def __call__(self, msg):
+        v = getattr(msg, self.field) if self.field else msg
+        xyz = (float(v.x), float(v.y), float(v.z))
+        problem = None if all(math.isfinite(c) for c in xyz) else 'non-finite vector component'
+        return [(self.field, xyz, problem)]
+
+
+def select_paths(paths, field):
+    """
+    Return (paths, label) for ``--field``: PATH, PATH without ``[]``, or one indexed element.
+
+    Raises EchoError naming the fields there are when ``field`` matches none.
+    """
+    if field is None:
+        return paths, None
+    wanted = _INDEX.sub('[]', field.strip())
+    for path in paths:
+        text = str(path)
+        if wanted in (text, text.replace('[]', '')):
+            label = field.strip() if wanted != field.strip() else None
+            return (path,), label
+    raise EchoError(f'no field {field!r} with an orientation; fields: '
+                    + ', '.join(str(p) for p in paths))
+
+
+# -- Formatting ----------------------------------------------------------------------------------
+
+def _number(value, fmt):
+    text = fmt % value
+    if text[0] == '-' and not text.strip('-0.'):
+        return text[1:]  # -0.000000 is 0.000000
+    return text
+
+
+class Formatter:
+    """Turn one message's items into text lines or one JSON object, converting on the way."""
+
+    def __init__(self, args, topic):
+        self.args = args
+        self.topic = topic
+        self.to_convention = parse_convention(args.to_convention).name if args.to == 'euler' \
+            else None
+        self.from_convention = args.from_convention
+        self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
+
+    def convert_items(self, items, from_repr):
+        """Return [(label, values or None, problem or None, gimbal lock or None)]."""
+        args = self.args
+        rows = []
+        for label, values, problem in items:
+            result = lock = None
+            if problem is None:
+                try:
+                    result = convert(list(values), from_repr, args.to,
+                                     from_convention=self.from_convention,
+                                     to_convention=self.to_convention, degrees=args.degrees)
+                except ConversionError as error:
+                    problem = str(error)
+                else:
+                    if self.to_convention is not None:
+                        lock = is_gimbal_lock(result, self.to_convention, degrees=args.degrees)
+            rows.append((label, result, problem, lock))
+        return rows
+
+    def text(self, header, rows):
+        """Return the text lines of one message (each ending in a newline)."""
+        prefix = ''
+        if header is not None:
+            stamp, frame_id, _ = header
+            prefix = f'{stamp} {frame_id or EMPTY_FRAME_ID} '
+        lines = []
+        fmt = self.fmt
+        for label, result, problem, lock in rows:
+            head = f'{prefix}{label} ' if label else prefix
+            if result is None:
+                lines.append(f'{head}({problem})\n')
+            else:
+                body = ' '.join([_number(v, fmt) for v in result])
+                lines.append(f'{head}{body}  GIMBAL-LOCK\n' if lock else f'{head}{body}\n')
+        return ''.join(lines)
+
+    def json(self, header, rows):
+        """Return one JSON object (a line) for one message."""
+        args = self.args
+        record = {'topic': self.topic}
+        if header is not None:
+            record['stamp'] = header[2]
+            record['frame_id'] = header[1]
+        record['to'] = args.to
+        if self.to_convention is not None:
+            record['to_convention'] = self.to_convention
+        record['degrees'] = args.degrees
+        orientations = []
+        for label, result, problem, lock in rows:
+            item = {'field': label}
+            if result is None:
+                item['values'] = None
+                item['problem'] = problem
+            else:
+                if args.precision is None:
+                    item['values'] = [float(v) + 0.0 for v in result]
+                else:
+                    item['values'] = [round(float(v), args.precision) + 0.0 for v in result]
+                if lock is not None:
+                    item['gimbal_lock'] = bool(lock)
+            orientations.append(item)
+        record['orientations'] = orientations
+        return json.dumps(record) + '\n'
+
+
+def read_header(msg):
+    """Return (``sec.nanosec`` text, frame_id, stamp as float seconds) of ``msg.header``."""
+    header = msg.header
+    stamp = header.stamp
+    return (f'{stamp.sec}.{stamp.nanosec:09d}', str(header.frame_id),
+            stamp.sec + stamp.nanosec * 1e-9)
+
+
+# -- The graph ----------------------------------------------------------------------------------
+
+def _describe_paths(type_name):
+    """Return the quaternion paths of a type, or an ImportError/ValueError describing why not."""
+    try:
+        return quaternion_paths(type_name, rclpy_fields_of)
+    except (ImportError, ValueError) as error:
+        return error
+
+
+def orientation_topics(names_and_types):
+    """Return text lines naming the topics of the graph whose types carry an orientation."""
+    lines = []
+    for name, types in sorted(names_and_types):
+        for type_name in types:
+            found = _describe_paths(type_name)
+            if isinstance(found, Exception):
+                lines.append(f'  {name}  {type_name}  (cannot check: {found})')
+            elif found:
+                fields = ', '.join(str(p) or '(the message)' for p in found)
+                lines.append(f'  {name}  {type_name}  ({fields})')
+            elif normalise_type(type_name) in VECTOR_TYPES:
+                lines.append(f'  {name}  {type_name}  (with --from)')
+    return lines
+
+
+def _topics_hint(node):
+    lines = orientation_topics(node.get_topic_names_and_types())
+    if not lines:
+        domain = os.environ.get('ROS_DOMAIN_ID', '0')
+        return (f'no topic with an orientation is visible (ROS_DOMAIN_ID={domain}, '
+                f'ROS_AUTOMATIC_DISCOVERY_RANGE='
+                f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "default")})')
+    return 'topics with an orientation:\n' + '\n'.join(lines)
+
+
+def wait_for_topic(node, topic, timeout, stop):
+    """
+    Wait until ``topic`` has a publisher, up to ``timeout`` s; return (types, publisher infos).
+
+    ``types`` is empty if the topic never appeared (or a stop was asked for); a topic that has
+    only subscriptions comes back with an empty infos list after the timeout.
+    """
+    deadline = time.monotonic() + timeout
+    while True:
+        types = dict(node.get_topic_names_and_types()).get(topic, [])
+        infos = node.get_publishers_info_by_topic(topic) if types else []
+        if infos or stop.requested or time.monotonic() >= deadline:
+            return types, infos
+        time.sleep(POLL_PERIOD)
+
+
+def matching_qos(infos):
+    """
+    Return (QoSProfile, description) that matches the publishers ``infos``.
+
+    Best effort if any publisher is best effort, else reliable; transient local if every
+    publisher is, else volatile. With no publisher known: best effort, volatile (matches any).
+    """
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    profiles = [info.qos_profile for info in infos]
+    best_effort = not profiles or any(
+        p.reliability == ReliabilityPolicy.BEST_EFFORT for p in profiles)
+    latched = bool(profiles) and all(
+        p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in profiles)
+    qos = QoSProfile(
+        depth=QUEUE_DEPTH, history=HistoryPolicy.KEEP_LAST,
+        reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+    text = ('best effort' if best_effort else 'reliable') + (
+        ', transient local' if latched else ', volatile')
+    return qos, text
+
+
+def plan_reader(topic, type_name, args):
+    """Return (reader, has_header) for a topic's type; EchoError when it has no orientation."""
+    normalised = normalise_type(type_name)
+    try:
+        fields = rclpy_fields_of(normalised)
+    except ImportError as error:
+        raise EchoError(f'{topic} has type {type_name}, whose message package cannot be '
+                        f'imported: {error}') from None
+    except ValueError as error:
+        raise EchoError(f'{topic} has type {type_name}: {error}') from None
+    has_header = any(f.name == 'header' and f.type_name == HEADER_TYPE for f in fields)
+    if normalised in VECTOR_TYPES:
+        if args.from_repr is None:
+            raise EchoError(f'{topic} has type {type_name}: a vector alone does not say what '
+                            f'it is; give --from {"|".join(VECTOR_REPRESENTATIONS)} '
+                            '(and --from-convention for euler)')
+        if args.field not in (None, VECTOR_TYPES[normalised]):
+            raise EchoError(f'{topic} has type {type_name}: --field does not apply')
+        return VectorReader(VECTOR_TYPES[normalised], args.from_repr), has_header
+    if args.from_repr is not None:
+        raise EchoError(f'--from applies to Vector3 and Vector3Stamped topics; {topic} has '
+                        f'type {type_name}')
+    paths = quaternion_paths(normalised, rclpy_fields_of)
+    if not paths:
+        raise EchoError(f'{topic} has type {type_name}, which has no orientation (no '
+                        'geometry_msgs/msg/Quaternion field)')
+    paths, label = select_paths(paths, args.field)
+    return QuaternionReader(paths, label), has_header
+
+
+# -- Running ------------------------------------------------------------------------------------
+
+class Echo:
+    """The subscription callback: read, convert, format, write, count."""
+
+    def __init__(self, args, topic, reader, has_header, out):
+        self.reader = reader
+        self.has_header = has_header
+        self.formatter = Formatter(args, topic)
+        self.as_json = args.json
+        self.out = out
+        self.tty = out.isatty()
+        self.remaining = args.count
+        self.min_interval = 1.0 / args.rate if args.rate else 0.0
+        self.next_due = -math.inf
+        self.done = False
+        self.broken_pipe = False
+
+    def __call__(self, msg):
+        if self.done:
+            return
+        if self.min_interval:
+            now = time.monotonic()
+            if now < self.next_due:
+                return
+            # On a schedule, so that messages a little early are not all skipped; after a gap
+            # the schedule restarts from now.
+            late = now - self.next_due > self.min_interval
+            self.next_due = (now if late else self.next_due) + self.min_interval
+        header = read_header(msg) if self.has_header else None
+        rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr)
+        text = (self.formatter.json(header, rows) if self.as_json
+                else self.formatter.text(header, rows))
+        try:
+            self.out.write(text)
+            if self.tty:
+                self.out.flush()
+        except BrokenPipeError:
+            self.broken_pipe = self.done = True
+            return
+        if self.remaining is not None:
+            self.remaining -= 1
+            if self.remaining <= 0:
+                self.done = True
+
+    def flush(self):
+        """Flush buffered output; note a reader that went away."""
+        if self.broken_pipe:
+            return
+        try:
+            self.out.flush()
+        except BrokenPipeError:
+            self.broken_pipe = self.done = True
+
+
+def _make_spinner(node, context):
+    """
+    Return spin(seconds) that handles callbacks for about that long.
+
+    rclpy's EventsExecutor (experimental in Jazzy) costs a fraction of the SingleThreadedExecutor
+    per message; it runs callbacks only in spin_until_future_complete with a timeout, hence the
+    slices. ROT_CONVERT_EXECUTOR=single selects the SingleThreadedExecutor.
+    """
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.task import Future
+
+    if os.environ.get('ROT_CONVERT_EXECUTOR', '') == 'single':
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+
+        def spin(seconds):
+            deadline = time.monotonic() + seconds
+            while time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=max(0.0, deadline - time.monotonic()))
+        return executor, spin
+
+    from rclpy.experimental import EventsExecutor
+    executor = EventsExecutor(context=context)
+    executor.add_node(node)
+    never = Future()
+
+    def spin(seconds):
+        executor.spin_until_future_complete(never, timeout_sec=seconds)
+    return executor, spin
+
+
+def _run(args, ros_args, stop, out, err):
+    """Echo until a stop; return the exit code. rclpy is imported here, after the handlers."""
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    if stop.requested:
+        return 0
+    context = rclpy.Context()
+    rclpy.init(args=ros_args, context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = executor = None
+    try:
+        node = rclpy.create_node(f'rot_convert_echo_{os.getpid()}', context=context,
+                                 start_parameter_services=False)
+        topic = node.resolve_topic_name(args.topic)
+        types, infos = wait_for_topic(node, topic, args.timeout, stop)
+        if stop.requested:
+            return 0
+        if not types:
+            raise EchoError(f'topic {topic} did not appear within {args.timeout:g} s; '
+                            + _topics_hint(node))
+        if len(types) > 1:
+            raise EchoError(f'{topic} has several types ({", ".join(types)}); echo one of them '
+                            'by its own topic')
+        reader, has_header = plan_reader(topic, types[0], args)
+        qos, qos_text = matching_qos(infos)
+        echo = Echo(args, topic, reader, has_header, out)
+        node.create_subscription(message_class(types[0]), topic, echo, qos)
+        publishers = f'{len(infos)} publisher{"s" if len(infos) != 1 else ""}' if infos \
+            else 'no publisher yet'
+        err.write(f'{PROG}: {topic} [{normalise_type(types[0])}], {publishers}, QoS '
+                  f'{qos_text}; printing {output_description(args)}\n')
+        err.flush()
+        executor, spin = _make_spinner(node, context)
+        while not (stop.requested or echo.done):
+            spin(FLUSH_PERIOD)
+            echo.flush()
+        echo.flush()
+        return EXIT_BROKEN_PIPE if echo.broken_pipe else 0
+    finally:
+        if executor is not None:
+            executor.shutdown(timeout_sec=0.5)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def main(argv=None):
+    """Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed)."""
+    stop = StopFlag()
+    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    out, err = sys.stdout, sys.stderr
+    try:
+        argv = sys.argv[1:] if argv is None else list(argv)
+        ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
+        own = argv[:len(argv) - len(ros_args)]
+        args = _parser().parse_args(own)
+        try:
+            _check_options(args)
+            return _run(args, [PROG, *ros_args], stop, out, err)
+        except (EchoError, ConversionError) as error:
+            err.write(f'{PROG}: {error}\n')
+            return EXIT_ERROR
+        except BrokenPipeError:
+            return EXIT_BROKEN_PIPE
+    finally:
+        _quiet_broken_stdout(out)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _quiet_broken_stdout(out):
+    """Flush stdout; if its reader went away, point it at /dev/null so exit stays quiet."""
+    try:
+        out.flush()
+    except (BrokenPipeError, ValueError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), out.fileno())
+
+
+if __name__ == '__main__':
+    sys.exit(main())
