@@ -17,8 +17,8 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
 - The subscription's QoS matches the publishers, as ``ros2 topic echo`` does: best effort if
   any publisher is best effort, transient local if all of them are.
 - Text output: one line per orientation, ``STAMP FRAME_ID FIELD VALUES`` (STAMP and FRAME_ID
-  when the message has a header), then ``GIMBAL-LOCK`` at gimbal lock of the output convention,
-  or a short reason instead of VALUES (REP 145 "no orientation", NaN, zero quaternion). A summary
+  when the message has a header), then ``GIMBAL-LOCK`` at gimbal lock of the output convention;
+  or ``-- REASON`` instead of VALUES (REP 145 "no orientation", NaN, zero quaternion). A summary
   of what is printed goes to stderr first. ``--json``: one object per message.
 - Output is flushed line by line when stdout is a terminal; to a pipe or file it is buffered and
   flushed every 0.2 s and at exit, so a 1 kHz topic is printed whole.
@@ -41,11 +41,11 @@ import sys
 import time
 
 from rot_convert import (
+    REPRESENTATIONS,
     ConversionError,
     convert,
     is_gimbal_lock,
     parse_convention,
-    REPRESENTATIONS,
 )
 from rot_convert.orientations import (
     HEADER_TYPE,
@@ -98,6 +98,7 @@ class StopFlag:
         self.requested = False
 
     def __call__(self, signum, frame):
+        """Record the stop; the main loop ends at its next check."""
         self.requested = True
 
 
@@ -223,6 +224,7 @@ class QuaternionReader:
         self.label = label  # one element of a sequence (--field poses[2].orientation), or None
 
     def __call__(self, msg):
+        """Return [(label, (x, y, z, w), problem or None)] of one message."""
         items = []
         for path in self.paths:
             for label, q in read_quaternions(msg, path):
@@ -239,6 +241,7 @@ class VectorReader:
         self.from_repr = from_repr
 
     def __call__(self, msg):
+        """Return [(label, (x, y, z), problem or None)] of one message."""
         v = getattr(msg, self.field) if self.field else msg
         xyz = (float(v.x), float(v.y), float(v.z))
         problem = None if all(math.isfinite(c) for c in xyz) else 'non-finite vector component'
@@ -313,7 +316,7 @@ class Formatter:
         for label, result, problem, lock in rows:
             head = f'{prefix}{label} ' if label else prefix
             if result is None:
-                lines.append(f'{head}({problem})\n')
+                lines.append(f'{head}-- {problem}\n')
             else:
                 body = ' '.join([_number(v, fmt) for v in result])
                 lines.append(f'{head}{body}  GIMBAL-LOCK\n' if lock else f'{head}{body}\n')
@@ -480,6 +483,7 @@ class Echo:
         self.broken_pipe = False
 
     def __call__(self, msg):
+        """Handle one message: print its lines unless stopped or skipped by --rate."""
         if self.done:
             return
         if self.min_interval:
