@@ -6,5 +6,11 @@ _rot_convert_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$_rot_convert_root/.venv/bin/activate"
 # shellcheck disable=SC1091
 source "$_rot_convert_root/install/setup.bash"
-export PATH="$_rot_convert_root/install/rot_convert/lib/rot_convert:$PATH"
+# Only these two tools go on PATH (in the venv's bin/): lib/rot_convert also holds `echo` (for
+# `ros2 run rot_convert echo`), which must not shadow /bin/echo for xargs, env or subprocesses.
+for _tool in rot-convert converter; do
+  ln -sfn "$_rot_convert_root/install/rot_convert/lib/rot_convert/$_tool" \
+    "$_rot_convert_root/.venv/bin/$_tool"
+done
+unset _tool
 unset _rot_convert_root

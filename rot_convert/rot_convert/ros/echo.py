@@ -40,13 +40,8 @@ import signal
 import sys
 import time
 
-from rot_convert import (
-    REPRESENTATIONS,
-    ConversionError,
-    convert,
-    is_gimbal_lock,
-    parse_convention,
-)
+import rot_convert
+from rot_convert import ConversionError, convert, is_gimbal_lock, parse_convention
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -110,7 +105,8 @@ def _parser():
         epilog='exit codes: 0 stopped (Ctrl-C, SIGTERM, --once, --count); 2 bad option, topic '
                'not found, no orientation, message package not importable; 141 stdout closed.')
     parser.add_argument('topic', metavar='TOPIC', help='the topic to echo (e.g. /imu/data)')
-    parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
+    parser.add_argument('--to', metavar='REPR', default='euler',
+                        choices=rot_convert.REPRESENTATIONS,
                         help='output representation (default euler; see rot-convert --list)')
     parser.add_argument('--to-convention', metavar='C', default=None,
                         help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
