@@ -367,18 +367,23 @@ def _describe_paths(type_name):
 
 def orientation_topics(names_and_types):
     """Return text lines naming the topics of the graph whose types carry an orientation."""
-    lines = []
+    rows = []
     for name, types in sorted(names_and_types):
         for type_name in types:
             found = _describe_paths(type_name)
             if isinstance(found, Exception):
-                lines.append(f'  {name}  {type_name}  (cannot check: {found})')
+                rows.append((name, type_name, f'cannot check: {found}'))
             elif found:
-                fields = ', '.join(str(p) or '(the message)' for p in found)
-                lines.append(f'  {name}  {type_name}  ({fields})')
+                rows.append((name, type_name, ', '.join(str(p) or '(the message)'
+                                                        for p in found)))
             elif normalise_type(type_name) in VECTOR_TYPES:
-                lines.append(f'  {name}  {type_name}  (with --from)')
-    return lines
+                rows.append((name, type_name, 'with --from'))
+    if not rows:
+        return []
+    name_width = max(len(row[0]) for row in rows)
+    type_width = max(len(row[1]) for row in rows)
+    return [f'  {name:<{name_width}}  {type_name:<{type_width}}  {fields}'
+            for name, type_name, fields in rows]
 
 
 def _topics_hint(node):
