@@ -31,6 +31,7 @@ Every bad input raises :class:`ConversionError` (a ValueError) naming the proble
 """
 
 from rot_convert.core.cayley import SKEW_TOLERANCE, cayley_from_skew, cayley_to_skew
+from rot_convert.core.continuity import ContinuityState, continuous
 from rot_convert.core.conventions import (
     CONVENTIONS,
     DEFAULT_CONVENTION,
@@ -71,6 +72,7 @@ from rot_convert.core.transform import (
 
 __all__ = [
     'CONVENTIONS',
+    'ContinuityState',
     'Convention',
     'ConversionError',
     'DEFAULT_CONVENTION',
@@ -81,6 +83,7 @@ __all__ = [
     'SKEW_TOLERANCE',
     'cayley_from_skew',
     'cayley_to_skew',
+    'continuous',
     'matrix_nearest_rotation',
     'quaternion_angle',
     'quaternion_apply',

@@ -1,0 +1,470 @@
+"""
+Continuous values over time: no jumps at +-180 degrees, no quaternion sign flips, smooth locks.
+
+:func:`continuous` takes an (N, k) time series in one representation and returns an (N, k)
+array in which row i is the *same rotation* as input row i, chosen among all its equivalent
+values to be nearest (Euclidean distance of the rows) the previous output row, or ``previous``
+for the first row. :class:`ContinuityState` keeps that one row between calls, for streams.
+
+Equivalent values per representation (turn = 2 pi, or 360 with ``degrees=True``):
+
+- ``quaternion``: q and -q. Output rows are unit quaternions with dot(q_i, q_(i-1)) >= 0; the
+  first row is canonical (w >= 0) unless ``previous`` is given.
+- ``euler``: both Euler solutions, (a, b, c) and (a + pi, pi - b, c + pi) for Tait-Bryan or
+  (a + pi, -b, c + pi) for proper Euler, each angle plus any multiple of a turn. The middle angle
+  may leave its principal range (pitch continuing past 90 degrees) and the first and third grow
+  without bound (ten turns of yaw give 3600 degrees).
+- ``rotation_vector``: (theta + k turn) n for every integer k, n = v / |v|; a spin past 180
+  degrees keeps going, and a zero vector becomes the nearest multiple of a turn along the
+  previous output's direction.
+- ``mrp``: p or its shadow -p / |p|^2 (p = 0 has no shadow).
+- ``axis_angle``: (n, theta) or (-n, -theta), the angle plus any multiple of a turn. Output axes
+  are unit vectors. An identity row (angle a multiple of a turn) keeps the previous output's
+  axis (leading identity rows take the first other row's axis).
+- ``matrix`` and ``rodrigues`` are unique for a rotation: validated and returned as they are.
+
+For quaternions, Euler angles (away from exact locks) and axis-angles the equivalences are
+isometries, so no output step is larger than the input's raw step. For rotation vectors and MRPs
+they are not: the output is still the nearest candidate, but a step can exceed the raw one (an
+MRP spin must come back from the shadow near infinity to p = 0 at each full turn).
+
+Without ``previous``, the first row is returned as given (normalised for quaternions and axes).
+Units are those of the input (``degrees`` as in :func:`rot_convert.convert`); the distance that
+picks the nearest axis-angle is measured with the angle in radians, so the choice does not depend
+on the unit.
+
+**Vectorised: how the choice is made in one pass.** The choice for row i depends on the output of
+row i-1, but in most representations only through a *discrete state*: which of two candidates
+was chosen (Euler solution, MRP or its shadow, axis sign). With all candidates computed
+vectorised, the distances between every candidate of row i-1 and of row i (2 x 2 per row, with
+the periodic components wrapped into half a turn) say which candidate each previous choice leads
+to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the chosen index then
+follows from the last constant map before row i and the parity of swaps since (``cumsum`` and
+``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of the wrapped steps,
+and each output is then written as its candidate plus an integer number of turns, so rounding
+does not accumulate. Quaternion signs are the cumulative product of sign(dot) of consecutive
+rows. Rotation vectors solve t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn),
+c_i = n_i . n_(i-1): this is solved exactly as a linear recurrence when c_i = +-1 (a fixed
+axis); for turning axes the guess is checked row by row in one vectorised pass and re-solved
+from the first row it got wrong (converges in a few passes; after 64 a plain loop finishes).
+
+**At an exact lock** (the Euler middle angle within :data:`EXACT_LOCK_TOLERANCE` = 1e-14 rad of
+a lock, tested as |cos b| for Tait-Bryan and |sin b| for proper Euler) the rotation fixes only
+a + s c, with s = eps sign(sin b) for Tait-Bryan (eps the sign of the convention's intrinsic axis
+permutation) and s = sign(cos b) for proper Euler, so its values form a one-parameter family. The
+output is the point of that family nearest the previous output (its orthogonal projection; the
+middle angle is the input's, unwrapped). Exact-lock rows are the only rows handled one at a time
+(one short Python step each, measured below); rows near but not at the lock are ordinary rows
+with two solutions. After a lock row has moved along its family, the next output step may exceed
+the input's raw step (the family is not an isometric copy of the input).
+
+**At 180 degrees** nothing is special: a quaternion with w = 0 takes the sign nearest the
+previous row, yaw continues to 181 degrees and beyond, a rotation vector's norm grows past pi
+and an MRP of norm 1 takes p or -p, whichever is nearer. A step of exactly half a turn between
+two samples is ambiguous (both neighbours are equally near); the tie goes to the input's own
+value.
+
+"""
+
+import math
+
+import numpy as np
+
+# The public core API, looked up when called (this module is imported by the package itself).
+import rot_convert.core as core
+
+#: Radians from an Euler lock within which a row is treated as exactly at the lock.
+EXACT_LOCK_TOLERANCE = 1e-14
+
+# Input angles (or rotation-vector norms) beyond this, in the input's unit, are first reduced to
+# their canonical values: adding half a turn to them would lose digits.
+_REDUCE_ABOVE = 65536.0
+_MAX_PASSES = 64
+_IDENTITY = [0.0, 0.0, 0.0, 1.0]
+
+
+def _count(representation):
+    """Return the number of values per row; ConversionError naming a bad representation."""
+    return len(core.convert(_IDENTITY, 'quaternion', representation))
+
+
+def _wrap(x, turn):
+    """Return x minus the nearest multiple of ``turn``: in [-turn / 2, turn / 2]."""
+    return x - turn * np.round(x / turn)
+
+
+def _choose_state(cand, start, periodic, turn, weight):
+    """
+    Return the index (0 or 1) of the candidate chosen in each row, nearest the previous choice.
+
+    ``cand`` is (N, 2, k); ``periodic`` a (k,) bool mask of the components taken modulo
+    ``turn``; ``weight`` (k,) scales components in the distance; ``start`` a (k,) row or None
+    (then row 0 takes candidate 0).
+    """
+    count = cand.shape[0]
+    if start is None:
+        first = 0
+    else:
+        diff = cand[0] - start
+        diff[:, periodic] = _wrap(diff[:, periodic], turn)
+        dist = ((diff * weight) ** 2).sum(axis=1)
+        first = int(dist[1] < dist[0])
+    if count == 1:
+        return np.array([first])
+    # diff[i, p, c]: candidate c of row i + 1 minus candidate p of row i.
+    diff = cand[1:, None, :, :] - cand[:-1, :, None, :]
+    diff[..., periodic] = _wrap(diff[..., periodic], turn)
+    dist = ((diff * weight) ** 2).sum(axis=3)
+    after0 = dist[:, 0, 1] < dist[:, 0, 0]  # choice after candidate 0; ties keep candidate 0
+    after1 = dist[:, 1, 1] < dist[:, 1, 0]
+    const = after0 == after1
+    rows = np.arange(count)
+    reset = np.ones(count, dtype=bool)
+    reset[1:] = const
+    value = np.empty(count, dtype=np.int64)
+    value[0] = first
+    value[1:] = after0
+    flip = np.zeros(count, dtype=np.int64)
+    flip[1:] = after0 & ~const  # a swap map: after0 = 1, after1 = 0
+    parity = np.cumsum(flip)
+    last = np.maximum.accumulate(np.where(reset, rows, 0))
+    return (value[last] + parity - parity[last]) % 2
+
+
+def _unwrap(rows, start, periodic, turn):
+    """Shift periodic components by whole turns to follow ``start``, then each previous row."""
+    out = rows.copy()
+    sub = rows[:, periodic]
+    track = np.empty_like(sub)
+    if start is None:
+        track[0] = sub[0]
+    else:
+        track[0] = start[periodic] + _wrap(sub[0] - start[periodic], turn)
+    track[1:] = track[0] + np.cumsum(_wrap(np.diff(sub, axis=0), turn), axis=0)
+    # Each output is its candidate plus whole turns: the cumsum's rounding does not accumulate.
+    out[:, periodic] = sub + turn * np.round((track - sub) / turn)
+    return out
+
+
+def _pick(cand, start, periodic, turn, weight):
+    """Choose one candidate per row (nearest the previous output) and unwrap it."""
+    state = _choose_state(cand, start, periodic, turn, weight)
+    chosen = cand[np.arange(cand.shape[0]), state]
+    return _unwrap(chosen, start, periodic, turn)
+
+
+def _quaternion(q, start):
+    dots = np.einsum('ij,ij->i', q[1:], q[:-1])
+    signs = np.ones(len(q))
+    signs[1:] = np.where(dots < 0.0, -1.0, 1.0)
+    if start is not None and float(np.dot(q[0], start)) < 0.0:
+        signs[0] = -1.0
+    return q * np.cumprod(signs)[:, None]
+
+
+def _euler(arr, conv, start, turn):
+    half = 0.5 * turn
+    second = np.empty_like(arr)
+    second[:, 0] = arr[:, 0] + half
+    second[:, 1] = -arr[:, 1] if conv.proper else half - arr[:, 1]
+    second[:, 2] = arr[:, 2] + half
+    cand = np.stack([arr, second], axis=1)
+    b = arr[:, 1] * (2.0 * math.pi / turn)
+    off = np.abs(np.sin(b)) if conv.proper else np.abs(np.cos(b))
+    locks = np.flatnonzero(off <= math.sin(EXACT_LOCK_TOLERANCE))
+    periodic = np.ones(3, dtype=bool)
+    weight = np.ones(3)
+    if not locks.size:
+        return _pick(cand, start, periodic, turn, weight)
+    # Split at exact-lock rows: each one is projected onto its family, then the rows after it
+    # continue from the projection.
+    sigma = np.sign(np.cos(b)) if conv.proper else conv.eps * np.sign(np.sin(b))
+    out = np.empty_like(arr)
+    begin = 0
+    for row in locks.tolist():
+        if begin < row:
+            out[begin:row] = _pick(cand[begin:row], start, periodic, turn, weight)
+            start = out[row - 1]
+        out[row] = arr[row] if start is None else _lock_row(arr[row], sigma[row], start, turn)
+        start = out[row]
+        begin = row + 1
+    if begin < len(arr):
+        out[begin:] = _pick(cand[begin:], start, periodic, turn, weight)
+    return out
+
+
+def _lock_row(row, sigma, prev, turn):
+    """Return the point nearest ``prev`` on the lock family a + sigma c = const (mod turn)."""
+    a, b, c = row.tolist()
+    pa, pb, pc = prev.tolist()
+    delta = float(_wrap(pa + sigma * pc - (a + sigma * c), turn))
+    return np.array([pa - 0.5 * delta, pb + float(_wrap(b - pb, turn)), pc - 0.5 * sigma * delta])
+
+
+def _fill(keep, values, default):
+    """Replace rows where ``keep`` is False by the last kept row before them (or ``default``)."""
+    if keep.all():
+        return values
+    rows = np.arange(len(values))
+    last = np.maximum.accumulate(np.where(keep, rows, -1))
+    padded = np.vstack([values, default[None, :]])
+    return padded[last]  # index -1 picks the default row
+
+
+def _norms(v):
+    """Return row norms of ``v`` without overflow or underflow."""
+    big = np.max(np.abs(v), axis=1)
+    safe = np.where(big > 0.0, big, 1.0)
+    return big * np.sqrt(((v / safe[:, None]) ** 2).sum(axis=1))
+
+
+def _axis_angle(arr, start, turn):
+    axis = arr[:, :3] / _norms(arr[:, :3])[:, None]
+    angle = arr[:, 3]
+    identity = _wrap(angle, turn) == 0.0
+    if start is not None:
+        start = np.concatenate([start[:3] / _norms(start[None, :3])[0], start[3:]])
+    if start is None:  # leading identity rows take the first axis that matters
+        moving = np.flatnonzero(~identity)
+        default = axis[moving[0] if moving.size else 0]
+    else:
+        default = start[:3]
+    axis = _fill(~identity, axis, default)
+    cand = np.empty((len(arr), 2, 4))
+    cand[:, 0, :3] = axis
+    cand[:, 0, 3] = angle
+    cand[:, 1] = -cand[:, 0]
+    periodic = np.array([False, False, False, True])
+    weight = np.array([1.0, 1.0, 1.0, 2.0 * math.pi / turn])
+    return _pick(cand, start, periodic, turn, weight)
+
+
+def _mrp(arr, start):
+    n2 = (arr ** 2).sum(axis=1)
+    shadow = arr.copy()  # p = 0 has no shadow: both candidates are p
+    big = n2 > 0.0
+    if big.any():
+        sub = arr[big]
+        norm = _norms(sub)
+        unit = sub / norm[:, None]
+        shadow[big] = -unit / norm[:, None]
+    shadow[~np.isfinite(shadow).all(axis=1)] = arr[~np.isfinite(shadow).all(axis=1)]
+    cand = np.stack([arr, shadow], axis=1)
+    return _pick(cand, start, np.zeros(3, dtype=bool), 1.0, np.ones(3))
+
+
+def _rotation_vector(arr, start, turn):
+    theta = _norms(arr)
+    nonzero = theta > 0.0
+    axis = np.zeros_like(arr)
+    axis[nonzero] = arr[nonzero] / theta[nonzero][:, None]
+    if start is not None:
+        start_t = float(_norms(start[None, :])[0])
+        start_n = start / start_t if start_t > 0.0 else np.array([1.0, 0.0, 0.0])
+    else:
+        start_t, start_n = 0.0, np.array([1.0, 0.0, 0.0])
+    axis = _fill(nonzero, axis, start_n)
+    prev_axis = np.vstack([start_n[None, :], axis[:-1]])
+    cosine = np.einsum('ij,ij->i', axis, prev_axis)
+    turns = _turns(theta, cosine, start_t, start is not None, turn)
+    length = theta + turn * turns
+    out = axis * length[:, None]
+    keep = nonzero & (turns == 0.0)
+    out[keep] = arr[keep]  # k = 0: the input itself, bit for bit
+    return out
+
+
+def _turns(theta, cosine, start_t, has_start, turn):
+    """Solve k_i = round((c_i (theta_(i-1) + turn k_(i-1)) - theta_i) / turn) for all rows."""
+    count = len(theta)
+    prev_theta = np.concatenate([[start_t], theta[:-1]])
+    local = np.round((cosine * prev_theta - theta) / turn)
+    sign = np.where(cosine < 0.0, -1.0, 1.0)
+    if not has_start:
+        local[0], sign[0] = 0.0, 1.0
+    turns = _linear(local, sign, 0.0)
+    begin = 0
+    for _ in range(_MAX_PASSES):
+        prev_t = np.concatenate([[start_t], (theta + turn * turns)[:-1]])
+        check = np.round((cosine * prev_t - theta) / turn)
+        if not has_start:
+            check[0] = 0.0
+        wrong = np.flatnonzero(check[begin:] != turns[begin:])
+        if not wrong.size:
+            return turns
+        begin += int(wrong[0])
+        turns[begin] = check[begin]
+        if begin + 1 < count:
+            turns[begin + 1:] = _linear(local[begin + 1:], sign[begin + 1:], turns[begin])
+    prev = theta[begin] + turn * turns[begin]  # still unsettled: finish one row at a time
+    for row in range(begin + 1, count):
+        turns[row] = round((cosine[row] * prev - theta[row]) / turn)
+        prev = theta[row] + turn * turns[row]
+    return turns
+
+
+def _linear(local, sign, before):
+    """Solve k_i = sign_i k_(i-1) + local_i (exact where c_i = sign_i), k_(-1) = ``before``."""
+    lead = np.cumprod(sign)
+    return lead * (before + np.cumsum(local * lead))
+
+
+def continuous(values, representation, *, convention=None, degrees=False, previous=None):
+    """
+    Return a time series of rotations as continuous values, row i the same rotation as input row i.
+
+    Parameters
+    ----------
+    values : (N, k) array-like
+        N rotations in ``representation`` (k values each), in time order.
+    representation : str
+        One of :data:`rot_convert.REPRESENTATIONS`.
+    convention : str or None
+        Euler convention (any accepted spelling; None = ``sxyz``); validated for the others.
+    degrees : bool
+        Euler angles, rotation-vector magnitude and axis-angle angle in degrees, in and out.
+    previous : sequence of k floats or None
+        The output row to continue from (the last row of the previous block of a stream); the
+        first row is then chosen nearest it. None: the first row is returned as given
+        (quaternions canonical and unit, axes unit).
+
+    Returns
+    -------
+    numpy.ndarray
+        (N, k) float array; each row is nearest the previous output row among the values of its
+        rotation (see the module docstring for the candidates and the algorithm).
+
+    Raises
+    ------
+    ConversionError
+        For every bad input (as :func:`rot_convert.convert` does), including a ``previous`` that
+        is not one valid rotation in the same representation.
+
+    Examples
+    --------
+    >>> continuous([[170.0, 0, 0], [-170.0, 0, 0]], 'euler', degrees=True).tolist()
+    [[170.0, 0.0, 0.0], [190.0, 0.0, 0.0]]
+
+    """
+    count = _count(representation)
+    conv = core.parse_convention(convention)
+    if not (isinstance(values, np.ndarray) and values.ndim == 2
+            or isinstance(values, (list, tuple)) and values
+            and isinstance(values[0], (list, tuple, np.ndarray))):
+        if isinstance(values, (list, tuple)) and not values:
+            values = np.empty((0, count))
+        else:
+            raise core.ConversionError('continuous expects an (N, %d) array of %s rows, got %s'
+                                       % (count, representation, _describe(values)))
+    if len(values) == 0:
+        if np.shape(values)[1:] != (count,) and np.ndim(values) == 2:
+            raise core.ConversionError('continuous expects an (N, %d) array of %s rows, got %s'
+                                       % (count, representation, _describe(values)))
+        return np.empty((0, count))
+    # Validates every row (and the convention and flag); raises ConversionError naming the row.
+    quats = core.convert(values, representation, 'quaternion', from_convention=convention,
+                         degrees=degrees)
+    degrees = bool(degrees)
+    arr = np.array(values, dtype=float)
+    start = None if previous is None else _start(previous, representation, convention, degrees)
+    turn = 360.0 if degrees else 2.0 * math.pi
+    if representation in ('euler', 'rotation_vector', 'axis_angle'):
+        arr = _reduce(arr, quats, representation, convention, degrees)
+    with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
+        if representation == 'quaternion':
+            out = _quaternion(quats, start)
+        elif representation == 'euler':
+            out = _euler(arr, conv, start, turn)
+        elif representation == 'rotation_vector':
+            out = _rotation_vector(arr, start, turn)
+        elif representation == 'axis_angle':
+            out = _axis_angle(arr, start, turn)
+        elif representation == 'mrp':
+            out = _mrp(arr, start)
+        else:
+            out = arr  # matrix, rodrigues: unique values
+    if not np.isfinite(out).all():
+        row = int(np.flatnonzero(~np.isfinite(out).all(axis=1))[0])
+        raise core.ConversionError('continuous: row %d cannot be continued from the previous row '
+                                   '(values overflow): %s' % (row, arr[row]))
+    return out
+
+
+def _start(previous, representation, convention, degrees):
+    """Validate ``previous`` as one row of the representation; return it as floats."""
+    if isinstance(previous, np.ndarray) and previous.ndim != 1 or isinstance(
+            previous, (list, tuple)) and previous and isinstance(previous[0], (list, tuple)):
+        raise core.ConversionError('previous must be one %s row, got %s'
+                                   % (representation, _describe(previous)))
+    try:
+        core.convert(previous, representation, 'quaternion', from_convention=convention,
+                     degrees=degrees)
+    except core.ConversionError as exc:
+        raise core.ConversionError('previous: %s' % exc) from None
+    return np.array(previous, dtype=float)  # a quaternion's sign matters: not canonicalised
+
+
+def _reduce(arr, quats, representation, convention, degrees):
+    """Replace rows with huge angles by their canonical values (same rotation, sane digits)."""
+    periodic = arr[:, 3:] if representation == 'axis_angle' else arr
+    huge = np.abs(periodic).max(axis=1) > _REDUCE_ABOVE
+    if huge.any():
+        arr = arr.copy()
+        arr[huge] = core.convert(quats[huge], 'quaternion', representation,
+                                 to_convention=convention, degrees=degrees)
+    return arr
+
+
+def _describe(values):
+    if isinstance(values, np.ndarray):
+        return 'an array of shape %s' % (values.shape,)
+    text = repr(values)
+    return text if len(text) <= 60 else text[:57] + '...'
+
+
+class ContinuityState:
+    """
+    Continuity for a stream: remembers the last output row between calls of :meth:`step`.
+
+    One instance per stream (for example per input topic); :meth:`reset` forgets the row, so the
+    next step starts afresh (for a new frame, a restarted bag, a re-initialised sensor).
+
+    Examples
+    --------
+    >>> state = ContinuityState('euler', degrees=True)
+    >>> state.step([170.0, 0.0, 0.0]).tolist()
+    [170.0, 0.0, 0.0]
+    >>> state.step([[-170.0, 0.0, 0.0]]).tolist()
+    [[190.0, 0.0, 0.0]]
+
+    """
+
+    def __init__(self, representation, *, convention=None, degrees=False):
+        """Validate the representation, convention and flag once; start without a row."""
+        core.convert(_IDENTITY, 'quaternion', representation, to_convention=convention,
+                     degrees=degrees)  # validates all three as continuous() will
+        self.representation = representation
+        self.convention = convention
+        self.degrees = degrees
+        self.previous = None
+
+    def step(self, values):
+        """
+        Return ``values`` (one row, or (N, k) rows) continuous with the previous step's output.
+
+        One row in gives one row (1-D) out; rows in give rows out.
+
+        """
+        single = isinstance(values, (list, tuple)) and values and not isinstance(
+            values[0], (list, tuple, np.ndarray)) or isinstance(values, np.ndarray) and (
+            values.ndim == 1)
+        rows = [values] if single else values
+        out = continuous(rows, self.representation, convention=self.convention,
+                         degrees=self.degrees, previous=self.previous)
+        if len(out):
+            self.previous = out[-1].copy()
+        return out[0] if single else out
+
+    def reset(self):
+        """Forget the previous row: the next step starts as :func:`continuous` without it."""
+        self.previous = None
