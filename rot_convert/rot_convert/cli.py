@@ -4,7 +4,7 @@ rot-convert: convert rotations between representations at the command line, with
 Usage::
 
     rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C] [--degrees]
-                [--json] [--precision N] [--keep-going]
+                [--json] [--precision N] [--keep-going] [--continuous]
     rot-convert --list [--json]
 
 With VALUES (spaces or commas, negative numbers need no ``--``) one rotation is converted. Without
@@ -21,6 +21,11 @@ Standard input is converted in blocks through the core's (N, k) array path; a bl
 bad line is converted again line by line, so the results are identical either way. When standard
 input is a terminal every line is converted as soon as it is typed.
 
+With ``--continuous`` the results of standard input are continuous over time, across the blocks
+read (:class:`rot_convert.ContinuityState`): no yaw wrap at +-180 degrees, no quaternion sign
+flips, Euler angles smooth through gimbal lock; values may leave their principal ranges. A bad
+line skipped with ``--keep-going`` does not break it: the next good line continues the last.
+
 This module imports no rclpy.
 """
 
@@ -30,6 +35,7 @@ import os
 import re
 import sys
 
+import rot_convert
 from rot_convert import CONVENTIONS, REPRESENTATIONS, ConversionError, convert, parse_convention
 
 #: Exit code for bad input or usage, as argparse uses for usage errors.
@@ -97,6 +103,10 @@ def _parser():
     parser.add_argument('--keep-going', action='store_true',
                         help='standard input: report bad lines on stderr and convert the rest '
                              '(the exit code is still 2 if any line failed)')
+    parser.add_argument('--continuous', action='store_true',
+                        help='standard input: each result nearest the previous one among the '
+                             'values of its rotation (yaw past 180 degrees, no quaternion sign '
+                             'flips, smooth through gimbal lock)')
     parser.add_argument('--list', action='store_true',
                         help='list the representations (with their value layouts) and the '
                              'Euler conventions, then exit')
@@ -185,12 +195,20 @@ class _Converter:
         self.from_convention = None
         if args.from_repr == 'euler':
             self.from_convention = parse_convention(args.from_convention).name
+        self.continuity = None
+        if args.continuous:
+            self.continuity = rot_convert.ContinuityState(
+                args.to_repr, convention=args.to_convention, degrees=args.degrees)
 
     def convert(self, rotations):
         """Convert a list of flat rotations; return the list of results (lists of floats)."""
         if len(rotations) == 1:
-            return [self._one(rotations[0])]
-        return [list(row) for row in self._one(rotations).tolist()]
+            results = [self._one(rotations[0])]
+        else:
+            results = self._one(rotations).tolist()
+        if self.continuity is not None:  # only after the whole list converted
+            results = self.continuity.step(results).tolist()
+        return results
 
     def _one(self, values):
         a = self.args

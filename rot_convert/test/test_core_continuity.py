@@ -13,16 +13,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from rot_convert import (
-    CONVENTIONS,
     ContinuityState,
-    ConversionError,
     continuous,
+    CONVENTIONS,
+    ConversionError,
     convert,
     parse_convention,
 )
+from scipy.spatial.transform import Rotation
 
 SAME = 1e-12
 TRANSFORMS3D = tuple(c for c in CONVENTIONS if len(c) == 4)  # sxyz ... rzyz
