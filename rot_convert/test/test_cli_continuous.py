@@ -13,6 +13,7 @@ import json
 import math
 import os
 import pathlib
+import struct
 import subprocess
 import sys
 
@@ -136,3 +137,15 @@ def test_real_process_and_help():
     helped = subprocess.run([sys.executable, '-m', 'rot_convert.cli', '--help'],
                             capture_output=True, text=True, env=env, timeout=60)
     assert '--continuous' in helped.stdout
+
+
+def test_plot_script_writes_the_readme_figure(tmp_path):
+    script = SOURCE.parent / 'scripts' / 'plot_continuity.py'
+    target = tmp_path / 'continuity.png'
+    done = subprocess.run([sys.executable, str(script), '--output', str(target)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    data = target.read_bytes()
+    assert data[:8] == b'\x89PNG\r\n\x1a\n'
+    width, height = struct.unpack('>II', data[16:24])  # IHDR: 9 x 7 inches at 100 dpi
+    assert (width, height) == (900, 700)
