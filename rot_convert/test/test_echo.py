@@ -297,6 +297,47 @@ def test_count_5_against_1_khz_and_rate(start_process):
     assert stamps[-1] - stamps[0] >= 0.4, stamps
 
 
+# -- --continuous --------------------------------------------------------------------------------
+
+YAW_STEP = 25.0     # degrees per message: every run of one frame_id crosses +-180 at least once
+FRAME_EVERY = 20    # messages per frame_id before the publisher switches to the other one
+
+
+def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
+    start_publisher(start_process, [
+        {'topic': '/spin/pose', 'type': 'geometry_msgs/msg/PoseStamped', 'index': 0,
+         'quaternions': [[0.0, 0.0, 0.0, 1.0]], 'spin': [10.0, 20.0, YAW_STEP],
+         'frame_every': FRAME_EVERY}], rate=50.0)
+    child = start_process(echo_command('/spin/pose', '--continuous', '--degrees', '--json',
+                                       '--count', str(3 * FRAME_EVERY)))
+    code, lines, _ = finish(child)
+    assert code == 0 and len(lines) == 3 * FRAME_EVERY, child.output()
+    previous = None
+    resets = crossings = 0
+    for line in lines:
+        record = json.loads(line)
+        assert record['continuous'] is True
+        i = round(record['stamp']) - STAMP_SEC  # the publisher's message number
+        values = np.array(record['orientations'][0]['values'])
+        oracle = Rotation.from_euler('xyz', [10.0, 20.0, YAW_STEP * i], degrees=True)
+        # The same rotation as the oracle's, compared as matrices (angles may leave +-180).
+        np.testing.assert_allclose(
+            Rotation.from_euler('xyz', values, degrees=True).as_matrix(), oracle.as_matrix(),
+            atol=1e-12)
+        if previous is None or record['frame_id'] != previous[0]:
+            resets += previous is not None
+            # Fresh state: the principal values.
+            np.testing.assert_allclose(values, oracle.as_euler('xyz', degrees=True), atol=1e-9)
+        else:
+            _, j, before = previous
+            assert 0 < i - j < 180 / YAW_STEP, (i, j)  # nothing lost that makes it ambiguous
+            np.testing.assert_allclose(values - before, [0.0, 0.0, YAW_STEP * (i - j)],
+                                       atol=1e-9)
+            crossings += abs(values[2]) > 180.0 >= abs(before[2])
+        previous = (record['frame_id'], i, values)
+    assert resets >= 2 and crossings >= 1, (resets, crossings)
+
+
 # -- Without ROS: options and formatting ---------------------------------------------------------
 
 def test_option_errors_exit_2_before_ros(capsys):
@@ -372,7 +413,9 @@ def publish(spec):
 
     A topic dict has: topic, type, index (stamp and frame), quaternions or vector, and the
     options best_effort, latched (transient local, published once before READY), stamp_now
-    (each message stamped with the wall clock), no_orientation (Imu covariance[0] = -1).
+    (each message stamped with the wall clock), no_orientation (Imu covariance[0] = -1), spin
+    (sxyz roll, pitch, yaw step in degrees: message i has yaw i * step and stamp.sec
+    STAMP_SEC + i) with frame_every (frame_id toggles between spin_a and spin_b).
     """
     import rclpy
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -392,7 +435,7 @@ def publish(spec):
         if topic.get('latched'):
             publisher.publish(msg)
         else:
-            live.append((publisher, msg, topic.get('stamp_now', False)))
+            live.append((publisher, msg, topic))
     print('READY', flush=True)
     period = 1.0 / spec['rate']
     start = time.perf_counter()
@@ -402,9 +445,15 @@ def publish(spec):
         delay = start + i * period - time.perf_counter()
         if delay > 0:
             time.sleep(delay)
-        for publisher, msg, stamp_now in live:
-            if stamp_now:
+        for publisher, msg, topic in live:
+            if topic.get('stamp_now'):
                 msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 10**9)
+            if 'spin' in topic:
+                roll, pitch, step = topic['spin']
+                q = Rotation.from_euler('xyz', [roll, pitch, step * i], degrees=True).as_quat()
+                _set(msg.pose.orientation, q)
+                msg.header.stamp.sec = STAMP_SEC + i
+                msg.header.frame_id = ('spin_a', 'spin_b')[(i // topic['frame_every']) % 2]
             publisher.publish(msg)
 
 

@@ -6,6 +6,7 @@ Usage::
     rot-convert echo TOPIC [--to REPR] [--to-convention C] [--degrees] [--once | --count N]
                      [--json] [--field PATH] [--timeout S] [--precision N] [--rate HZ]
                      [--from euler|rodrigues|rotation_vector] [--from-convention C]
+                     [--continuous]
 
 also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to euler in ``sxyz``
 (roll, pitch, yaw), radians unless ``--degrees``.
@@ -20,6 +21,10 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
   when the message has a header), then ``GIMBAL-LOCK`` at gimbal lock of the output convention;
   or ``-- REASON`` instead of VALUES (REP 145 "no orientation", NaN, zero quaternion). A summary
   of what is printed goes to stderr first. ``--json``: one object per message.
+- ``--continuous``: each field's values are continuous with that field's previous output
+  (:class:`rot_convert.ContinuityState`: no yaw wrap at +-180 degrees, no quaternion sign flips,
+  smooth through gimbal lock), so they may leave their principal ranges. The state restarts
+  when the frame_id changes or the stamp goes backwards (a bag restarted, a sensor reset).
 - Output is flushed line by line when stdout is a terminal; to a pipe or file it is buffered and
   flushed every 0.2 s and at exit, so a 1 kHz topic is printed whole.
 
@@ -41,7 +46,13 @@ import sys
 import time
 
 import rot_convert
-from rot_convert import ConversionError, convert, is_gimbal_lock, parse_convention
+from rot_convert import (
+    ContinuityState,
+    ConversionError,
+    convert,
+    is_gimbal_lock,
+    parse_convention,
+)
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -136,6 +147,10 @@ def _parser():
                              % ', '.join(VECTOR_REPRESENTATIONS))
     parser.add_argument('--from-convention', metavar='C', default=None,
                         help='Euler convention of the vector with --from euler (default sxyz)')
+    parser.add_argument('--continuous', action='store_true',
+                        help='each field continuous with its previous output (yaw past 180 '
+                             'degrees, no quaternion sign flips, smooth through gimbal lock); '
+                             'restarts when frame_id changes or the stamp goes backwards')
     return parser
 
 
@@ -262,6 +277,42 @@ def select_paths(paths, field):
                     + ', '.join(str(p) for p in paths))
 
 
+# -- Continuity over time -----------------------------------------------------------------------
+
+class Continuity:
+    """
+    One :class:`rot_convert.ContinuityState` per field label of one topic, for ``--continuous``.
+
+    All states restart when a message's frame_id differs from the previous message's, or its
+    stamp is earlier (a bag restarted, a sensor re-initialised). Messages without a header
+    never restart it.
+    """
+
+    def __init__(self, representation, convention, degrees):
+        self.representation = representation
+        self.convention = convention
+        self.degrees = degrees
+        self.states = {}
+        self.last = None  # (frame_id, stamp seconds) of the previous message
+
+    def see(self, header):
+        """Restart every field's state if ``header`` (see :func:`read_header`) says so."""
+        if header is None:
+            return
+        now = (header[1], header[2])
+        if self.last is not None and (now[0] != self.last[0] or now[1] < self.last[1]):
+            self.states.clear()
+        self.last = now
+
+    def step(self, label, values):
+        """Return ``values`` of field ``label`` continuous with that field's previous output."""
+        state = self.states.get(label)
+        if state is None:
+            state = self.states[label] = ContinuityState(
+                self.representation, convention=self.convention, degrees=self.degrees)
+        return state.step(list(values)).tolist()
+
+
 # -- Formatting ----------------------------------------------------------------------------------
 
 def _number(value, fmt):
@@ -281,10 +332,19 @@ class Formatter:
             else None
         self.from_convention = args.from_convention
         self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
+        self.continuity = Continuity(args.to, self.to_convention, args.degrees) \
+            if args.continuous else None
 
-    def convert_items(self, items, from_repr):
-        """Return [(label, values or None, problem or None, gimbal lock or None)]."""
+    def convert_items(self, items, from_repr, header=None):
+        """
+        Return [(label, values or None, problem or None, gimbal lock or None)].
+
+        ``header`` (from :func:`read_header`, or None) restarts ``--continuous`` when needed.
+        """
         args = self.args
+        continuity = self.continuity
+        if continuity is not None:
+            continuity.see(header)
         rows = []
         for label, values, problem in items:
             result = lock = None
@@ -296,6 +356,8 @@ class Formatter:
                 except ConversionError as error:
                     problem = str(error)
                 else:
+                    if continuity is not None:
+                        result = continuity.step(label, result)
                     if self.to_convention is not None:
                         lock = is_gimbal_lock(result, self.to_convention, degrees=args.degrees)
             rows.append((label, result, problem, lock))
@@ -329,6 +391,8 @@ class Formatter:
         if self.to_convention is not None:
             record['to_convention'] = self.to_convention
         record['degrees'] = args.degrees
+        if self.continuity is not None:
+            record['continuous'] = True
         orientations = []
         for label, result, problem, lock in rows:
             item = {'field': label}
@@ -496,7 +560,7 @@ class Echo:
             late = now - self.next_due > self.min_interval
             self.next_due = (now if late else self.next_due) + self.min_interval
         header = read_header(msg) if self.has_header else None
-        rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr)
+        rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr, header)
         text = (self.formatter.json(header, rows) if self.as_json
                 else self.formatter.text(header, rows))
         try:
