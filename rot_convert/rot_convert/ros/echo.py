@@ -456,7 +456,8 @@ def _topics_hint(node):
         domain = os.environ.get('ROS_DOMAIN_ID', '0')
         return (f'no topic with an orientation is visible (ROS_DOMAIN_ID={domain}, '
                 f'ROS_AUTOMATIC_DISCOVERY_RANGE='
-                f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "default")})')
+                f'{os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "default")}; discovery can '
+                'take a few seconds: a longer --timeout may help)')
     return 'topics with an orientation:\n' + '\n'.join(lines)
 
 
