@@ -17,9 +17,8 @@ import time
 import numpy as np
 import pytest
 import reliability_util as ru
-from scipy.spatial.transform import Rotation
-
 from rot_convert.ros import echo
+from scipy.spatial.transform import Rotation
 
 #: Seconds an echo process may take for a --once / --count run (start-up, discovery, a message).
 RUN_TIMEOUT = 30.0
@@ -173,8 +172,16 @@ def _text_topics():
     ]
 
 
-def test_text_lines_reasons_and_errors(start_process):
+def test_text_lines_reasons_and_errors(start_process, tmp_path):
     start_publisher(start_process, _text_topics())
+    # As if the workspace that builds nav_msgs were not sourced: a nav_msgs that fails to import.
+    (tmp_path / 'nav_msgs').mkdir()
+    (tmp_path / 'nav_msgs' / '__init__.py').write_text(
+        "raise ImportError('nav_msgs is not built in this test')\n")
+    unsourced = start_process([
+        sys.executable, '-c',
+        f'import sys; sys.path.insert(0, {str(tmp_path)!r}); from rot_convert.cli import main; '
+        "sys.exit(main(['echo', '/t/odom', '--timeout', '10']))"])
     runs = {
         'locked': ('/t/locked', '--once', '--degrees'),
         'imu': ('/t/imu_no_orientation', '--once'),
@@ -231,6 +238,10 @@ def test_text_lines_reasons_and_errors(start_process):
     code, _, notes = results['bad_field']
     assert code == 2 and "no field 'pose.orientation'" in notes[-1]
     assert 'pose.pose.orientation' in notes[-1]
+    code, _, notes = finish(unsourced)
+    assert code == 2, unsourced.output()
+    assert 'nav_msgs/msg/Odometry, whose message package cannot be imported' in notes[-1]
+    assert "source the workspace that builds 'nav_msgs'" in notes[-1]
     code, lines, notes = results['absent']
     assert code == 2
     assert 'topic /t/not_there did not appear within 4 s' in notes[-1]
@@ -339,6 +350,27 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
 
 
 # -- Without ROS: options and formatting ---------------------------------------------------------
+
+def test_field_selection():
+    paths = ('pose.orientation', 'poses[].orientation')
+    assert echo.select_paths(paths, None) == (paths, None)
+    assert echo.select_paths(paths, 'poses[].orientation') == (('poses[].orientation',), None)
+    assert echo.select_paths(paths, 'poses.orientation') == (('poses[].orientation',), None)
+    assert echo.select_paths(paths, 'poses[3].orientation') == (
+        ('poses[].orientation',), 'poses[3].orientation')
+    with pytest.raises(echo.EchoError, match='fields: pose.orientation, poses'):
+        echo.select_paths(paths, 'orientation')
+
+
+def test_text_format_has_no_negative_zero_and_marks_reasons():
+    args = echo._parser().parse_args(['/x', '--precision', '3'])
+    formatter = echo.Formatter(args, '/x')
+    rows = formatter.convert_items([('a', (0.0, 0.0, 0.0, 1.0), None),
+                                    ('b', (0.0, 0.0, 0.0, 0.0), 'zero quaternion')],
+                                   'quaternion')
+    assert formatter.text(('5.000000001', '', 5.0), rows) == (
+        "5.000000001 '' a 0.000 0.000 0.000\n5.000000001 '' b -- zero quaternion\n")
+
 
 def test_option_errors_exit_2_before_ros(capsys):
     assert echo.main(['/x', '--to', 'quaternion', '--to-convention', 'rzyx']) == 2
