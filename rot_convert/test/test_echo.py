@@ -7,6 +7,7 @@ are checked against scipy's Rotation, computed here from the quaternions the pub
 to send. Every wait is bounded.
 """
 
+import itertools
 import json
 import math
 import os
@@ -321,6 +322,10 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
          'frame_every': FRAME_EVERY}], rate=50.0)
     child = start_process(echo_command('/spin/pose', '--continuous', '--degrees', '--json',
                                        '--count', str(3 * FRAME_EVERY)))
+    # At 6 lines per second of 50 messages (25 degrees each), about 208 degrees pass between two
+    # printed lines: continuous only if the skipped messages went through the state too.
+    rated = start_process(echo_command('/spin/pose', '--continuous', '--degrees', '--json',
+                                       '--count', '12', '--rate', '6'))
     code, lines, _ = finish(child)
     assert code == 0 and len(lines) == 3 * FRAME_EVERY, child.output()
     previous = None
@@ -347,6 +352,18 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
             crossings += abs(values[2]) > 180.0 >= abs(before[2])
         previous = (record['frame_id'], i, values)
     assert resets >= 2 and crossings >= 1, (resets, crossings)
+
+    code, lines, _ = finish(rated)
+    assert code == 0 and len(lines) == 12, rated.output()
+    printed = [(round(r['stamp']) - STAMP_SEC, np.array(r['orientations'][0]['values']))
+               for r in map(json.loads, lines)]
+    wide = 0
+    for (j, before), (i, values) in itertools.pairwise(printed):
+        if i // FRAME_EVERY == j // FRAME_EVERY:  # one frame_id run, no restart between
+            np.testing.assert_allclose(values - before, [0.0, 0.0, YAW_STEP * (i - j)],
+                                       atol=1e-9)
+            wide += YAW_STEP * (i - j) > 180.0
+    assert wide >= 1, [i for i, _ in printed]
 
 
 # -- Without ROS: options and formatting ---------------------------------------------------------

@@ -25,6 +25,7 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
   (:class:`rot_convert.ContinuityState`: no yaw wrap at +-180 degrees, no quaternion sign flips,
   smooth through gimbal lock), so they may leave their principal ranges. The state restarts
   when the frame_id changes or the stamp goes backwards (a bag restarted, a sensor reset).
+  Messages skipped by ``--rate`` still go through the state, so a fast turn stays continuous.
 - Output is flushed line by line when stdout is a terminal; to a pipe or file it is buffered and
   flushed every 0.2 s and at exit, so a 1 kHz topic is printed whole.
 
@@ -552,16 +553,22 @@ class Echo:
         """Handle one message: print its lines unless stopped or skipped by --rate."""
         if self.done:
             return
+        skip = False
         if self.min_interval:
             now = time.monotonic()
             if now < self.next_due:
-                return
-            # On a schedule, so that messages a little early are not all skipped; after a gap
-            # the schedule restarts from now.
-            late = now - self.next_due > self.min_interval
-            self.next_due = (now if late else self.next_due) + self.min_interval
+                skip = True
+                if self.formatter.continuity is None:
+                    return
+            else:
+                # On a schedule, so that messages a little early are not all skipped; after a
+                # gap the schedule restarts from now.
+                late = now - self.next_due > self.min_interval
+                self.next_due = (now if late else self.next_due) + self.min_interval
         header = read_header(msg) if self.has_header else None
         rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr, header)
+        if skip:
+            return  # converted only to keep --continuous continuous through skipped messages
         text = (self.formatter.json(header, rows) if self.as_json
                 else self.formatter.text(header, rows))
         try:
