@@ -170,6 +170,8 @@ def _text_topics():
         {'topic': '/t/angles', 'type': 'geometry_msgs/msg/Vector3Stamped', 'index': 4,
          'vector': VECTOR_DEG},
         {'topic': '/t/chatter', 'type': 'std_msgs/msg/String', 'index': 5},
+        {'topic': '/t/no_poses', 'type': 'geometry_msgs/msg/PoseArray', 'index': 6,
+         'quaternions': []},
     ]
 
 
@@ -195,6 +197,7 @@ def test_text_lines_reasons_and_errors(start_process, tmp_path):
         'vector_no_from': ('/t/angles', '--timeout', '10'),
         'string': ('/t/chatter', '--timeout', '10'),
         'bad_field': ('/t/odom', '--field', 'pose.orientation', '--timeout', '10'),
+        'no_poses': ('/t/no_poses', '--once'),
         'absent': ('/t/not_there', '--timeout', '4'),  # time to discover the others
     }
     children = {name: start_process(echo_command(*args)) for name, args in runs.items()}
@@ -210,6 +213,10 @@ def test_text_lines_reasons_and_errors(start_process, tmp_path):
     assert code == 0 and lines == [
         f'{stamp_text(1)} frame_1 orientation '
         '-- no orientation (orientation_covariance[0] = -1, REP 145)'], results['imu']
+
+    code, lines, _ = results['no_poses']
+    assert code == 0 and lines == [
+        f'{stamp_text(6)} frame_6 poses[].orientation -- empty in this message'], lines
 
     code, lines, _ = results['nan']
     assert code == 0

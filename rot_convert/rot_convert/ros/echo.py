@@ -236,12 +236,19 @@ class QuaternionReader:
         self.label = label  # one element of a sequence (--field poses[2].orientation), or None
 
     def __call__(self, msg):
-        """Return [(label, (x, y, z, w), problem or None)] of one message."""
+        """
+        Return [(label, (x, y, z, w), problem or None)] of one message.
+
+        Empty sequences (a PoseArray without poses) give one item with the problem 'empty'.
+        """
         items = []
         for path in self.paths:
             for label, q in read_quaternions(msg, path):
                 if self.label is None or label == self.label:
                     items.append((label, q, orientation_problem(msg, path, q)))
+        if not items:
+            label = self.label or ', '.join(str(path) for path in self.paths)
+            items.append((label, None, 'empty in this message'))
         return items
 
 
