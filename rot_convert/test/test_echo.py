@@ -21,6 +21,8 @@ import reliability_util as ru
 from rot_convert.ros import echo
 from scipy.spatial.transform import Rotation
 
+pytestmark = pytest.mark.ros
+
 #: Seconds an echo process may take for a --once / --count run (start-up, discovery, a message).
 RUN_TIMEOUT = 30.0
 #: Stamps of published messages: sec = STAMP_SEC + topic index, nanosec fixed.
