@@ -80,6 +80,7 @@ EXACT_LOCK_TOLERANCE = 1e-14
 # their canonical values: adding half a turn to them would lose digits.
 _REDUCE_ABOVE = 65536.0
 _MAX_PASSES = 64
+_CHUNK = 8192  # rows per chunk of the distance passes (temporaries stay in the CPU cache)
 _IDENTITY = [0.0, 0.0, 0.0, 1.0]
 
 
@@ -93,31 +94,57 @@ def _wrap(x, turn):
     return x - turn * np.round(x / turn)
 
 
-def _choose_state(cand, start, periodic, turn, weight):
+def _distance(prev, cur, periodic, turn, weight):
+    """
+    Return the squared distance of each row of ``cur`` from the same row of ``prev``.
+
+    ``periodic`` (a slice, or None) selects the components taken modulo ``turn``, and ``weight``
+    scales them in the distance.
+    """
+    diff = cur - prev
+    if periodic is not None:
+        part = diff[:, periodic]  # a view: wrapped in place
+        part -= turn * np.round(part / turn)
+        if weight != 1.0:
+            part *= weight
+    return np.einsum('ij,ij->i', diff, diff)
+
+
+def _choose_state(cand0, cand1, start, periodic, turn, weight, mirror):
     """
     Return the index (0 or 1) of the candidate chosen in each row, nearest the previous choice.
 
-    ``cand`` is (N, 2, k); ``periodic`` a (k,) bool mask of the components taken modulo
-    ``turn``; ``weight`` (k,) scales components in the distance; ``start`` a (k,) row or None
-    (then row 0 takes candidate 0).
+    ``cand0`` and ``cand1`` are (N, k); ``start`` a (k,) row or None (then row 0 takes
+    candidate 0). Ties keep candidate 0. ``mirror``: cand1 is an isometric image of cand0 (the
+    second Euler solution, the negated axis-angle), so the distances from candidate 1 equal
+    those from candidate 0 with the roles swapped and are not computed again.
     """
-    count = cand.shape[0]
+    count = len(cand0)
     if start is None:
         first = 0
     else:
-        diff = cand[0] - start
-        diff[:, periodic] = _wrap(diff[:, periodic], turn)
-        dist = ((diff * weight) ** 2).sum(axis=1)
-        first = int(dist[1] < dist[0])
+        start = start[None, :]
+        first = int(_distance(start, cand1[:1], periodic, turn, weight)[0]
+                    < _distance(start, cand0[:1], periodic, turn, weight)[0])
     if count == 1:
         return np.array([first])
-    # diff[i, p, c]: candidate c of row i + 1 minus candidate p of row i.
-    diff = cand[1:, None, :, :] - cand[:-1, :, None, :]
-    diff[..., periodic] = _wrap(diff[..., periodic], turn)
-    dist = ((diff * weight) ** 2).sum(axis=3)
-    after0 = dist[:, 0, 1] < dist[:, 0, 0]  # choice after candidate 0; ties keep candidate 0
-    after1 = dist[:, 1, 1] < dist[:, 1, 0]
-    const = after0 == after1
+    # The candidate chosen in row i + 1 after candidate 0 (after0) or 1 (after1) in row i,
+    # computed in chunks that keep the temporaries in the CPU cache.
+    after0 = np.empty(count - 1, dtype=bool)
+    after1 = np.empty(count - 1, dtype=bool)
+    for begin in range(0, count - 1, _CHUNK):
+        end = min(begin + _CHUNK, count - 1)
+        p0, p1 = cand0[begin:end], cand1[begin:end]
+        n0, n1 = cand0[begin + 1:end + 1], cand1[begin + 1:end + 1]
+        same = _distance(p0, n0, periodic, turn, weight)
+        cross = _distance(p0, n1, periodic, turn, weight)
+        np.less(cross, same, out=after0[begin:end])
+        if mirror:
+            np.less(same, cross, out=after1[begin:end])
+        else:
+            np.less(_distance(p1, n1, periodic, turn, weight),
+                    _distance(p1, n0, periodic, turn, weight), out=after1[begin:end])
+    const = after0 == after1  # otherwise the identity (after0 = 0) or a swap (after0 = 1)
     rows = np.arange(count)
     reset = np.ones(count, dtype=bool)
     reset[1:] = const
@@ -125,7 +152,7 @@ def _choose_state(cand, start, periodic, turn, weight):
     value[0] = first
     value[1:] = after0
     flip = np.zeros(count, dtype=np.int64)
-    flip[1:] = after0 & ~const  # a swap map: after0 = 1, after1 = 0
+    flip[1:] = after0 & ~const
     parity = np.cumsum(flip)
     last = np.maximum.accumulate(np.where(reset, rows, 0))
     return (value[last] + parity - parity[last]) % 2
@@ -133,6 +160,8 @@ def _choose_state(cand, start, periodic, turn, weight):
 
 def _unwrap(rows, start, periodic, turn):
     """Shift periodic components by whole turns to follow ``start``, then each previous row."""
+    if periodic is None:
+        return rows
     out = rows.copy()
     sub = rows[:, periodic]
     track = np.empty_like(sub)
@@ -146,10 +175,10 @@ def _unwrap(rows, start, periodic, turn):
     return out
 
 
-def _pick(cand, start, periodic, turn, weight):
+def _pick(cand0, cand1, start, periodic=None, turn=1.0, weight=1.0, mirror=False):
     """Choose one candidate per row (nearest the previous output) and unwrap it."""
-    state = _choose_state(cand, start, periodic, turn, weight)
-    chosen = cand[np.arange(cand.shape[0]), state]
+    state = _choose_state(cand0, cand1, start, periodic, turn, weight, mirror)
+    chosen = np.where(state[:, None] == 1, cand1, cand0)
     return _unwrap(chosen, start, periodic, turn)
 
 
@@ -168,14 +197,12 @@ def _euler(arr, conv, start, turn):
     second[:, 0] = arr[:, 0] + half
     second[:, 1] = -arr[:, 1] if conv.proper else half - arr[:, 1]
     second[:, 2] = arr[:, 2] + half
-    cand = np.stack([arr, second], axis=1)
     b = arr[:, 1] * (2.0 * math.pi / turn)
     off = np.abs(np.sin(b)) if conv.proper else np.abs(np.cos(b))
     locks = np.flatnonzero(off <= math.sin(EXACT_LOCK_TOLERANCE))
-    periodic = np.ones(3, dtype=bool)
-    weight = np.ones(3)
+    every = slice(0, 3)
     if not locks.size:
-        return _pick(cand, start, periodic, turn, weight)
+        return _pick(arr, second, start, every, turn, mirror=True)
     # Split at exact-lock rows: each one is projected onto its family, then the rows after it
     # continue from the projection.
     sigma = np.sign(np.cos(b)) if conv.proper else conv.eps * np.sign(np.sin(b))
@@ -183,13 +210,14 @@ def _euler(arr, conv, start, turn):
     begin = 0
     for row in locks.tolist():
         if begin < row:
-            out[begin:row] = _pick(cand[begin:row], start, periodic, turn, weight)
+            out[begin:row] = _pick(arr[begin:row], second[begin:row], start, every, turn,
+                                   mirror=True)
             start = out[row - 1]
         out[row] = arr[row] if start is None else _lock_row(arr[row], sigma[row], start, turn)
         start = out[row]
         begin = row + 1
     if begin < len(arr):
-        out[begin:] = _pick(cand[begin:], start, periodic, turn, weight)
+        out[begin:] = _pick(arr[begin:], second[begin:], start, every, turn, mirror=True)
     return out
 
 
@@ -230,13 +258,10 @@ def _axis_angle(arr, start, turn):
     else:
         default = start[:3]
     axis = _fill(~identity, axis, default)
-    cand = np.empty((len(arr), 2, 4))
-    cand[:, 0, :3] = axis
-    cand[:, 0, 3] = angle
-    cand[:, 1] = -cand[:, 0]
-    periodic = np.array([False, False, False, True])
-    weight = np.array([1.0, 1.0, 1.0, 2.0 * math.pi / turn])
-    return _pick(cand, start, periodic, turn, weight)
+    cand = np.empty((len(arr), 4))
+    cand[:, :3] = axis
+    cand[:, 3] = angle
+    return _pick(cand, -cand, start, slice(3, 4), turn, 2.0 * math.pi / turn, mirror=True)
 
 
 def _mrp(arr, start):
@@ -248,9 +273,9 @@ def _mrp(arr, start):
         norm = _norms(sub)
         unit = sub / norm[:, None]
         shadow[big] = -unit / norm[:, None]
-    shadow[~np.isfinite(shadow).all(axis=1)] = arr[~np.isfinite(shadow).all(axis=1)]
-    cand = np.stack([arr, shadow], axis=1)
-    return _pick(cand, start, np.zeros(3, dtype=bool), 1.0, np.ones(3))
+    lost = ~np.isfinite(shadow).all(axis=1)
+    shadow[lost] = arr[lost]
+    return _pick(arr, shadow, start)
 
 
 def _rotation_vector(arr, start, turn):
