@@ -37,16 +37,18 @@ on the unit.
 row i-1, but in most representations only through a *discrete state*: which of two candidates
 was chosen (Euler solution, MRP or its shadow, axis sign). With all candidates computed
 vectorised, the distances between every candidate of row i-1 and of row i (2 x 2 per row, with
-the periodic components wrapped into half a turn) say which candidate each previous choice leads
-to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the chosen index then
-follows from the last constant map before row i and the parity of swaps since (``cumsum`` and
-``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of the wrapped steps,
-and each output is then written as its candidate plus an integer number of turns, so rounding
-does not accumulate. Quaternion signs are the cumulative product of sign(dot) of consecutive
-rows. Rotation vectors solve t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn),
-c_i = n_i . n_(i-1): this is solved exactly as a linear recurrence when c_i = +-1 (a fixed
-axis); for turning axes the guess is checked row by row in one vectorised pass and re-solved
-from the first row it got wrong (converges in a few passes; after 64 a plain loop finishes).
+the periodic components wrapped into half a turn; only 2 where the second candidate is an
+isometric image of the first, as for Euler angles and axis-angles) say which candidate each
+previous choice leads to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the
+chosen index then follows from the last constant map before row i and the parity of swaps since
+(``cumsum`` and ``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of
+the wrapped steps, and each output is then written as its candidate plus an integer number of
+turns, so rounding does not accumulate. Quaternion signs are the cumulative product of
+sign(dot) of consecutive rows. Rotation vectors solve
+t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved
+exactly as a linear recurrence when c_i = +-1 (a fixed axis); for turning axes the guess is
+checked row by row in one vectorised pass and re-solved from the first row it got wrong (one
+pass for smooth data; unrelated random rows need more, and after 64 a plain loop finishes).
 
 **At an exact lock** (the Euler middle angle within :data:`EXACT_LOCK_TOLERANCE` = 1e-14 rad of
 a lock, tested as |cos b| for Tait-Bryan and |sin b| for proper Euler) the rotation fixes only
@@ -61,8 +63,9 @@ the input's raw step (the family is not an isometric copy of the input).
 **At 180 degrees** nothing is special: a quaternion with w = 0 takes the sign nearest the
 previous row, yaw continues to 181 degrees and beyond, a rotation vector's norm grows past pi
 and an MRP of norm 1 takes p or -p, whichever is nearer. A step of exactly half a turn between
-two samples is ambiguous (both neighbours are equally near); the tie goes to the input's own
-value.
+two samples is ambiguous (both neighbours are equally near): equal distances keep the input's
+own candidate (its Euler solution, axis sign, p), and an angle step of exactly half a turn is
+rounded half to even.
 
 """
 
