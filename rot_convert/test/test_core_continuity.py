@@ -458,3 +458,55 @@ def test_property_split_anywhere(rows, convention, cut):
         tail = continuous(rows[cut:], 'euler', convention=convention, previous=head[-1])
         head = np.vstack([head, tail])
     np.testing.assert_allclose(head, whole, rtol=0, atol=1e-9)
+
+
+series4 = st.lists(st.tuples(finite, finite, finite, finite), min_size=1, max_size=25)
+
+
+@settings(max_examples=200)
+@given(series4, st.sampled_from(['quaternion', 'euler', 'rotation_vector', 'mrp',
+                                 'axis_angle']), conventions, st.booleans())
+def test_property_one_row_steps_equal_the_array_path(rows, representation, convention, degrees):
+    # ContinuityState.step of one row takes a pure-math path; it must agree with the arrays.
+    rows = np.array(rows) * (40.0 if degrees else 1.0)
+    if representation == 'quaternion':
+        assume((np.linalg.norm(rows, axis=1) > 1e-3).all())
+    elif representation == 'axis_angle':
+        assume((np.linalg.norm(rows[:, :3], axis=1) > 1e-3).all())
+    else:
+        rows = rows[:, :3]
+    if representation == 'euler':
+        assume(not_at_lock(np.radians(rows) if degrees else rows, convention))
+    whole = continuous(rows, representation, convention=convention, degrees=degrees)
+    state = ContinuityState(representation, convention=convention, degrees=degrees)
+    steps_one = np.array([state.step(row) for row in rows])
+    np.testing.assert_allclose(steps_one, whole, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(state.previous, whole[-1], rtol=1e-12, atol=1e-9)
+
+
+def test_one_row_steps_through_a_lock_and_past_180():
+    rows = [[0.0, 89.0, 0.0], [10.0, 90.0, 0.0], [20.0, 90.0, 0.0], [190.0, 90.0, 180.0],
+            [10.0, 89.0, -10.0], [10.0, 89.0, -120.0], [10.0, 89.0, 170.0]]
+    state = ContinuityState('euler', degrees=True)
+    got = np.array([state.step(row) for row in rows])
+    np.testing.assert_allclose(got, continuous(rows, 'euler', degrees=True), rtol=0, atol=1e-12)
+    assert got[-1, 2] == -190.0  # past -180: from -120, 170 is 70 degrees further down
+    state = ContinuityState('rotation_vector')
+    got = np.array([state.step(row) for row in [[0.0, 0.0, 3.0], [0.0, 0.0, -3.0],
+                                                [0.0, 0.0, 0.0], [0.0, 0.0, 0.5]]])
+    np.testing.assert_allclose(got[:, 2], [3.0, 2 * math.pi - 3.0, 2 * math.pi,
+                                           2 * math.pi + 0.5], rtol=0, atol=1e-14)
+    state = ContinuityState('axis_angle', degrees=True)
+    got = np.array([state.step(row) for row in [[0.0, 0.0, 2.0, 170.0], [0.0, 0.0, -1.0, 170.0],
+                                                [1.0, 0.0, 0.0, 0.0]]])
+    np.testing.assert_allclose(got, [[0.0, 0.0, 1.0, 170.0], [0.0, 0.0, 1.0, 190.0],
+                                     [0.0, 0.0, 1.0, 360.0]], rtol=0, atol=1e-12)
+
+
+def test_one_row_step_errors_name_the_problem():
+    state = ContinuityState('euler')
+    with pytest.raises(ConversionError, match='euler expects 3 values, got 2'):
+        state.step([0.0, 1.0])
+    with pytest.raises(ConversionError, match='not finite'):
+        state.step([0.0, math.inf, 1.0])
+    assert state.previous is None  # a bad row leaves the state as it was

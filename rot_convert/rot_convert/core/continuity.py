@@ -83,6 +83,7 @@ EXACT_LOCK_TOLERANCE = 1e-14
 # their canonical values: adding half a turn to them would lose digits.
 _REDUCE_ABOVE = 65536.0
 _MAX_PASSES = 64
+_LOCK_OFF = math.sin(EXACT_LOCK_TOLERANCE)
 _CHUNK = 8192  # rows per chunk of the distance passes (temporaries stay in the CPU cache)
 _IDENTITY = [0.0, 0.0, 0.0, 1.0]
 
@@ -202,7 +203,7 @@ def _euler(arr, conv, start, turn):
     second[:, 2] = arr[:, 2] + half
     b = arr[:, 1] * (2.0 * math.pi / turn)
     off = np.abs(np.sin(b)) if conv.proper else np.abs(np.cos(b))
-    locks = np.flatnonzero(off <= math.sin(EXACT_LOCK_TOLERANCE))
+    locks = np.flatnonzero(off <= _LOCK_OFF)
     every = slice(0, 3)
     if not locks.size:
         return _pick(arr, second, start, every, turn, mirror=True)
@@ -450,6 +451,119 @@ def _describe(values):
     return text if len(text) <= 60 else text[:57] + '...'
 
 
+# ---------------------------------------------------------------------------------------------
+# One row after a previous one, in pure math: the stream case (a node, per message). The same
+# candidates and choices as the array code above, for a single row; tests compare the two.
+
+def _row_euler(row, conv, prev, turn):
+    a, b, c = row
+    half = 0.5 * turn
+    rad = b * (2.0 * math.pi / turn)
+    pa, pb, pc = prev
+    if (abs(math.sin(rad)) if conv.proper else abs(math.cos(rad))) <= _LOCK_OFF:
+        sigma = math.copysign(1.0, math.cos(rad)) if conv.proper else conv.eps * math.copysign(
+            1.0, math.sin(rad))
+        delta = _wrap1(pa + sigma * pc - (a + sigma * c), turn)
+        return [pa - 0.5 * delta, pb + _wrap1(b - pb, turn), pc - 0.5 * sigma * delta]
+    # Each angle of each solution: its whole turns k from the previous angle, and the rest.
+    b2 = -b if conv.proper else half - b
+    ka, kb, kc = (round((a - pa) / turn), round((b - pb) / turn), round((c - pc) / turn))
+    la, lb, lc = (round((a + half - pa) / turn), round((b2 - pb) / turn),
+                  round((c + half - pc) / turn))
+    own = ((a - pa - turn * ka) ** 2 + (b - pb - turn * kb) ** 2 + (c - pc - turn * kc) ** 2)
+    other = ((a + half - pa - turn * la) ** 2 + (b2 - pb - turn * lb) ** 2
+             + (c + half - pc - turn * lc) ** 2)
+    if other < own:
+        return [a + half - turn * la, b2 - turn * lb, c + half - turn * lc]
+    return [a - turn * ka, b - turn * kb, c - turn * kc]
+
+
+def _row_axis_angle(row, prev, turn):
+    ax, ay, az, angle = row
+    norm = math.hypot(ax, ay, az)
+    ax, ay, az = ax / norm, ay / norm, az / norm
+    px, py, pz, pangle = prev
+    pnorm = math.hypot(px, py, pz)
+    px, py, pz = px / pnorm, py / pnorm, pz / pnorm
+    if _wrap1(angle, turn) == 0.0:  # the identity: any axis, the previous one is nearest
+        ax, ay, az = px, py, pz
+    weight = 2.0 * math.pi / turn
+    own = ((ax - px) ** 2 + (ay - py) ** 2 + (az - pz) ** 2
+           + (weight * _wrap1(angle - pangle, turn)) ** 2)
+    other = ((ax + px) ** 2 + (ay + py) ** 2 + (az + pz) ** 2
+             + (weight * _wrap1(-angle - pangle, turn)) ** 2)
+    if other < own:
+        ax, ay, az, angle = -ax, -ay, -az, -angle
+    return [ax, ay, az, angle - turn * round((angle - pangle) / turn)]
+
+
+def _row_mrp(row, prev):
+    x, y, z = row
+    n2 = x * x + y * y + z * z
+    if not 0.0 < n2 < math.inf:
+        return list(row)
+    norm = math.hypot(x, y, z)
+    f = -1.0 / norm / norm
+    shadow = (x * f, y * f, z * f)
+    own = sum((u - p) ** 2 for u, p in zip(row, prev, strict=True))
+    other = sum((u - p) ** 2 for u, p in zip(shadow, prev, strict=True))
+    return list(shadow if other < own else row)
+
+
+def _row_rotation_vector(row, prev, turn):
+    x, y, z = row
+    theta = math.hypot(x, y, z)
+    start_t = math.hypot(*prev)
+    sx, sy, sz = (prev[0] / start_t, prev[1] / start_t, prev[2] / start_t) if start_t > 0.0 else (
+        1.0, 0.0, 0.0)
+    if theta > 0.0:
+        nx, ny, nz = x / theta, y / theta, z / theta
+    else:
+        nx, ny, nz = sx, sy, sz
+    cosine = nx * sx + ny * sy + nz * sz
+    turns = round((cosine * start_t - theta) / turn)
+    if turns == 0 and theta > 0.0:
+        return list(row)
+    length = theta + turn * turns
+    return [nx * length, ny * length, nz * length]
+
+
+def _wrap1(x, turn):
+    """Return x minus the nearest multiple of ``turn`` (one float; as :func:`_wrap`)."""
+    return x - turn * round(x / turn)
+
+
+def _row(values, representation, conv, convention, degrees, prev):
+    """Return one row continuous with ``prev`` (a list of floats), or raise ConversionError."""
+    quat = core.convert(values, representation, 'quaternion', from_convention=convention,
+                        degrees=degrees)  # validates; canonical unit quaternion
+    if representation == 'quaternion':
+        if prev is not None and sum(q * p for q, p in zip(quat, prev, strict=True)) < 0.0:
+            return [-q for q in quat]
+        return list(quat)
+    row = [float(v) for v in values]
+    if representation in ('euler', 'rotation_vector', 'axis_angle'):
+        periodic = row[3:] if representation == 'axis_angle' else row
+        if max(map(abs, periodic)) > _REDUCE_ABOVE:
+            row = core.convert(quat, 'quaternion', representation, to_convention=convention,
+                               degrees=degrees)
+    if prev is None:
+        if representation == 'axis_angle':
+            norm = math.hypot(*row[:3])
+            return [row[0] / norm, row[1] / norm, row[2] / norm, row[3]]
+        return row
+    turn = 360.0 if degrees else 2.0 * math.pi
+    if representation == 'euler':
+        return _row_euler(row, conv, prev, turn)
+    if representation == 'rotation_vector':
+        return _row_rotation_vector(row, prev, turn)
+    if representation == 'axis_angle':
+        return _row_axis_angle(row, prev, turn)
+    if representation == 'mrp':
+        return _row_mrp(row, prev)
+    return row
+
+
 class ContinuityState:
     """
     Continuity for a stream: remembers the last output row between calls of :meth:`step`.
@@ -473,8 +587,9 @@ class ContinuityState:
                      degrees=degrees)  # validates all three as continuous() will
         self.representation = representation
         self.convention = convention
-        self.degrees = degrees
-        self.previous = None
+        self.degrees = bool(degrees)
+        self._conv = core.parse_convention(convention)
+        self._previous = None
 
     def step(self, values):
         """
@@ -483,16 +598,27 @@ class ContinuityState:
         One row in gives one row (1-D) out; rows in give rows out.
 
         """
-        single = isinstance(values, (list, tuple)) and values and not isinstance(
-            values[0], (list, tuple, np.ndarray)) or isinstance(values, np.ndarray) and (
-            values.ndim == 1)
-        rows = [values] if single else values
-        out = continuous(rows, self.representation, convention=self.convention,
-                         degrees=self.degrees, previous=self.previous)
+        if isinstance(values, np.ndarray) and values.ndim == 1:
+            values = values.tolist()
+        if isinstance(values, (list, tuple)) and values and not isinstance(
+                values[0], (list, tuple, np.ndarray)):
+            # One row: the pure-math path (microseconds: what a node needs per message).
+            out = _row(values, self.representation, self._conv, self.convention, self.degrees,
+                       self._previous)
+            self._previous = out
+            return np.array(out)
+        previous = None if self._previous is None else np.array(self._previous)
+        out = continuous(values, self.representation, convention=self.convention,
+                         degrees=self.degrees, previous=previous)
         if len(out):
-            self.previous = out[-1].copy()
-        return out[0] if single else out
+            self._previous = out[-1].tolist()
+        return out
+
+    @property
+    def previous(self):
+        """Return the last output row (a 1-D array), or None before the first step."""
+        return None if self._previous is None else np.array(self._previous)
 
     def reset(self):
         """Forget the previous row: the next step starts as :func:`continuous` without it."""
-        self.previous = None
+        self._previous = None
