@@ -4,7 +4,9 @@ Continuous values over time: no jumps at +-180 degrees, no quaternion sign flips
 :func:`continuous` takes an (N, k) time series in one representation and returns an (N, k)
 array in which row i is the *same rotation* as input row i, chosen among all its equivalent
 values to be nearest (Euclidean distance of the rows) the previous output row, or ``previous``
-for the first row. :class:`ContinuityState` keeps that one row between calls, for streams.
+for the first row. :class:`ContinuityState` keeps that one row between calls, for streams; one
+row at a time takes a pure-:mod:`math` path with the same candidates and choices (microseconds
+per row).
 
 Equivalent values per representation (turn = 2 pi, or 360 with ``degrees=True``):
 
