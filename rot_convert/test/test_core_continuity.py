@@ -22,6 +22,7 @@ from rot_convert import (
     parse_convention,
 )
 from scipy.spatial.transform import Rotation
+from transforms3d.euler import euler2mat
 
 SAME = 1e-12
 TRANSFORMS3D = tuple(c for c in CONVENTIONS if len(c) == 4)  # sxyz ... rzyz
@@ -101,6 +102,10 @@ def test_path_through_gimbal_lock(spelling):
     rows = convert(quats, 'quaternion', 'euler', to_convention=spelling)
     out = continuous(rows, 'euler', convention=spelling)
     assert_same_rotations(out, rows, 'euler', spelling)
+    if len(spelling) == 4:  # a second, independent oracle: transforms3d's euler2mat
+        for index in (0, 999, 1000, 1001, 2000):
+            np.testing.assert_allclose(euler2mat(*out[index], spelling),
+                                       euler2mat(*rows[index], spelling), rtol=0, atol=SAME)
     away = np.ones(len(smooth), dtype=bool)
     away[1000] = False
     np.testing.assert_allclose(out[away], smooth[away], rtol=0, atol=1e-9)
