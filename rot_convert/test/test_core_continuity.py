@@ -515,3 +515,21 @@ def test_one_row_step_errors_name_the_problem():
     with pytest.raises(ConversionError, match='not finite'):
         state.step([0.0, math.inf, 1.0])
     assert state.previous is None  # a bad row leaves the state as it was
+
+
+@settings(max_examples=200)
+@given(series3, conventions)
+def test_property_euler_is_the_nearest_candidate_by_brute_force(rows, convention):
+    # Every output row against all 2 x 5^3 candidates (both solutions, -2..2 turns per angle)
+    # of its input row, written out here from the two-solution formulas.
+    assume(not_at_lock(rows, convention))
+    rows = np.array(rows)
+    out = continuous(rows, 'euler', convention=convention)
+    proper = parse_convention(convention).proper
+    turns = np.array(np.meshgrid(*[np.arange(-2, 3)] * 3)).reshape(3, -1).T * 2.0 * math.pi
+    for i in range(1, len(rows)):
+        a, b, c = rows[i]
+        second = np.array([a + math.pi, -b if proper else math.pi - b, c + math.pi])
+        cands = np.vstack([rows[i] + turns, second + turns])
+        best = np.linalg.norm(cands - out[i - 1], axis=1).min()
+        assert np.linalg.norm(out[i] - out[i - 1]) <= best + 1e-9
