@@ -4,7 +4,9 @@ Continuous values over time: no jumps at +-180 degrees, no quaternion sign flips
 :func:`continuous` takes an (N, k) time series in one representation and returns an (N, k)
 array in which row i is the *same rotation* as input row i, chosen among all its equivalent
 values to be nearest (Euclidean distance of the rows) the previous output row, or ``previous``
-for the first row. :class:`ContinuityState` keeps that one row between calls, for streams.
+for the first row. :class:`ContinuityState` keeps that one row between calls, for streams; one
+row at a time takes a pure-:mod:`math` path with the same candidates and choices (microseconds
+per row).
 
 Equivalent values per representation (turn = 2 pi, or 360 with ``degrees=True``):
 
@@ -37,16 +39,18 @@ on the unit.
 row i-1, but in most representations only through a *discrete state*: which of two candidates
 was chosen (Euler solution, MRP or its shadow, axis sign). With all candidates computed
 vectorised, the distances between every candidate of row i-1 and of row i (2 x 2 per row, with
-the periodic components wrapped into half a turn) say which candidate each previous choice leads
-to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the chosen index then
-follows from the last constant map before row i and the parity of swaps since (``cumsum`` and
-``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of the wrapped steps,
-and each output is then written as its candidate plus an integer number of turns, so rounding
-does not accumulate. Quaternion signs are the cumulative product of sign(dot) of consecutive
-rows. Rotation vectors solve t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn),
-c_i = n_i . n_(i-1): this is solved exactly as a linear recurrence when c_i = +-1 (a fixed
-axis); for turning axes the guess is checked row by row in one vectorised pass and re-solved
-from the first row it got wrong (converges in a few passes; after 64 a plain loop finishes).
+the periodic components wrapped into half a turn; only 2 where the second candidate is an
+isometric image of the first, as for Euler angles and axis-angles) say which candidate each
+previous choice leads to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the
+chosen index then follows from the last constant map before row i and the parity of swaps since
+(``cumsum`` and ``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of
+the wrapped steps, and each output is then written as its candidate plus an integer number of
+turns, so rounding does not accumulate. Quaternion signs are the cumulative product of
+sign(dot) of consecutive rows. Rotation vectors solve
+t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved
+exactly as a linear recurrence when c_i = +-1 (a fixed axis); for turning axes the guess is
+checked row by row in one vectorised pass and re-solved from the first row it got wrong (one
+pass for smooth data; unrelated random rows need more, and after 64 a plain loop finishes).
 
 **At an exact lock** (the Euler middle angle within :data:`EXACT_LOCK_TOLERANCE` = 1e-14 rad of
 a lock, tested as |cos b| for Tait-Bryan and |sin b| for proper Euler) the rotation fixes only
@@ -61,8 +65,9 @@ the input's raw step (the family is not an isometric copy of the input).
 **At 180 degrees** nothing is special: a quaternion with w = 0 takes the sign nearest the
 previous row, yaw continues to 181 degrees and beyond, a rotation vector's norm grows past pi
 and an MRP of norm 1 takes p or -p, whichever is nearer. A step of exactly half a turn between
-two samples is ambiguous (both neighbours are equally near); the tie goes to the input's own
-value.
+two samples is ambiguous (both neighbours are equally near): equal distances keep the input's
+own candidate (its Euler solution, axis sign, p), and an angle step of exactly half a turn is
+rounded half to even.
 
 """
 
@@ -80,6 +85,8 @@ EXACT_LOCK_TOLERANCE = 1e-14
 # their canonical values: adding half a turn to them would lose digits.
 _REDUCE_ABOVE = 65536.0
 _MAX_PASSES = 64
+_LOCK_OFF = math.sin(EXACT_LOCK_TOLERANCE)
+_CHUNK = 8192  # rows per chunk of the distance passes (temporaries stay in the CPU cache)
 _IDENTITY = [0.0, 0.0, 0.0, 1.0]
 
 
@@ -93,31 +100,57 @@ def _wrap(x, turn):
     return x - turn * np.round(x / turn)
 
 
-def _choose_state(cand, start, periodic, turn, weight):
+def _distance(prev, cur, periodic, turn, weight):
+    """
+    Return the squared distance of each row of ``cur`` from the same row of ``prev``.
+
+    ``periodic`` (a slice, or None) selects the components taken modulo ``turn``, and ``weight``
+    scales them in the distance.
+    """
+    diff = cur - prev
+    if periodic is not None:
+        part = diff[:, periodic]  # a view: wrapped in place
+        part -= turn * np.round(part / turn)
+        if weight != 1.0:
+            part *= weight
+    return np.einsum('ij,ij->i', diff, diff)
+
+
+def _choose_state(cand0, cand1, start, periodic, turn, weight, mirror):
     """
     Return the index (0 or 1) of the candidate chosen in each row, nearest the previous choice.
 
-    ``cand`` is (N, 2, k); ``periodic`` a (k,) bool mask of the components taken modulo
-    ``turn``; ``weight`` (k,) scales components in the distance; ``start`` a (k,) row or None
-    (then row 0 takes candidate 0).
+    ``cand0`` and ``cand1`` are (N, k); ``start`` a (k,) row or None (then row 0 takes
+    candidate 0). Ties keep candidate 0. ``mirror``: cand1 is an isometric image of cand0 (the
+    second Euler solution, the negated axis-angle), so the distances from candidate 1 equal
+    those from candidate 0 with the roles swapped and are not computed again.
     """
-    count = cand.shape[0]
+    count = len(cand0)
     if start is None:
         first = 0
     else:
-        diff = cand[0] - start
-        diff[:, periodic] = _wrap(diff[:, periodic], turn)
-        dist = ((diff * weight) ** 2).sum(axis=1)
-        first = int(dist[1] < dist[0])
+        start = start[None, :]
+        first = int(_distance(start, cand1[:1], periodic, turn, weight)[0]
+                    < _distance(start, cand0[:1], periodic, turn, weight)[0])
     if count == 1:
         return np.array([first])
-    # diff[i, p, c]: candidate c of row i + 1 minus candidate p of row i.
-    diff = cand[1:, None, :, :] - cand[:-1, :, None, :]
-    diff[..., periodic] = _wrap(diff[..., periodic], turn)
-    dist = ((diff * weight) ** 2).sum(axis=3)
-    after0 = dist[:, 0, 1] < dist[:, 0, 0]  # choice after candidate 0; ties keep candidate 0
-    after1 = dist[:, 1, 1] < dist[:, 1, 0]
-    const = after0 == after1
+    # The candidate chosen in row i + 1 after candidate 0 (after0) or 1 (after1) in row i,
+    # computed in chunks that keep the temporaries in the CPU cache.
+    after0 = np.empty(count - 1, dtype=bool)
+    after1 = np.empty(count - 1, dtype=bool)
+    for begin in range(0, count - 1, _CHUNK):
+        end = min(begin + _CHUNK, count - 1)
+        p0, p1 = cand0[begin:end], cand1[begin:end]
+        n0, n1 = cand0[begin + 1:end + 1], cand1[begin + 1:end + 1]
+        same = _distance(p0, n0, periodic, turn, weight)
+        cross = _distance(p0, n1, periodic, turn, weight)
+        np.less(cross, same, out=after0[begin:end])
+        if mirror:
+            np.less(same, cross, out=after1[begin:end])
+        else:
+            np.less(_distance(p1, n1, periodic, turn, weight),
+                    _distance(p1, n0, periodic, turn, weight), out=after1[begin:end])
+    const = after0 == after1  # otherwise the identity (after0 = 0) or a swap (after0 = 1)
     rows = np.arange(count)
     reset = np.ones(count, dtype=bool)
     reset[1:] = const
@@ -125,7 +158,7 @@ def _choose_state(cand, start, periodic, turn, weight):
     value[0] = first
     value[1:] = after0
     flip = np.zeros(count, dtype=np.int64)
-    flip[1:] = after0 & ~const  # a swap map: after0 = 1, after1 = 0
+    flip[1:] = after0 & ~const
     parity = np.cumsum(flip)
     last = np.maximum.accumulate(np.where(reset, rows, 0))
     return (value[last] + parity - parity[last]) % 2
@@ -133,6 +166,8 @@ def _choose_state(cand, start, periodic, turn, weight):
 
 def _unwrap(rows, start, periodic, turn):
     """Shift periodic components by whole turns to follow ``start``, then each previous row."""
+    if periodic is None:
+        return rows
     out = rows.copy()
     sub = rows[:, periodic]
     track = np.empty_like(sub)
@@ -146,10 +181,10 @@ def _unwrap(rows, start, periodic, turn):
     return out
 
 
-def _pick(cand, start, periodic, turn, weight):
+def _pick(cand0, cand1, start, periodic=None, turn=1.0, weight=1.0, mirror=False):
     """Choose one candidate per row (nearest the previous output) and unwrap it."""
-    state = _choose_state(cand, start, periodic, turn, weight)
-    chosen = cand[np.arange(cand.shape[0]), state]
+    state = _choose_state(cand0, cand1, start, periodic, turn, weight, mirror)
+    chosen = np.where(state[:, None] == 1, cand1, cand0)
     return _unwrap(chosen, start, periodic, turn)
 
 
@@ -168,14 +203,12 @@ def _euler(arr, conv, start, turn):
     second[:, 0] = arr[:, 0] + half
     second[:, 1] = -arr[:, 1] if conv.proper else half - arr[:, 1]
     second[:, 2] = arr[:, 2] + half
-    cand = np.stack([arr, second], axis=1)
     b = arr[:, 1] * (2.0 * math.pi / turn)
     off = np.abs(np.sin(b)) if conv.proper else np.abs(np.cos(b))
-    locks = np.flatnonzero(off <= math.sin(EXACT_LOCK_TOLERANCE))
-    periodic = np.ones(3, dtype=bool)
-    weight = np.ones(3)
+    locks = np.flatnonzero(off <= _LOCK_OFF)
+    every = slice(0, 3)
     if not locks.size:
-        return _pick(cand, start, periodic, turn, weight)
+        return _pick(arr, second, start, every, turn, mirror=True)
     # Split at exact-lock rows: each one is projected onto its family, then the rows after it
     # continue from the projection.
     sigma = np.sign(np.cos(b)) if conv.proper else conv.eps * np.sign(np.sin(b))
@@ -183,13 +216,14 @@ def _euler(arr, conv, start, turn):
     begin = 0
     for row in locks.tolist():
         if begin < row:
-            out[begin:row] = _pick(cand[begin:row], start, periodic, turn, weight)
+            out[begin:row] = _pick(arr[begin:row], second[begin:row], start, every, turn,
+                                   mirror=True)
             start = out[row - 1]
         out[row] = arr[row] if start is None else _lock_row(arr[row], sigma[row], start, turn)
         start = out[row]
         begin = row + 1
     if begin < len(arr):
-        out[begin:] = _pick(cand[begin:], start, periodic, turn, weight)
+        out[begin:] = _pick(arr[begin:], second[begin:], start, every, turn, mirror=True)
     return out
 
 
@@ -230,13 +264,10 @@ def _axis_angle(arr, start, turn):
     else:
         default = start[:3]
     axis = _fill(~identity, axis, default)
-    cand = np.empty((len(arr), 2, 4))
-    cand[:, 0, :3] = axis
-    cand[:, 0, 3] = angle
-    cand[:, 1] = -cand[:, 0]
-    periodic = np.array([False, False, False, True])
-    weight = np.array([1.0, 1.0, 1.0, 2.0 * math.pi / turn])
-    return _pick(cand, start, periodic, turn, weight)
+    cand = np.empty((len(arr), 4))
+    cand[:, :3] = axis
+    cand[:, 3] = angle
+    return _pick(cand, -cand, start, slice(3, 4), turn, 2.0 * math.pi / turn, mirror=True)
 
 
 def _mrp(arr, start):
@@ -248,9 +279,9 @@ def _mrp(arr, start):
         norm = _norms(sub)
         unit = sub / norm[:, None]
         shadow[big] = -unit / norm[:, None]
-    shadow[~np.isfinite(shadow).all(axis=1)] = arr[~np.isfinite(shadow).all(axis=1)]
-    cand = np.stack([arr, shadow], axis=1)
-    return _pick(cand, start, np.zeros(3, dtype=bool), 1.0, np.ones(3))
+    lost = ~np.isfinite(shadow).all(axis=1)
+    shadow[lost] = arr[lost]
+    return _pick(arr, shadow, start)
 
 
 def _rotation_vector(arr, start, turn):
@@ -422,6 +453,119 @@ def _describe(values):
     return text if len(text) <= 60 else text[:57] + '...'
 
 
+# ---------------------------------------------------------------------------------------------
+# One row after a previous one, in pure math: the stream case (a node, per message). The same
+# candidates and choices as the array code above, for a single row; tests compare the two.
+
+def _row_euler(row, conv, prev, turn):
+    a, b, c = row
+    half = 0.5 * turn
+    rad = b * (2.0 * math.pi / turn)
+    pa, pb, pc = prev
+    if (abs(math.sin(rad)) if conv.proper else abs(math.cos(rad))) <= _LOCK_OFF:
+        sigma = math.copysign(1.0, math.cos(rad)) if conv.proper else conv.eps * math.copysign(
+            1.0, math.sin(rad))
+        delta = _wrap1(pa + sigma * pc - (a + sigma * c), turn)
+        return [pa - 0.5 * delta, pb + _wrap1(b - pb, turn), pc - 0.5 * sigma * delta]
+    # Each angle of each solution: its whole turns k from the previous angle, and the rest.
+    b2 = -b if conv.proper else half - b
+    ka, kb, kc = (round((a - pa) / turn), round((b - pb) / turn), round((c - pc) / turn))
+    la, lb, lc = (round((a + half - pa) / turn), round((b2 - pb) / turn),
+                  round((c + half - pc) / turn))
+    own = ((a - pa - turn * ka) ** 2 + (b - pb - turn * kb) ** 2 + (c - pc - turn * kc) ** 2)
+    other = ((a + half - pa - turn * la) ** 2 + (b2 - pb - turn * lb) ** 2
+             + (c + half - pc - turn * lc) ** 2)
+    if other < own:
+        return [a + half - turn * la, b2 - turn * lb, c + half - turn * lc]
+    return [a - turn * ka, b - turn * kb, c - turn * kc]
+
+
+def _row_axis_angle(row, prev, turn):
+    ax, ay, az, angle = row
+    norm = math.hypot(ax, ay, az)
+    ax, ay, az = ax / norm, ay / norm, az / norm
+    px, py, pz, pangle = prev
+    pnorm = math.hypot(px, py, pz)
+    px, py, pz = px / pnorm, py / pnorm, pz / pnorm
+    if _wrap1(angle, turn) == 0.0:  # the identity: any axis, the previous one is nearest
+        ax, ay, az = px, py, pz
+    weight = 2.0 * math.pi / turn
+    own = ((ax - px) ** 2 + (ay - py) ** 2 + (az - pz) ** 2
+           + (weight * _wrap1(angle - pangle, turn)) ** 2)
+    other = ((ax + px) ** 2 + (ay + py) ** 2 + (az + pz) ** 2
+             + (weight * _wrap1(-angle - pangle, turn)) ** 2)
+    if other < own:
+        ax, ay, az, angle = -ax, -ay, -az, -angle
+    return [ax, ay, az, angle - turn * round((angle - pangle) / turn)]
+
+
+def _row_mrp(row, prev):
+    x, y, z = row
+    n2 = x * x + y * y + z * z
+    if not 0.0 < n2 < math.inf:
+        return list(row)
+    norm = math.hypot(x, y, z)
+    f = -1.0 / norm / norm
+    shadow = (x * f, y * f, z * f)
+    own = sum((u - p) ** 2 for u, p in zip(row, prev, strict=True))
+    other = sum((u - p) ** 2 for u, p in zip(shadow, prev, strict=True))
+    return list(shadow if other < own else row)
+
+
+def _row_rotation_vector(row, prev, turn):
+    x, y, z = row
+    theta = math.hypot(x, y, z)
+    start_t = math.hypot(*prev)
+    sx, sy, sz = (prev[0] / start_t, prev[1] / start_t, prev[2] / start_t) if start_t > 0.0 else (
+        1.0, 0.0, 0.0)
+    if theta > 0.0:
+        nx, ny, nz = x / theta, y / theta, z / theta
+    else:
+        nx, ny, nz = sx, sy, sz
+    cosine = nx * sx + ny * sy + nz * sz
+    turns = round((cosine * start_t - theta) / turn)
+    if turns == 0 and theta > 0.0:
+        return list(row)
+    length = theta + turn * turns
+    return [nx * length, ny * length, nz * length]
+
+
+def _wrap1(x, turn):
+    """Return x minus the nearest multiple of ``turn`` (one float; as :func:`_wrap`)."""
+    return x - turn * round(x / turn)
+
+
+def _row(values, representation, conv, convention, degrees, prev):
+    """Return one row continuous with ``prev`` (a list of floats), or raise ConversionError."""
+    quat = core.convert(values, representation, 'quaternion', from_convention=convention,
+                        degrees=degrees)  # validates; canonical unit quaternion
+    if representation == 'quaternion':
+        if prev is not None and sum(q * p for q, p in zip(quat, prev, strict=True)) < 0.0:
+            return [-q for q in quat]
+        return list(quat)
+    row = [float(v) for v in values]
+    if representation in ('euler', 'rotation_vector', 'axis_angle'):
+        periodic = row[3:] if representation == 'axis_angle' else row
+        if max(map(abs, periodic)) > _REDUCE_ABOVE:
+            row = core.convert(quat, 'quaternion', representation, to_convention=convention,
+                               degrees=degrees)
+    if prev is None:
+        if representation == 'axis_angle':
+            norm = math.hypot(*row[:3])
+            return [row[0] / norm, row[1] / norm, row[2] / norm, row[3]]
+        return row
+    turn = 360.0 if degrees else 2.0 * math.pi
+    if representation == 'euler':
+        return _row_euler(row, conv, prev, turn)
+    if representation == 'rotation_vector':
+        return _row_rotation_vector(row, prev, turn)
+    if representation == 'axis_angle':
+        return _row_axis_angle(row, prev, turn)
+    if representation == 'mrp':
+        return _row_mrp(row, prev)
+    return row
+
+
 class ContinuityState:
     """
     Continuity for a stream: remembers the last output row between calls of :meth:`step`.
@@ -445,8 +589,9 @@ class ContinuityState:
                      degrees=degrees)  # validates all three as continuous() will
         self.representation = representation
         self.convention = convention
-        self.degrees = degrees
-        self.previous = None
+        self.degrees = bool(degrees)
+        self._conv = core.parse_convention(convention)
+        self._previous = None
 
     def step(self, values):
         """
@@ -455,16 +600,27 @@ class ContinuityState:
         One row in gives one row (1-D) out; rows in give rows out.
 
         """
-        single = isinstance(values, (list, tuple)) and values and not isinstance(
-            values[0], (list, tuple, np.ndarray)) or isinstance(values, np.ndarray) and (
-            values.ndim == 1)
-        rows = [values] if single else values
-        out = continuous(rows, self.representation, convention=self.convention,
-                         degrees=self.degrees, previous=self.previous)
+        if isinstance(values, np.ndarray) and values.ndim == 1:
+            values = values.tolist()
+        if isinstance(values, (list, tuple)) and values and not isinstance(
+                values[0], (list, tuple, np.ndarray)):
+            # One row: the pure-math path (microseconds: what a node needs per message).
+            out = _row(values, self.representation, self._conv, self.convention, self.degrees,
+                       self._previous)
+            self._previous = out
+            return np.array(out)
+        previous = None if self._previous is None else np.array(self._previous)
+        out = continuous(values, self.representation, convention=self.convention,
+                         degrees=self.degrees, previous=previous)
         if len(out):
-            self.previous = out[-1].copy()
-        return out[0] if single else out
+            self._previous = out[-1].tolist()
+        return out
+
+    @property
+    def previous(self):
+        """Return the last output row (a 1-D array), or None before the first step."""
+        return None if self._previous is None else np.array(self._previous)
 
     def reset(self):
         """Forget the previous row: the next step starts as :func:`continuous` without it."""
-        self.previous = None
+        self._previous = None
