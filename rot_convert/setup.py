@@ -27,6 +27,7 @@ setup(
             'converter = rot_convert.ros.lifecycle:converter',
             'demo = rot_convert.ros.demo:main',
             'rot-convert = rot_convert.cli:main',
+            'echo = rot_convert.ros.echo:main',
         ],
     },
 )

@@ -56,6 +56,7 @@ result of every public function is finite.
 """
 
 from rot_convert.core.cayley import SKEW_TOLERANCE, cayley_from_skew, cayley_to_skew
+from rot_convert.core.continuity import ContinuityState, continuous
 from rot_convert.core.conventions import (
     CONVENTIONS,
     DEFAULT_CONVENTION,
@@ -96,6 +97,7 @@ from rot_convert.core.transform import (
 
 __all__ = [
     'CONVENTIONS',
+    'ContinuityState',
     'Convention',
     'ConversionError',
     'DEFAULT_CONVENTION',
@@ -106,6 +108,7 @@ __all__ = [
     'SKEW_TOLERANCE',
     'cayley_from_skew',
     'cayley_to_skew',
+    'continuous',
     'matrix_nearest_rotation',
     'quaternion_angle',
     'quaternion_apply',
