@@ -26,6 +26,7 @@ setup(
         'console_scripts': [
             'converter = rot_convert.ros.node:main',
             'rot-convert = rot_convert.cli:main',
+            'bag = rot_convert.bag.command:main',
         ],
     },
 )

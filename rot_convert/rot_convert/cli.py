@@ -6,6 +6,7 @@ Usage::
     rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C] [--degrees]
                 [--json] [--precision N] [--keep-going]
     rot-convert --list [--json]
+    rot-convert bag BAG ...          (recorded bags: see rot_convert.bag.command)
 
 With VALUES (spaces or commas, negative numbers need no ``--``) one rotation is converted. Without
 VALUES one rotation per line is read from standard input (spaces and/or commas between numbers;
@@ -317,8 +318,11 @@ def _list(out, as_json):
 
 def main(argv=None):
     """Run rot-convert; return the process exit code (0 ok, 2 bad input or usage)."""
-    parser = _parser()
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['bag']:
+        from rot_convert.bag.command import main as bag_main  # imports rosbags only when used
+        return bag_main(argv[1:])
+    parser = _parser()
     args = parser.parse_intermixed_args(_protect_negative_numbers(argv))
     out, err = sys.stdout, sys.stderr
     try:

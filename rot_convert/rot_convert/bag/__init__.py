@@ -1,0 +1,15 @@
+"""
+rot-convert bag: convert the orientations recorded in a rosbag2 bag (MCAP or sqlite3) offline.
+
+The bag tool is the offline twin of the converter node. It reads a recording with ``rosbags``
+(pure Python, no ROS install needed), finds every ``geometry_msgs/msg/Quaternion`` in the
+recorded message types with :mod:`rot_convert.orientations`, converts them in blocks through the
+core's array path and writes CSV or JSON Lines (:mod:`.table`), a new bag with the node's outputs
+added (:mod:`.outbag`) and a plot (:mod:`.plot`, matplotlib imported only when asked for).
+
+Modules: :mod:`.source` (opening the bag, choosing topics, reading orientations), :mod:`.blocks`
+(the conversion of one block), :mod:`.table`, :mod:`.outbag`, :mod:`.plot` and :mod:`.command`
+(the command line, ``rot-convert bag`` and ``ros2 run rot_convert bag``).
+
+This package imports no rclpy.
+"""

@@ -1,0 +1,344 @@
+"""
+The ``rot-convert bag`` command (also ``ros2 run rot_convert bag``).
+
+Usage::
+
+    rot-convert bag BAG [--topic T ...] [--field PATH] [--to REPR] [--to-convention C]
+                    [--degrees] [--csv FILE | --json [FILE]] [--plot FILE.png|.svg]
+                    [--write OUT_BAG] [--outputs NAMES] [--quiet]
+
+Without --csv, --json, --plot and --write, CSV goes to standard output. Exit codes: 0 done
+(invalid orientations are marked in the ``problem`` column and counted on stderr); 2 bad input
+(not a bag, a topic that is not there or has no orientation, a truncated or corrupt file, an
+existing --write target), with one message on stderr; 130 interrupted.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
+from rot_convert.bag.blocks import (
+    Block,
+    BLOCK_MESSAGES,
+    convert_block,
+    gimbal_lock_mask,
+    problems_of,
+    value_names,
+)
+from rot_convert.bag.source import Bag, BagError, storage_errors
+
+EXIT_BAD_INPUT = 2
+#: Seconds between two progress updates.
+PROGRESS_PERIOD = 0.5
+
+_EPILOG = """\
+examples:
+  rot-convert bag recording/ --degrees --csv imu.csv          (every orientation topic)
+  rot-convert bag run.mcap --topic /imu/data --degrees --plot imu.png
+  rot-convert bag recording/ --topic /odom --json | head
+  rot-convert bag recording/ --write converted/ --degrees     (input + <topic>/euler, ...)
+
+exit codes: 0 done (invalid orientations are marked in the problem column and counted);
+2 not a bag, no such topic, no orientation, truncated or corrupt file, or --write exists.
+"""
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog='rot-convert bag', formatter_class=argparse.RawDescriptionHelpFormatter,
+        description='Convert the orientations recorded in a rosbag2 bag (MCAP or sqlite3) to '
+                    'CSV, JSON Lines,\na new bag with the converter node\'s outputs, or a '
+                    'plot. No ROS install needed.',
+        epilog=_EPILOG)
+    parser.add_argument('bag', metavar='BAG',
+                        help='a rosbag2 directory (metadata.yaml + .mcap or .db3 files), or a '
+                             'bare .mcap file')
+    parser.add_argument('--topic', metavar='T', nargs='+', action='extend', default=None,
+                        help='topics to convert (default: every topic whose type carries a '
+                             'geometry_msgs/Quaternion)')
+    parser.add_argument('--field', metavar='PATH', default=None,
+                        help='only this orientation field, e.g. pose.pose.orientation or '
+                             'poses[].orientation')
+    parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
+                        help='output representation (default euler)')
+    parser.add_argument('--to-convention', metavar='C', default=None,
+                        help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
+    parser.add_argument('--degrees', action='store_true',
+                        help='angles in degrees (default radians)')
+    table = parser.add_mutually_exclusive_group()
+    table.add_argument('--csv', metavar='FILE', default=None,
+                       help='write CSV to FILE (- = standard output, the default when no other '
+                            'output is asked for)')
+    table.add_argument('--json', metavar='FILE', nargs='?', const='-', default=None,
+                       help='write JSON Lines (one object per orientation) to FILE (default '
+                            'standard output)')
+    parser.add_argument('--plot', metavar='FILE', default=None,
+                        help='plot the values over time to FILE.png or FILE.svg')
+    parser.add_argument('--write', metavar='OUT_BAG', default=None,
+                        help='write a new bag: the input messages plus <topic>/<output> as the '
+                             'converter node publishes them')
+    parser.add_argument('--outputs', metavar='NAMES', default='quaternion,euler,rodrigues,'
+                        'rotation_vector',
+                        help='outputs added by --write, comma-separated (default: '
+                             'quaternion,euler,rodrigues,rotation_vector)')
+    parser.add_argument('--quiet', action='store_true',
+                        help='no progress on stderr (there is none when stderr is not a '
+                             'terminal)')
+    return parser
+
+
+class _Progress:
+    """A percentage with messages per second on stderr, at most every PROGRESS_PERIOD s."""
+
+    def __init__(self, total, stream, enabled):
+        self.total = max(total, 1)
+        self.stream = stream
+        self.enabled = enabled
+        self.start = time.monotonic()
+        self.last = self.start
+        self.shown = False
+
+    def update(self, done):
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if now - self.last < PROGRESS_PERIOD:
+            return
+        self.last = now
+        rate = done / max(now - self.start, 1e-9)
+        self.stream.write(f'\rrot-convert bag: {100.0 * done / self.total:5.1f}% '
+                          f'{done}/{self.total} messages, {rate:,.0f} msg/s ')
+        self.stream.flush()
+        self.shown = True
+
+    def finish(self):
+        if self.shown:
+            self.stream.write('\n')
+            self.stream.flush()
+
+
+def _extractor(topic, block):
+    """Return ``extract(msg, receive_ns)`` that appends a message's rows to ``block``."""
+    meta, quaternions, problems = block.meta, block.quaternions, block.problems
+    name = topic.name
+    if topic.one_per_message:
+        reader = topic.readers[0]
+        get_q, get_h, get_c, label = (reader.quaternion, reader.header, reader.covariance,
+                                      reader.label)
+        rep145 = reader.read  # the general reader gives the REP 145 reason
+
+        def extract_one(msg, receive_ns):
+            q = get_q(msg)
+            quaternions.extend((q.x, q.y, q.z, q.w))
+            if get_h is None:
+                meta.append((name, receive_ns, None, None, '', label))
+            else:
+                h = get_h(msg)
+                s = h.stamp
+                meta.append((name, receive_ns, s.sec, s.nanosec, h.frame_id, label))
+            if get_c is None:
+                problems.append(None)
+            else:
+                covariance = get_c(msg)
+                problems.append(rep145(msg)[0][3] if len(covariance) and covariance[0] == -1
+                                else None)
+        return extract_one
+
+    readers = topic.readers
+
+    def extract_many(msg, receive_ns):
+        for reader in readers:
+            for label, q, h, problem in reader.read(msg):
+                quaternions.extend((q.x, q.y, q.z, q.w))
+                if h is None:
+                    meta.append((name, receive_ns, None, None, '', label))
+                else:
+                    meta.append((name, receive_ns, h.stamp.sec, h.stamp.nanosec, h.frame_id,
+                                 label))
+                problems.append(problem)
+    return extract_many
+
+
+class _Run:
+    """One run of the command: options, outputs and counters."""
+
+    def __init__(self, args, out, err):
+        self.args = args
+        self.out = out
+        self.err = err
+        self.euler = args.to == 'euler'
+        self.convention = parse_convention(args.to_convention).name if self.euler else None
+        self.names = value_names(args.to, self.convention, args.degrees)
+        self.table = None
+        self.plot = None
+        self.outbag = None
+        self.files = []
+        self.invalid = {}
+        self.rows = 0
+
+    def open_outputs(self, bag, topics):
+        args = self.args
+        table_path = args.csv if args.csv is not None else args.json
+        if table_path is None and args.plot is None and args.write is None:
+            table_path = '-'
+        if args.plot is not None:
+            from rot_convert.bag.plot import PlotData, SUFFIXES
+            if os.path.splitext(args.plot)[1].lower() not in SUFFIXES:
+                raise BagError(f'--plot {args.plot}: the file name must end in .png or .svg')
+            self.plot = PlotData(self.names)
+        if args.write is not None:
+            from rot_convert.bag.outbag import OUTPUTS, OutBag
+            outputs = [o.strip() for o in args.outputs.split(',') if o.strip()]
+            unknown = [o for o in outputs if o not in OUTPUTS]
+            if unknown or not outputs:
+                raise BagError(f'--outputs: unknown {", ".join(unknown) or "(none given)"}; '
+                               f'accepted: {", ".join(OUTPUTS)}')
+            self.outbag = OutBag(args.write, bag, topics, outputs, self.convention,
+                                 args.degrees)
+        if table_path is not None:
+            from rot_convert.bag.table import CsvTable, JsonTable
+            if table_path == '-':
+                stream = self.out
+            else:
+                try:
+                    stream = open(table_path, 'w', newline='', encoding='utf-8')
+                except OSError as exc:
+                    raise BagError(f'cannot write {table_path}: {exc.strerror}') from None
+                self.files.append(stream)
+            kind = JsonTable if args.json is not None else CsvTable
+            self.table = kind(stream, self.names, self.euler)
+
+    def convert(self, block):
+        """Convert one block and hand it to every output."""
+        if not block.meta and not block.messages:
+            return
+        quaternions = block.quaternion_array()
+        problems = list(block.problems)
+        for i, problem in enumerate(problems_of(quaternions)):
+            if problem is not None and problems[i] is None:
+                problems[i] = problem
+        values = convert_block(quaternions, problems, self.args.to, self.convention,
+                               self.args.degrees)
+        locks = gimbal_lock_mask(values, self.convention, self.args.degrees) if (
+            self.euler) else None
+        if self.table is not None:
+            self.table.write(block, values, locks, problems)
+        if self.plot is not None:
+            self.plot.add([(m[0], m[5]) for m in block.meta], [m[1] for m in block.meta],
+                          values, locks)
+        if self.outbag is not None:
+            self.outbag.write_block(block, quaternions, problems)
+        for problem in problems:
+            if problem is not None:
+                self.invalid[problem] = self.invalid.get(problem, 0) + 1
+        self.rows += len(block.meta)
+
+    def finish(self, bag_path):
+        if self.table is not None:
+            self.table.close()
+        for stream in self.files:
+            stream.close()
+        self.files = []
+        if self.outbag is not None:
+            self.outbag.close()
+            self.outbag = None
+        if self.plot is not None:
+            what = self.args.to + (f' {self.convention}' if self.euler else '')
+            self.plot.save(self.args.plot, f'{os.path.basename(str(bag_path).rstrip("/"))}: '
+                                           f'{what}')
+
+    def abandon(self):
+        for stream in self.files:
+            stream.close()
+        self.files = []
+        if self.outbag is not None:
+            self.outbag.discard()
+            self.outbag = None
+
+
+def _run(args, out, err):
+    if args.to_convention is not None:
+        parse_convention(args.to_convention)  # ConversionError names the accepted spellings
+        if args.to != 'euler':
+            raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
+    run = _Run(args, out, err)
+    with Bag(args.bag) as bag:
+        topics = bag.choose(args.topic, args.field)
+        run.open_outputs(bag, topics)
+        try:
+            _read(bag, topics, run, err)
+        except BaseException:
+            run.abandon()
+            raise
+        run.finish(args.bag)
+    if run.invalid:
+        total = sum(run.invalid.values())
+        detail = ', '.join(f'{count} {reason}' for reason, count in run.invalid.items())
+        err.write(f'rot-convert bag: {total} of {run.rows} orientations invalid, marked in '
+                  f'the problem column and not converted ({detail})\n')
+    return 0
+
+
+def _read(bag, topics, run, err):
+    block = Block()
+    extract = {}
+    for topic in topics:
+        function = _extractor(topic, block)
+        for connection in topic.connections:
+            extract[connection.id] = (function, connection.msgtype)
+    writing = run.outbag is not None
+    connections = bag.connections if writing else [c for t in topics for c in t.connections]
+    total = sum(c.msgcount for c in connections) or bag.message_count
+    progress = _Progress(total, err, not run.args.quiet and err.isatty())
+    deserialise = bag.deserialise
+    meta = block.meta
+    messages = block.messages
+    done = 0
+    pending = 0
+    try:
+        for connection, receive_ns, raw in bag.messages(connections):
+            found = extract.get(connection.id)
+            first = len(meta)
+            if found is not None:
+                function, msgtype = found
+                function(deserialise(raw, msgtype), receive_ns)
+            if writing:
+                messages.append((connection, receive_ns, raw, first, len(meta)))
+            pending += 1
+            if pending >= BLOCK_MESSAGES:
+                run.convert(block)
+                block.clear()
+                done += pending
+                pending = 0
+                progress.update(done)
+    except storage_errors() as exc:
+        run.convert(block)  # what could be read is written; the message says where it ended
+        raise BagError(f'{bag.path}: cannot read past message {done + pending}: the bag is '
+                       f'truncated or corrupt ({type(exc).__name__}: {exc})') from None
+    run.convert(block)
+    block.clear()
+    progress.finish()
+
+
+def main(argv=None):
+    """Run ``rot-convert bag``; return the exit code (0 done, 2 bad input)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = _parser().parse_args(argv)
+    out, err = sys.stdout, sys.stderr
+    try:
+        return _run(args, out, err)
+    except (BagError, ConversionError) as exc:
+        err.write(f'rot-convert bag: {exc}\n')
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        # The reader went away (e.g. `| head`): stop quietly, as cat does.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+if __name__ == '__main__':
+    sys.exit(main())

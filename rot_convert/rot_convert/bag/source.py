@@ -1,0 +1,335 @@
+"""
+Open a rosbag2 recording, choose its orientation topics and read their quaternions.
+
+A recording is a directory with ``metadata.yaml`` and ``.mcap`` or ``.db3`` files, or a bare
+``.mcap`` (or ``.db3``) file; rosbags reads both storages. Message types are deserialised with
+rosbags' ROS 2 Jazzy typestore; types it does not know (custom messages) are registered from the
+definitions the bag stores (rosbag2 records them since Iron, rosbags' writer always does).
+
+Every ``geometry_msgs/msg/Quaternion`` inside a type is an orientation (found by
+:func:`rot_convert.orientations.quaternion_paths`). Each orientation read gives one row: the
+topic, the bag receive time, the header nearest to the quaternion (the message's own, or the
+element's for sequences of stamped types such as ``tf2_msgs/msg/TFMessage.transforms[]``), the
+field path with indices (``poses[2].orientation``) and (x, y, z, w).
+"""
+
+from dataclasses import dataclass, field
+from operator import attrgetter
+from pathlib import Path
+import struct
+
+from rosbags.interfaces import MessageDefinitionFormat
+from rosbags.rosbag2 import Reader, ReaderError
+from rosbags.serde import SerdeError
+from rosbags.typesys import (
+    get_types_from_idl,
+    get_types_from_msg,
+    get_typestore,
+    Stores,
+    TypesysError,
+)
+from rosbags.typesys.base import Nodetype
+
+from rot_convert.orientations import (
+    Field,
+    HEADER_TYPE,
+    normalise_type,
+    quaternion_paths,
+)
+
+#: Why a quaternion is no orientation under REP 145 (sensor_msgs/Imu without orientation).
+NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
+
+#: Errors rosbags and its storage back-ends raise for a file that is not a readable bag.
+try:
+    import apsw
+    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, struct.error, apsw.Error)
+except ImportError:  # apsw comes with rosbags; without it sqlite3 bags cannot be read at all
+    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, struct.error)
+
+
+class BagError(Exception):
+    """Bad input (not a bag, no such topic, no orientation, truncated file): exit code 2."""
+
+
+def storage_errors():
+    """Return the exception classes that mean the bag's files cannot be read."""
+    return _STORAGE_ERRORS
+
+
+def typestore_fields_of(typestore):
+    """
+    Return a ``fields_of(type_name)`` for :func:`quaternion_paths` over a rosbags typestore.
+
+    Raises KeyError naming the type when the typestore has no definition for it.
+    """
+    def fields_of(type_name):
+        try:
+            _, fields = typestore.fielddefs[type_name]
+        except KeyError:
+            raise KeyError(f'no definition of message type {type_name}') from None
+        out = []
+        for name, (kind, detail) in fields:
+            if kind == Nodetype.NAME:
+                out.append(Field(name, normalise_type(detail), False))
+            elif kind in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+                (element_kind, element), _ = detail
+                nested = normalise_type(element) if element_kind == Nodetype.NAME else None
+                out.append(Field(name, nested, True))
+            else:
+                out.append(Field(name, None, False))
+        return out
+    return fields_of
+
+
+def _bag_types(connections):
+    """Return the rosbags type dictionary of the definitions stored in the bag."""
+    types = {}
+    for connection in connections:
+        msgdef = connection.msgdef
+        try:
+            if msgdef.format == MessageDefinitionFormat.MSG:
+                types.update(get_types_from_msg(msgdef.data, connection.msgtype))
+            elif msgdef.format == MessageDefinitionFormat.IDL:
+                separator = '=' * 80 + '\n'
+                parts = msgdef.data.split(separator)[1:] or [msgdef.data]
+                for part in parts:
+                    idl = part.split('\n', 1)[1] if part.startswith('IDL: ') else part
+                    types.update(get_types_from_idl(idl))
+        except TypesysError:
+            continue  # that topic's type stays unknown; choosing it says so
+    return types
+
+
+@dataclass
+class PathReader:
+    """Reads one orientation field path of one message type (see :meth:`read`)."""
+
+    path: object
+    label: str
+    header_steps: tuple
+    covariance: object = None
+    element_headers: tuple = ()
+    quaternion: object = None
+    header: object = None
+
+    @property
+    def simple(self):
+        """Return whether the path has no sequence (one orientation per message)."""
+        return not any(sequence for _, sequence in self.path.steps)
+
+    def read(self, msg):
+        """
+        Return ``[(label, quaternion object, header or None, REP 145 problem or None), ...]``.
+
+        One item per orientation in ``msg`` (none for an empty sequence).
+        """
+        if self.simple:
+            problem = None
+            if self.covariance is not None:
+                covariance = self.covariance(msg)
+                if len(covariance) and covariance[0] == -1:
+                    problem = NO_ORIENTATION
+            header = self.header(msg) if self.header is not None else None
+            return [(self.label, self.quaternion(msg), header, problem)]
+        root_header = getattr(msg, 'header', None) if self.header_steps[0] else None
+        items = [('', msg, root_header)]
+        for (name, sequence), has_header in zip(self.path.steps, self.header_steps[1:],
+                                                strict=True):
+            nxt = []
+            for label, obj, header in items:
+                child = getattr(obj, name)
+                prefix = f'{label}.{name}' if label else name
+                if sequence:
+                    for i, element in enumerate(child):
+                        nxt.append((f'{prefix}[{i}]', element,
+                                    element.header if has_header else header))
+                else:
+                    nxt.append((prefix, child, child.header if has_header else header))
+            items = nxt
+        return [(label, q, header, None) for label, q, header in items]
+
+
+def path_reader(type_name, path, fields_of):
+    """Return the :class:`PathReader` of ``path`` in ``type_name``."""
+    has_header = []
+    name = normalise_type(type_name)
+    types = [name]
+    for step, _ in path.steps:
+        fields = {f.name: f for f in fields_of(name)}
+        has_header.append('header' in fields and fields['header'].type_name == HEADER_TYPE)
+        name = fields[step].type_name
+        types.append(name)
+    # The quaternion itself has no header; keep one flag per level below the root.
+    has_header.append(False)
+    reader = PathReader(path, str(path), tuple(has_header))
+    if reader.simple:
+        dotted = '.'.join(step for step, _ in path.steps)
+        reader.quaternion = attrgetter(dotted) if dotted else (lambda msg: msg)
+        # The nearest header above the quaternion.
+        levels = [i for i, flag in enumerate(has_header) if flag]
+        if levels:
+            prefix = [step for step, _ in path.steps[:levels[-1]]]
+            reader.header = attrgetter('.'.join([*prefix, 'header']))
+        if path.steps:
+            parent_type = types[-2]
+            last = path.steps[-1][0]
+            names = {f.name for f in fields_of(parent_type)}
+            if f'{last}_covariance' in names:
+                parent = [step for step, _ in path.steps[:-1]]
+                reader.covariance = attrgetter('.'.join([*parent, f'{last}_covariance']))
+    return reader
+
+
+@dataclass
+class Topic:
+    """A topic chosen for conversion: its name, type, connections and field readers."""
+
+    name: str
+    msgtype: str
+    connections: list
+    readers: list = field(default_factory=list)
+
+    @property
+    def one_per_message(self):
+        """Return whether each message holds exactly one orientation (one simple path)."""
+        return len(self.readers) == 1 and self.readers[0].simple
+
+
+class Bag:
+    """
+    A rosbag2 recording opened for reading; use as a context manager.
+
+    Attributes after opening: ``connections`` (rosbags connections), ``typestore``,
+    ``fields_of``, ``storage`` ('mcap' or 'sqlite3'), ``message_count``.
+    """
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.reader = None
+        self.typestore = None
+        self.fields_of = None
+        self.connections = []
+        self.storage = None
+        self.message_count = 0
+
+    def __enter__(self):
+        path = self.path
+        if not path.exists():
+            raise BagError(f'{path}: no such file or directory')
+        if path.is_dir():
+            if not (path / 'metadata.yaml').is_file():
+                raise BagError(f'{path} is not a rosbag2 recording: the directory has no '
+                               'metadata.yaml (give the directory ros2 bag record made, or a '
+                               'bare .mcap file)')
+        elif path.suffix not in ('.mcap', '.db3'):
+            raise BagError(f'{path} is not a rosbag2 recording: expected a directory with '
+                           'metadata.yaml, or a .mcap or .db3 file')
+        try:
+            self.reader = Reader(path)
+            self.reader.open()
+        except (*_STORAGE_ERRORS, KeyError, TypeError, ValueError) as exc:
+            self.reader = None
+            raise BagError(f'{path}: cannot read the bag, it is truncated, corrupt or not a '
+                           f'rosbag2 recording ({type(exc).__name__}: {exc})') from None
+        self.connections = list(self.reader.connections)
+        self.message_count = self.reader.message_count
+        self.storage = self._storage_name()
+        store = get_typestore(Stores.ROS2_JAZZY)
+        extra = {name: fields for name, fields in _bag_types(self.connections).items()
+                 if name not in store.fielddefs}
+        if extra:
+            try:
+                store.register(extra)
+            except TypesysError as exc:
+                raise BagError(f'{path}: the message definitions stored in the bag do not '
+                               f'parse ({exc})') from None
+        self.typestore = store
+        self.fields_of = typestore_fields_of(store)
+        return self
+
+    def __exit__(self, *exc_info):
+        if self.reader is not None:
+            self.reader.close()
+            self.reader = None
+        return False
+
+    def _storage_name(self):
+        if self.path.is_dir():
+            names = {p.suffix for p in self.path.iterdir()}
+            return 'sqlite3' if '.db3' in names and '.mcap' not in names else 'mcap'
+        return 'sqlite3' if self.path.suffix == '.db3' else 'mcap'
+
+    def topics(self):
+        """Return {topic name: message type} of the bag, sorted by name."""
+        return {c.topic: c.msgtype for c in sorted(self.connections, key=lambda c: c.topic)}
+
+    def orientation_paths(self, msgtype):
+        """Return the orientation field paths of ``msgtype``; KeyError if it is unknown."""
+        return quaternion_paths(msgtype, self.fields_of)
+
+    def orientation_topics(self):
+        """Return {topic: message type} of the topics whose type carries an orientation."""
+        found = {}
+        for topic, msgtype in self.topics().items():
+            try:
+                if self.orientation_paths(msgtype):
+                    found[topic] = msgtype
+            except (KeyError, ValueError):
+                continue  # no definition of the type: it cannot be converted, nor listed
+        return found
+
+    def choose(self, names=None, field_path=None):
+        """
+        Return the :class:`Topic` list to convert: ``names``, or every orientation topic.
+
+        ``field_path`` (as :class:`~rot_convert.orientations.FieldPath` prints it, e.g.
+        ``pose.pose.orientation`` or ``poses[].orientation``) keeps that one field. Raises
+        :class:`BagError` for an absent topic, a type without orientation, an unknown type or
+        an absent field.
+        """
+        topics = self.topics()
+        with_orientation = self.orientation_topics()
+        listing = ', '.join(f'{t} ({m})' for t, m in with_orientation.items()) or 'none'
+        if names:
+            for name in names:
+                if name not in topics:
+                    raise BagError(f'topic {name} is not in {self.path}; topics with an '
+                                   f'orientation: {listing}')
+            chosen = list(dict.fromkeys(names))
+        else:
+            chosen = list(with_orientation)
+            if not chosen:
+                every = ', '.join(f'{t} ({m})' for t, m in topics.items()) or 'none'
+                raise BagError(f'no topic in {self.path} carries an orientation '
+                               f'(geometry_msgs/msg/Quaternion); its topics: {every}')
+        result = []
+        for name in chosen:
+            msgtype = topics[name]
+            try:
+                paths = self.orientation_paths(msgtype)
+            except KeyError as exc:
+                raise BagError(f'topic {name}: {exc.args[0]}, neither in the bag nor in '
+                               'rosbags\' ROS 2 Jazzy types') from None
+            if not paths:
+                raise BagError(f'topic {name} ({msgtype}) has no orientation (no '
+                               f'geometry_msgs/msg/Quaternion field); topics with an '
+                               f'orientation: {listing}')
+            if field_path is not None:
+                wanted = [p for p in paths if str(p) == field_path]
+                if not wanted:
+                    raise BagError(f'topic {name} ({msgtype}) has no field {field_path}; its '
+                                   f'orientations: {", ".join(str(p) for p in paths)}')
+                paths = wanted
+            connections = [c for c in self.connections if c.topic == name]
+            readers = [path_reader(msgtype, p, self.fields_of) for p in paths]
+            result.append(Topic(name, msgtype, connections, readers))
+        return result
+
+    def messages(self, connections=()):
+        """Yield ``(connection, receive time ns, raw CDR bytes)`` in time order."""
+        return self.reader.messages(connections=list(connections))
+
+    def deserialise(self, raw, msgtype):
+        """Return the rosbags message object of one raw CDR message."""
+        return self.typestore.deserialize_cdr(raw, msgtype)
