@@ -49,7 +49,7 @@ def _parser():
     parser = argparse.ArgumentParser(
         prog='rot-convert bag', formatter_class=argparse.RawDescriptionHelpFormatter,
         description='Convert the orientations recorded in a rosbag2 bag (MCAP or sqlite3) to '
-                    'CSV, JSON Lines,\na new bag with the converter node\'s outputs, or a '
+                    "CSV, JSON Lines,\na new bag with the converter node's outputs, or a "
                     'plot. No ROS install needed.',
         epilog=_EPILOG)
     parser.add_argument('bag', metavar='BAG',

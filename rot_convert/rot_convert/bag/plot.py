@@ -1,6 +1,8 @@
 """
-Plot the converted values over time: one subplot per value (roll, pitch, yaw, ...), one line per
-topic and field, gimbal-lock samples marked with red crosses.
+Plot the converted values over time.
+
+One subplot per value (roll, pitch, yaw, ...), one line per topic and field, gimbal-lock samples
+marked with red crosses.
 
 matplotlib is imported only when a plot is asked for, with the Agg backend (no display needed).
 The file type follows the name: ``.png`` (raster, 100 dpi) or ``.svg``. The figure is

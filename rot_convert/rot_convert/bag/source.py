@@ -310,7 +310,7 @@ class Bag:
                 paths = self.orientation_paths(msgtype)
             except KeyError as exc:
                 raise BagError(f'topic {name}: {exc.args[0]}, neither in the bag nor in '
-                               'rosbags\' ROS 2 Jazzy types') from None
+                               "rosbags' ROS 2 Jazzy types") from None
             if not paths:
                 raise BagError(f'topic {name} ({msgtype}) has no orientation (no '
                                f'geometry_msgs/msg/Quaternion field); topics with an '

@@ -98,7 +98,7 @@ class JsonTable:
                     f'"stamp_s": {"null" if stamp is None else stamp}, '
                     f'"frame_id": {dumps(frame)}, "field": {dumps(label)}')
             if vals is None:
-                body = {name: None for name in self.names}
+                body = dict.fromkeys(self.names)
             else:
                 body = dict(zip(self.names, vals, strict=True))
             if self.euler:
