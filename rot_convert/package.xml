@@ -19,6 +19,12 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rot_convert_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- rot-convert bag (offline tool, never the node): its plot needs matplotlib, and it reads
+       and writes bags with rosbags (PyPI, pinned in requirements/tools.txt). rosdep has no key
+       for rosbags, so it cannot be an exec_depend here: a ROS-native user runs
+       `pip install rosbags` (on Ubuntu 24.04 in a venv made with the system-site-packages option,
+       which still sees the apt-installed ROS packages). -->
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 
