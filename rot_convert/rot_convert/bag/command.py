@@ -27,7 +27,7 @@ from rot_convert.bag.blocks import (
     problems_of,
     value_names,
 )
-from rot_convert.bag.source import Bag, BagError, storage_errors
+from rot_convert.bag.source import Bag, BagError, CorruptBag
 
 EXIT_BAD_INPUT = 2
 #: Seconds between two progress updates.
@@ -313,10 +313,10 @@ def _read(bag, topics, run, err):
                 done += pending
                 pending = 0
                 progress.update(done)
-    except storage_errors() as exc:
+    except CorruptBag as exc:
         run.convert(block)  # what could be read is written; the message says where it ended
         raise BagError(f'{bag.path}: cannot read past message {done + pending}: the bag is '
-                       f'truncated or corrupt ({type(exc).__name__}: {exc})') from None
+                       f'truncated or corrupt ({exc})') from None
     run.convert(block)
     block.clear()
     progress.finish()

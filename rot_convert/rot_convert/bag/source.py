@@ -40,21 +40,22 @@ from rot_convert.orientations import (
 #: Why a quaternion is no orientation under REP 145 (sensor_msgs/Imu without orientation).
 NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
 
-#: Errors rosbags and its storage back-ends raise for a file that is not a readable bag.
+#: Errors rosbags and its storage back-ends raise when opening a file that is not a readable
+#: bag (reading messages turns every error of the reader into :class:`CorruptBag`).
 try:
     import apsw
-    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, struct.error, apsw.Error)
+    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, OverflowError, struct.error,
+                       apsw.Error)
 except ImportError:  # apsw comes with rosbags; without it sqlite3 bags cannot be read at all
-    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, struct.error)
+    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, OverflowError, struct.error)
 
 
 class BagError(Exception):
     """Bad input (not a bag, no such topic, no orientation, truncated file): exit code 2."""
 
 
-def storage_errors():
-    """Return the exception classes that mean the bag's files cannot be read."""
-    return _STORAGE_ERRORS
+class CorruptBag(BagError):
+    """The bag's data cannot be read past some message (a truncated or damaged file)."""
 
 
 def typestore_fields_of(typestore):
@@ -230,7 +231,7 @@ class Bag:
             self.reader.open()
         except (*_STORAGE_ERRORS, KeyError, TypeError, ValueError) as exc:
             self.reader = None
-            raise BagError(f'{path}: cannot read the bag, it is truncated, corrupt or not a '
+            raise BagError(f'{path}: cannot read the bag: it is truncated or corrupt, or not a '
                            f'rosbag2 recording ({type(exc).__name__}: {exc})') from None
         self.connections = list(self.reader.connections)
         self.message_count = self.reader.message_count
@@ -327,9 +328,25 @@ class Bag:
         return result
 
     def messages(self, connections=()):
-        """Yield ``(connection, receive time ns, raw CDR bytes)`` in time order."""
-        return self.reader.messages(connections=list(connections))
+        """
+        Yield ``(connection, receive time ns, raw CDR bytes)`` in time order.
+
+        Raises :class:`CorruptBag` when the storage cannot be read further.
+        """
+        source = iter(self.reader.messages(connections=list(connections)))
+        while True:
+            try:
+                item = next(source)
+            except StopIteration:
+                return
+            except Exception as exc:  # noqa: BLE001 - rosbags raises many kinds on bad data
+                raise CorruptBag(f'{type(exc).__name__}: {exc}') from None
+            yield item
 
     def deserialise(self, raw, msgtype):
-        """Return the rosbags message object of one raw CDR message."""
-        return self.typestore.deserialize_cdr(raw, msgtype)
+        """Return the rosbags message object of one raw CDR message; CorruptBag if it is not."""
+        try:
+            return self.typestore.deserialize_cdr(raw, msgtype)
+        except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds on bad data
+            raise CorruptBag(f'a {msgtype} message does not decode ({type(exc).__name__}: '
+                             f'{exc})') from None

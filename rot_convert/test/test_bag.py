@@ -1,0 +1,609 @@
+"""
+rot-convert bag: rosbag2 bags written here with rosbags' writer, in both storages.
+
+Values are checked against scipy's Rotation (an independent oracle); --write round-trips are
+read back with rosbags; plots are checked as files. No ROS process is started.
+"""
+
+import csv
+import hashlib
+import io
+import json
+import math
+from pathlib import Path
+import struct
+import subprocess
+import sys
+import xml.etree.ElementTree as ElementTree
+
+import numpy as np
+import pytest
+from rosbags.highlevel import AnyReader
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
+from rot_convert import is_gimbal_lock
+from rot_convert.bag import command
+from rot_convert.bag.blocks import gimbal_lock_mask
+from scipy.spatial.transform import Rotation
+
+REPO = Path(__file__).resolve().parents[2]
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+ARM_DEFINITION = """\
+std_msgs/Header header
+geometry_msgs/Quaternion wrist
+float64 gripper
+"""
+ARM_TYPE = 'rc_test_msgs/msg/Arm'
+START_NS = 1_700_000_000_000_000_000
+STEP_NS = 10_000_000
+
+
+def _store():
+    store = get_typestore(Stores.ROS2_JAZZY)
+    store.register(get_types_from_msg(ARM_DEFINITION, ARM_TYPE))
+    return store
+
+
+def _random_quaternions(count, seed):
+    """Return (count, 4) random unit quaternions (x, y, z, w), scaled off unit length a bit."""
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(count, 4))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    return q * rng.uniform(0.999, 1.001, size=(count, 1))
+
+
+class _Builder:
+    """Message constructors from a rosbags typestore."""
+
+    def __init__(self, store):
+        self.store = store
+        self.t = store.types
+
+    def time(self, i):
+        return self.t['builtin_interfaces/msg/Time'](sec=1000 + i, nanosec=123456789)
+
+    def header(self, i, frame='base'):
+        return self.t['std_msgs/msg/Header'](stamp=self.time(i), frame_id=frame)
+
+    def quaternion(self, q):
+        return self.t['geometry_msgs/msg/Quaternion'](
+            x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
+
+    def vector(self):
+        return self.t['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0)
+
+    def pose(self, q):
+        return self.t['geometry_msgs/msg/Pose'](
+            position=self.t['geometry_msgs/msg/Point'](x=1.0, y=2.0, z=3.0),
+            orientation=self.quaternion(q))
+
+    def imu(self, i, q, covariance0=0.0):
+        covariance = np.zeros(9)
+        covariance[0] = covariance0
+        return self.t['sensor_msgs/msg/Imu'](
+            header=self.header(i, 'imu_link'), orientation=self.quaternion(q),
+            orientation_covariance=covariance, angular_velocity=self.vector(),
+            angular_velocity_covariance=np.zeros(9), linear_acceleration=self.vector(),
+            linear_acceleration_covariance=np.zeros(9))
+
+    def odometry(self, i, q):
+        t = self.t
+        return t['nav_msgs/msg/Odometry'](
+            header=self.header(i, 'odom'), child_frame_id='base_link',
+            pose=t['geometry_msgs/msg/PoseWithCovariance'](
+                pose=self.pose(q), covariance=np.zeros(36)),
+            twist=t['geometry_msgs/msg/TwistWithCovariance'](
+                twist=t['geometry_msgs/msg/Twist'](linear=self.vector(),
+                                                   angular=self.vector()),
+                covariance=np.zeros(36)))
+
+    def pose_array(self, i, quaternions):
+        return self.t['geometry_msgs/msg/PoseArray'](
+            header=self.header(i, 'map'), poses=[self.pose(q) for q in quaternions])
+
+    def transform(self, i, q, frame='world'):
+        t = self.t
+        return t['geometry_msgs/msg/TransformStamped'](
+            header=self.header(i, frame), child_frame_id='tool',
+            transform=t['geometry_msgs/msg/Transform'](translation=self.vector(),
+                                                       rotation=self.quaternion(q)))
+
+    def tf(self, i, quaternions):
+        return self.t['tf2_msgs/msg/TFMessage'](
+            transforms=[self.transform(i, q, f'frame{k}') for k, q in enumerate(quaternions)])
+
+    def arm(self, i, q):
+        return self.t[ARM_TYPE](header=self.header(i, 'arm'), wrist=self.quaternion(q),
+                                gripper=0.5)
+
+    def string(self, text):
+        return self.t['std_msgs/msg/String'](data=text)
+
+
+def write_bag(path, storage, topics):
+    """
+    Write a bag: ``topics`` maps name -> (type, [message, ...]); messages interleave in time.
+
+    Message i of every topic is received at START_NS + i * STEP_NS (+ the topic's index in ns).
+    """
+    store = _store()
+    with Writer(path, version=9, storage_plugin=STORAGES[storage]) as writer:
+        connections = {name: writer.add_connection(name, msgtype, typestore=store)
+                       for name, (msgtype, _) in topics.items()}
+        longest = max(len(messages) for _, messages in topics.values())
+        for i in range(longest):
+            for k, (name, (msgtype, messages)) in enumerate(topics.items()):
+                if i < len(messages):
+                    writer.write(connections[name], START_NS + i * STEP_NS + k,
+                                 store.serialize_cdr(messages[i], msgtype))
+    return path
+
+
+def run(args, capsys):
+    """Run ``rot-convert bag ARGS`` in process; return (exit code, stdout, stderr)."""
+    code = command.main([str(a) for a in args])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def read_csv(text):
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def oracle_euler(quaternions, seq='xyz'):
+    """Return scipy's Euler angles in degrees (``xyz`` extrinsic = sxyz, ``ZYX`` = rzyx)."""
+    return Rotation.from_quat(np.asarray(quaternions)).as_euler(seq, degrees=True)
+
+
+def same_rotation_euler(a, b, seq, tol=1e-9):
+    """Assert two Euler triples (degrees) describe one rotation (compares matrices)."""
+    ma = Rotation.from_euler(seq, a, degrees=True).as_matrix()
+    mb = Rotation.from_euler(seq, b, degrees=True).as_matrix()
+    assert np.allclose(ma, mb, atol=tol), (a, b)
+
+
+@pytest.fixture(scope='module')
+def builder():
+    return _Builder(_store())
+
+
+@pytest.fixture(scope='module')
+def samples():
+    return _random_quaternions(60, seed=16)
+
+
+def _mixed_topics(b, q):
+    return {
+        '/imu/data': ('sensor_msgs/msg/Imu', [b.imu(i, q[i]) for i in range(20)]),
+        '/odom': ('nav_msgs/msg/Odometry', [b.odometry(i, q[20 + i]) for i in range(10)]),
+        '/tool': ('geometry_msgs/msg/TransformStamped',
+                  [b.transform(i, q[30 + i]) for i in range(5)]),
+        '/targets': ('geometry_msgs/msg/PoseArray',
+                     [b.pose_array(i, q[35 + 3 * i:35 + 3 * i + i % 4]) for i in range(5)]),
+        '/arm': (ARM_TYPE, [b.arm(i, q[50 + i]) for i in range(5)]),
+        '/chatter': ('std_msgs/msg/String', [b.string('hello') for _ in range(3)]),
+    }
+
+
+@pytest.fixture(scope='module', params=sorted(STORAGES))
+def mixed_bag(request, tmp_path_factory, builder, samples):
+    path = tmp_path_factory.mktemp(f'mixed_{request.param}') / 'bag'
+    return write_bag(path, request.param, _mixed_topics(builder, samples)), request.param
+
+
+def test_every_orientation_topic_matches_scipy(mixed_bag, samples, capsys):
+    path, _ = mixed_bag
+    code, out, err = run([path, '--degrees'], capsys)
+    assert code == 0, err
+    assert err == ''
+    rows = read_csv(out)
+    assert list(rows[0]) == ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'field',
+                             'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_lock', 'problem']
+    by_topic = {}
+    for row in rows:
+        by_topic.setdefault(row['topic'], []).append(row)
+    assert sorted(by_topic) == ['/arm', '/imu/data', '/odom', '/targets', '/tool']
+    expected = {
+        '/imu/data': (samples[0:20], 'orientation', 'imu_link'),
+        '/odom': (samples[20:30], 'pose.pose.orientation', 'odom'),
+        '/tool': (samples[30:35], 'transform.rotation', 'world'),
+        '/arm': (samples[50:55], 'wrist', 'arm'),
+    }
+    for topic, (quaternions, field, frame) in expected.items():
+        got = by_topic[topic]
+        assert [r['field'] for r in got] == [field] * len(quaternions)
+        assert {r['frame_id'] for r in got} == {frame}
+        assert {r['problem'] for r in got} == {''}
+        values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                           for r in got])
+        assert np.allclose(values, oracle_euler(quaternions), atol=1e-9)
+        assert [r['stamp_s'] for r in got] == [f'{1000 + i}.123456789'
+                                               for i in range(len(quaternions))]
+    # PoseArray: one row per pose, indices in the field path; message i holds i % 4 poses.
+    targets = by_topic['/targets']
+    expected_fields = [f'poses[{k}].orientation' for i in range(5) for k in range(i % 4)]
+    assert [r['field'] for r in targets] == expected_fields
+    quaternions = np.concatenate([samples[35 + 3 * i:35 + 3 * i + i % 4] for i in range(5)])
+    values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                       for r in targets])
+    assert np.allclose(values, oracle_euler(quaternions), atol=1e-9)
+
+
+def test_receive_times_are_exact_and_ordered(mixed_bag, capsys):
+    path, _ = mixed_bag
+    code, out, _ = run([path, '--topic', '/imu/data'], capsys)
+    assert code == 0
+    times = [r['receive_time_s'] for r in read_csv(out)]
+    expected = []
+    for i in range(20):
+        ns = START_NS + i * STEP_NS
+        expected.append(f'{ns // 10**9}.{ns % 10**9:09d}')
+    assert times == expected
+
+
+@pytest.mark.parametrize('convention, seq', [('rzyx', 'ZYX'), ('szxz', 'zxz')])
+def test_other_conventions_and_radians(mixed_bag, samples, capsys, convention, seq):
+    path, _ = mixed_bag
+    code, out, err = run([path, '--topic', '/imu/data', '--to-convention', convention], capsys)
+    assert code == 0, err
+    rows = read_csv(out)
+    names = [k for k in rows[0] if k.endswith('_rad')]
+    assert len(names) == 3
+    if convention == 'rzyx':
+        assert names == ['yaw_rad', 'pitch_rad', 'roll_rad']
+    values = np.degrees([[float(r[k]) for k in names] for r in rows])
+    for got, want in zip(values, oracle_euler(samples[:20], seq), strict=True):
+        same_rotation_euler(got, want, seq)
+
+
+def test_quaternion_output_is_canonical_unit(mixed_bag, samples, capsys):
+    path, _ = mixed_bag
+    code, out, _ = run([path, '--topic', '/odom', '--to', 'quaternion'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    got = np.array([[float(r[k]) for k in 'xyzw'] for r in rows])
+    want = samples[20:30] / np.linalg.norm(samples[20:30], axis=1)[:, None]
+    want *= np.where(want[:, 3:] < 0, -1.0, 1.0)
+    assert np.allclose(got, want, atol=1e-12)
+    assert 'gimbal_lock' not in rows[0]
+
+
+def test_json_lines_same_content(mixed_bag, samples, capsys):
+    path, _ = mixed_bag
+    code, out, _ = run([path, '--topic', '/imu/data', '--json', '--degrees'], capsys)
+    assert code == 0
+    records = [json.loads(line) for line in out.splitlines()]
+    assert len(records) == 20
+    assert records[0]['topic'] == '/imu/data'
+    assert records[0]['stamp_s'] == pytest.approx(1000.123456789)
+    values = np.array([[r['roll_deg'], r['pitch_deg'], r['yaw_deg']] for r in records])
+    assert np.allclose(values, oracle_euler(samples[:20]), atol=1e-9)
+    assert {r['gimbal_lock'] for r in records} == {False}
+    assert {r['problem'] for r in records} == {None}
+
+
+def test_field_option_picks_one_path(mixed_bag, capsys):
+    path, _ = mixed_bag
+    code, out, _ = run([path, '--topic', '/targets', '--field', 'poses[].orientation'], capsys)
+    assert code == 0
+    assert len(read_csv(out)) == sum(i % 4 for i in range(5))
+    code, _, err = run([path, '--topic', '/odom', '--field', 'orientation'], capsys)
+    assert code == 2
+    assert 'has no field orientation' in err and 'pose.pose.orientation' in err
+
+
+def test_tf_message_rows_carry_each_transforms_header(tmp_path, builder, samples, capsys):
+    bag = write_bag(tmp_path / 'tf', 'mcap', {
+        '/tf': ('tf2_msgs/msg/TFMessage', [builder.tf(i, samples[2 * i:2 * i + 2])
+                                           for i in range(3)])})
+    code, out, _ = run([bag, '--degrees'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    assert [r['field'] for r in rows] == ['transforms[0].transform.rotation',
+                                          'transforms[1].transform.rotation'] * 3
+    assert [r['frame_id'] for r in rows] == ['frame0', 'frame1'] * 3
+    values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                       for r in rows])
+    assert np.allclose(values, oracle_euler(samples[:6]), atol=1e-9)
+
+
+@pytest.mark.parametrize('storage', sorted(STORAGES))
+def test_invalid_orientations_are_marked_and_counted(tmp_path, builder, storage, capsys):
+    good = [0.0, 0.0, math.sin(0.25), math.cos(0.25)]
+    quaternions = [good, [math.nan, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0],
+                   [math.inf, 0.0, 0.0, 1.0], good]
+    messages = [builder.imu(i, q) for i, q in enumerate(quaternions)]
+    messages.append(builder.imu(5, good, covariance0=-1.0))  # REP 145: no orientation
+    bag = write_bag(tmp_path / 'bad', storage, {'/imu': ('sensor_msgs/msg/Imu', messages)})
+    code, out, err = run([bag, '--degrees'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    assert len(rows) == 6
+    assert [r['problem'] for r in rows] == [
+        '', 'non-finite quaternion component', 'zero quaternion',
+        'non-finite quaternion component', '',
+        'no orientation (orientation_covariance[0] = -1, REP 145)']
+    for row in rows:
+        if row['problem']:
+            assert row['roll_deg'] == row['pitch_deg'] == row['yaw_deg'] == ''
+            assert row['gimbal_lock'] == ''
+        else:
+            assert float(row['yaw_deg']) == pytest.approx(28.64788975654116, abs=1e-9)
+    assert 'rot-convert bag: 4 of 6 orientations invalid' in err
+    assert '2 non-finite quaternion component' in err and '1 zero quaternion' in err
+    assert 'Traceback' not in err
+
+
+def test_gimbal_lock_marked(tmp_path, builder, capsys):
+    half = math.sqrt(0.5)
+    # sxyz pitch +90 degrees exactly (about y), and one far from it.
+    quaternions = [[0.0, half, 0.0, half], [0.0, 0.0, 0.0, 1.0]]
+    bag = write_bag(tmp_path / 'lock', 'mcap', {
+        '/imu': ('sensor_msgs/msg/Imu', [builder.imu(i, q) for i, q in enumerate(quaternions)])})
+    code, out, _ = run([bag, '--degrees'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    assert [r['gimbal_lock'] for r in rows] == ['true', 'false']
+    assert float(rows[0]['pitch_deg']) == pytest.approx(90.0, abs=1e-9)
+
+
+def test_gimbal_lock_mask_agrees_with_is_gimbal_lock():
+    grid = np.radians(np.array([[a, b, c] for a in (0, 30) for b in
+                                (-180, -90, -90 + 1e-8, -45, 0, 1e-12, 45, 90, 90 - 1e-10,
+                                 180, 270, 450) for c in (0, -60)], dtype=float))
+    for convention in ('sxyz', 'rzyx', 'szxz', 'ryxy'):
+        mask = gimbal_lock_mask(grid, convention)
+        assert mask.tolist() == [is_gimbal_lock(row, convention) for row in grid.tolist()]
+        degrees = gimbal_lock_mask(np.degrees(grid), convention, degrees=True)
+        assert degrees.tolist() == mask.tolist()
+
+
+def test_write_round_trip(mixed_bag, samples, tmp_path, capsys):
+    path, storage = mixed_bag
+    out_bag = tmp_path / 'converted'
+    code, out, err = run([path, '--write', out_bag, '--degrees'], capsys)
+    assert code == 0, err
+    assert out == ''  # --write alone writes no table
+    assert (out_bag / 'metadata.yaml').is_file()
+    suffix = '.mcap' if storage == 'mcap' else '.db3'
+    assert list(out_bag.glob('*' + suffix))
+    with AnyReader([path]) as reader:
+        originals = [(c.topic, t, bytes(raw)) for c, t, raw in reader.messages()]
+    with AnyReader([out_bag]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        copied = [(c.topic, t, bytes(raw)) for c, t, raw in reader.messages()
+                  if c.topic in {x[0] for x in originals}]
+        euler = [(t, reader.deserialize(raw, c.msgtype)) for c, t, raw in reader.messages(
+            [c for c in reader.connections if c.topic == '/imu/data/euler'])]
+        quats = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(
+            [c for c in reader.connections if c.topic == '/odom/quaternion'])]
+        rotvec = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(
+            [c for c in reader.connections if c.topic == '/arm/rotation_vector'])]
+        types = {c.topic: c.msgtype for c in reader.connections}
+    assert copied == originals  # every input message, byte for byte, same receive times
+    assert counts['/imu/data/euler'] == counts['/imu/data/rodrigues'] == 20
+    assert counts['/targets/poses_1/orientation/euler'] == 2  # messages 2, 3: a 2nd pose
+    assert counts['/targets/poses_2/orientation/euler'] == 1  # message 3: a 3rd pose
+    assert types['/imu/data/euler'] == 'geometry_msgs/msg/Vector3Stamped'
+    assert types['/odom/quaternion'] == 'geometry_msgs/msg/QuaternionStamped'
+    assert '/chatter/euler' not in counts
+    got = np.array([[m.vector.x, m.vector.y, m.vector.z] for _, m in euler])
+    assert np.allclose(got, oracle_euler(samples[:20]), atol=1e-9)
+    assert [t for t, _ in euler] == [START_NS + i * STEP_NS for i in range(20)]
+    assert [(m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id)
+            for _, m in euler] == [(1000 + i, 123456789, 'imu_link') for i in range(20)]
+    q = np.array([[m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w]
+                  for m in quats])
+    want = samples[20:30] / np.linalg.norm(samples[20:30], axis=1)[:, None]
+    want *= np.where(want[:, 3:] < 0, -1.0, 1.0)
+    assert np.allclose(q, want, atol=1e-12)
+    v = np.array([[m.vector.x, m.vector.y, m.vector.z] for m in rotvec])
+    assert np.allclose(v, Rotation.from_quat(samples[50:55]).as_rotvec(degrees=True),
+                       atol=1e-9)
+    # The written bag is itself a bag the tool reads: its quaternions give the same angles.
+    code, out, _ = run([out_bag, '--topic', '/imu/data/quaternion', '--degrees'], capsys)
+    assert code == 0
+    again = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                      for r in read_csv(out)])
+    assert np.allclose(again, got, atol=1e-9)
+
+
+def test_write_skips_rodrigues_at_180_degrees(tmp_path, builder, capsys):
+    quaternions = [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+    bag = write_bag(tmp_path / 'half_turn', 'mcap', {
+        '/imu': ('sensor_msgs/msg/Imu', [builder.imu(i, q) for i, q in enumerate(quaternions)])})
+    out_bag = tmp_path / 'out'
+    code, _, err = run([bag, '--write', out_bag], capsys)
+    assert code == 0, err
+    with AnyReader([out_bag]) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts['/imu/euler'] == 2
+    assert counts['/imu/rodrigues'] == 1
+
+
+def test_write_refuses_existing_target_and_leaves_input_alone(mixed_bag, tmp_path, capsys):
+    path, _ = mixed_bag
+    before = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in path.iterdir()}
+    target = tmp_path / 'exists'
+    target.mkdir()
+    code, _, err = run([path, '--write', target], capsys)
+    assert code == 2
+    assert 'exists already' in err
+    code, _, err = run([path, '--write', tmp_path / 'fresh', '--csv', tmp_path / 'x.csv',
+                        '--plot', tmp_path / 'x.png'], capsys)
+    assert code == 0, err
+    after = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in path.iterdir()}
+    assert after == before
+
+
+def _png_size(path):
+    data = Path(path).read_bytes()
+    assert data[:8] == b'\x89PNG\r\n\x1a\n'
+    assert data[12:16] == b'IHDR'
+    return struct.unpack('>II', data[16:24])
+
+
+def test_plot_png_and_svg(mixed_bag, tmp_path, capsys):
+    path, _ = mixed_bag
+    png = tmp_path / 'angles.png'
+    code, out, err = run([path, '--degrees', '--plot', png], capsys)
+    assert code == 0, err
+    assert out == ''
+    assert _png_size(png) == (1000, 850)  # 10 x (3 * 2.5 + 1) inches at 100 dpi
+    svg = tmp_path / 'angles.svg'
+    code, _, err = run([path, '--to', 'quaternion', '--plot', svg], capsys)
+    assert code == 0, err
+    root = ElementTree.parse(svg).getroot()
+    assert root.tag.endswith('svg')
+    assert (root.get('width'), root.get('height')) == ('720pt', '792pt')  # 4 subplots
+    code, _, err = run([path, '--plot', tmp_path / 'angles.jpg'], capsys)
+    assert code == 2 and '.png or .svg' in err
+
+
+def test_bare_mcap_file(tmp_path, builder, samples, capsys):
+    bag = write_bag(tmp_path / 'bare', 'mcap', {
+        '/pose': ('geometry_msgs/msg/PoseStamped', [
+            builder.t['geometry_msgs/msg/PoseStamped'](header=builder.header(i),
+                                                       pose=builder.pose(samples[i]))
+            for i in range(4)])})
+    mcap = next(bag.glob('*.mcap'))
+    code, out, err = run([mcap, '--degrees'], capsys)
+    assert code == 0, err
+    values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                       for r in read_csv(out)])
+    assert np.allclose(values, oracle_euler(samples[:4]), atol=1e-9)
+
+
+def test_quaternion_stamped_and_pose_with_covariance(tmp_path, builder, samples, capsys):
+    t = builder.t
+    bag = write_bag(tmp_path / 'more', 'sqlite3', {
+        '/q': ('geometry_msgs/msg/QuaternionStamped', [
+            t['geometry_msgs/msg/QuaternionStamped'](header=builder.header(i),
+                                                     quaternion=builder.quaternion(samples[i]))
+            for i in range(3)]),
+        '/amcl_pose': ('geometry_msgs/msg/PoseWithCovarianceStamped', [
+            t['geometry_msgs/msg/PoseWithCovarianceStamped'](
+                header=builder.header(i), pose=t['geometry_msgs/msg/PoseWithCovariance'](
+                    pose=builder.pose(samples[3 + i]), covariance=np.zeros(36)))
+            for i in range(3)])})
+    code, out, _ = run([bag, '--degrees'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    fields = {r['topic']: r['field'] for r in rows}
+    assert fields == {'/q': 'quaternion', '/amcl_pose': 'pose.pose.orientation'}
+    for topic, quaternions in (('/q', samples[:3]), ('/amcl_pose', samples[3:6])):
+        values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                           for r in rows if r['topic'] == topic])
+        assert np.allclose(values, oracle_euler(quaternions), atol=1e-9)
+
+
+def test_absent_topic_and_topic_without_orientation(mixed_bag, capsys):
+    path, _ = mixed_bag
+    code, out, err = run([path, '--topic', '/nope'], capsys)
+    assert code == 2 and out == ''
+    assert 'topic /nope is not in' in err and '/imu/data (sensor_msgs/msg/Imu)' in err
+    code, out, err = run([path, '--topic', '/chatter'], capsys)
+    assert code == 2 and out == ''
+    assert 'topic /chatter (std_msgs/msg/String) has no orientation' in err
+
+
+def test_bag_without_orientation_topics(tmp_path, builder, capsys):
+    bag = write_bag(tmp_path / 'strings', 'mcap', {
+        '/chatter': ('std_msgs/msg/String', [builder.string('x')])})
+    code, _, err = run([bag], capsys)
+    assert code == 2
+    assert 'no topic in' in err and '/chatter (std_msgs/msg/String)' in err
+
+
+def test_not_a_bag(tmp_path, capsys):
+    empty_dir = tmp_path / 'empty'
+    empty_dir.mkdir()
+    text = tmp_path / 'notes.txt'
+    text.write_text('hello\n')
+    fake = tmp_path / 'fake.mcap'
+    fake.write_bytes(b'this is not an mcap file at all' * 10)
+    fake_db = tmp_path / 'fake.db3'
+    fake_db.write_bytes(b'this is not sqlite either' * 40)
+    for path, words in ((tmp_path / 'missing', 'no such file'),
+                        (empty_dir, 'no metadata.yaml'),
+                        (text, 'not a rosbag2 recording'),
+                        (fake, 'cannot read the bag'),
+                        (fake_db, 'cannot read the bag')):
+        code, out, err = run([path], capsys)
+        assert code == 2, (path, err)
+        assert words in err, err
+        assert out == '' and 'Traceback' not in err
+
+
+def _long_imu_bag(path, storage, builder, count):
+    q = _random_quaternions(count, seed=7)
+    return write_bag(path, storage, {
+        '/imu': ('sensor_msgs/msg/Imu', [builder.imu(i, q[i]) for i in range(count)])})
+
+
+@pytest.mark.parametrize('storage', sorted(STORAGES))
+def test_truncated_file(tmp_path, builder, storage, capsys):
+    bag = _long_imu_bag(tmp_path / 'long', storage, builder, 3000)
+    data_file = next(p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3'))
+    data = data_file.read_bytes()
+    data_file.write_bytes(data[:len(data) // 2])
+    out_bag = tmp_path / 'out'
+    code, _, err = run([bag, '--csv', tmp_path / 'x.csv', '--write', out_bag], capsys)
+    assert code == 2, err
+    assert 'truncated or corrupt' in err
+    assert 'Traceback' not in err
+    assert not out_bag.exists()  # a partial output bag is removed
+
+
+def test_blocks_span_many_messages(tmp_path, builder, capsys, monkeypatch):
+    monkeypatch.setattr(command, 'BLOCK_MESSAGES', 7)
+    bag = _long_imu_bag(tmp_path / 'blocks', 'mcap', builder, 100)
+    code, out, _ = run([bag, '--degrees'], capsys)
+    assert code == 0
+    values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+                       for r in read_csv(out)])
+    assert np.allclose(values, oracle_euler(_random_quaternions(100, seed=7)), atol=1e-9)
+
+
+def test_usage_errors(mixed_bag, capsys):
+    path, _ = mixed_bag
+    code, _, err = run([path, '--to', 'matrix', '--to-convention', 'rzyx'], capsys)
+    assert code == 2 and '--to-convention applies only to --to euler' in err
+    code, _, err = run([path, '--to-convention', 'xyzzy'], capsys)
+    assert code == 2 and 'xyzzy' in err
+    code, _, err = run([path, '--write', path.parent / 'w', '--outputs', 'pose'], capsys)
+    assert code == 2 and 'accepted: quaternion, euler, rodrigues, rotation_vector' in err
+
+
+def test_command_line_entry_point(mixed_bag):
+    """``rot-convert bag`` dispatches to the bag tool; a bad bag is exit 2 with no traceback."""
+    path, _ = mixed_bag
+    env_python = sys.executable
+    cwd = REPO / 'rot_convert'
+    done = subprocess.run([env_python, '-m', 'rot_convert.cli', 'bag', str(path), '--topic',
+                           '/arm', '--degrees'], capture_output=True, text=True, timeout=120,
+                          cwd=cwd, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith('topic,receive_time_s,')
+    assert done.stderr == ''  # not a terminal: no progress
+    done = subprocess.run([env_python, '-m', 'rot_convert.cli', 'bag', str(path / 'nope')],
+                          capture_output=True, text=True, timeout=120, cwd=cwd, check=False)
+    assert done.returncode == 2
+    assert done.stderr.startswith('rot-convert bag: ') and 'Traceback' not in done.stderr
+
+
+@pytest.mark.parametrize('storage', sorted(STORAGES))
+def test_damaged_middle_of_file(tmp_path, builder, storage, capsys):
+    bag = _long_imu_bag(tmp_path / 'damaged', storage, builder, 20000)
+    data_file = next(p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3'))
+    data = bytearray(data_file.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 4000] = b'\xff' * 4000
+    data_file.write_bytes(bytes(data))
+    code, out, err = run([bag], capsys)
+    assert code == 2, err
+    assert 'truncated or corrupt' in err
+    assert 'Traceback' not in err
+    if out:  # what could be read before the damage is written, each row complete
+        rows = read_csv(out)
+        assert all(row['problem'] == '' and row['yaw_rad'] for row in rows)
