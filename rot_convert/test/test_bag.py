@@ -607,3 +607,34 @@ def test_damaged_middle_of_file(tmp_path, builder, storage, capsys):
     if out:  # what could be read before the damage is written, each row complete
         rows = read_csv(out)
         assert all(row['problem'] == '' and row['yaw_rad'] for row in rows)
+
+
+def test_csv_quotes_awkward_frame_ids(tmp_path, builder, capsys):
+    frames = ['plain', 'with,comma', 'with "quotes"', 'new\nline', '']
+    bag = write_bag(tmp_path / 'frames', 'mcap', {
+        '/imu': ('sensor_msgs/msg/Imu', [
+            builder.t['sensor_msgs/msg/Imu'](**{**builder.imu(i, [0.0, 0.0, 0.0, 1.0]).__dict__,
+                                                'header': builder.header(i, frame)})
+            for i, frame in enumerate(frames)])})
+    code, out, _ = run([bag], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    assert [r['frame_id'] for r in rows] == frames
+    assert [r['yaw_rad'] for r in rows] == ['0.0'] * len(frames)
+
+
+def test_precision_option(mixed_bag, samples, capsys):
+    path, _ = mixed_bag
+    code, out, _ = run([path, '--topic', '/imu/data', '--degrees', '--precision', '3'], capsys)
+    assert code == 0
+    rows = read_csv(out)
+    want = oracle_euler(samples[:20])
+    for row, expected in zip(rows, want, strict=True):
+        for name, value in zip(('roll_deg', 'pitch_deg', 'yaw_deg'), expected, strict=True):
+            assert len(row[name].split('.')[1]) == 3
+            assert abs(float(row[name]) - value) <= 0.0005 + 1e-9
+    code, out, _ = run([path, '--topic', '/imu/data', '--json', '--precision', '2'], capsys)
+    record = json.loads(out.splitlines()[0])
+    assert record['roll_rad'] == round(record['roll_rad'], 2)
+    with pytest.raises(SystemExit):
+        command.main([str(path), '--precision', '18'])

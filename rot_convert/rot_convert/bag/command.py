@@ -83,10 +83,23 @@ def _parser():
                         'rotation_vector',
                         help='outputs added by --write, comma-separated (default: '
                              'quaternion,euler,rodrigues,rotation_vector)')
+    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+                        help='decimals of the values in CSV and JSON (0-17; default full '
+                             'precision, the shortest text that reads back exactly)')
     parser.add_argument('--quiet', action='store_true',
                         help='no progress on stderr (there is none when stderr is not a '
                              'terminal)')
     return parser
+
+
+def _precision(text):
+    try:
+        digits = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {text!r}') from None
+    if not 0 <= digits <= 17:
+        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {digits}')
+    return digits
 
 
 class _Progress:
@@ -208,7 +221,7 @@ class _Run:
                     raise BagError(f'cannot write {table_path}: {exc.strerror}') from None
                 self.files.append(stream)
             kind = JsonTable if args.json is not None else CsvTable
-            self.table = kind(stream, self.names, self.euler)
+            self.table = kind(stream, self.names, self.euler, args.precision)
 
     def convert(self, block):
         """Convert one block and hand it to every output."""
@@ -292,18 +305,32 @@ def _read(bag, topics, run, err):
     connections = bag.connections if writing else [c for t in topics for c in t.connections]
     total = sum(c.msgcount for c in connections) or bag.message_count
     progress = _Progress(total, err, not run.args.quiet and err.isatty())
-    deserialise = bag.deserialise
+    deserialise = bag.typestore.deserialize_cdr
     meta = block.meta
     messages = block.messages
     done = 0
     pending = 0
+    # Hot loop, one pass per message: errors raised by rosbags (reading, decoding) mean a
+    # damaged bag; they are told apart from this module's own by where they are caught.
+    source = iter(bag.messages(connections))
     try:
-        for connection, receive_ns, raw in bag.messages(connections):
+        while True:
+            try:
+                connection, receive_ns, raw = next(source)
+            except StopIteration:
+                break
+            except Exception as exc:  # noqa: BLE001 - rosbags raises many kinds on bad data
+                raise CorruptBag(f'{type(exc).__name__}: {exc}') from None
             found = extract.get(connection.id)
             first = len(meta)
             if found is not None:
                 function, msgtype = found
-                function(deserialise(raw, msgtype), receive_ns)
+                try:
+                    msg = deserialise(raw, msgtype)
+                except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds
+                    raise CorruptBag(f'a {msgtype} message does not decode '
+                                     f'({type(exc).__name__}: {exc})') from None
+                function(msg, receive_ns)
             if writing:
                 messages.append((connection, receive_ns, raw, first, len(meta)))
             pending += 1

@@ -329,24 +329,9 @@ class Bag:
 
     def messages(self, connections=()):
         """
-        Yield ``(connection, receive time ns, raw CDR bytes)`` in time order.
+        Return an iterator of ``(connection, receive time ns, raw CDR bytes)`` in time order.
 
-        Raises :class:`CorruptBag` when the storage cannot be read further.
+        rosbags raises on a damaged file while iterating; the caller turns that into
+        :class:`CorruptBag` (the bag tool's read loop does, without a wrapper per message).
         """
-        source = iter(self.reader.messages(connections=list(connections)))
-        while True:
-            try:
-                item = next(source)
-            except StopIteration:
-                return
-            except Exception as exc:  # noqa: BLE001 - rosbags raises many kinds on bad data
-                raise CorruptBag(f'{type(exc).__name__}: {exc}') from None
-            yield item
-
-    def deserialise(self, raw, msgtype):
-        """Return the rosbags message object of one raw CDR message; CorruptBag if it is not."""
-        try:
-            return self.typestore.deserialize_cdr(raw, msgtype)
-        except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds on bad data
-            raise CorruptBag(f'a {msgtype} message does not decode ({type(exc).__name__}: '
-                             f'{exc})') from None
+        return self.reader.messages(connections=list(connections))

@@ -11,9 +11,13 @@ without a header), ``frame_id``, ``field`` (the field path with indices,
 only: ``true`` / ``false``), and ``problem``: empty for a converted row; for an orientation
 that could not be converted (NaN, infinite or zero quaternion, REP 145 "no orientation"), the
 reason, with the values left empty (CSV) or null (JSON).
+
+Values are written at full precision (the shortest text that reads back to the same float)
+unless a number of decimals is given (``--precision``).
 """
 
 import csv
+import io
 import json
 
 _NS = 1_000_000_000
@@ -52,27 +56,71 @@ class _Rows:
                 yield topic, receive, stamp, frame, label, vals, lock, None
 
 
-class CsvTable:
-    """CSV output: a header line, then one row per orientation."""
+def _csv_field(text):
+    """Return ``text`` as one CSV field (quoted only when it must be, as the csv module does)."""
+    if not text:
+        return ''
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator='\n').writerow([text])  # quotes '\n' and '\r' too
+    return buffer.getvalue()[:-1]
 
-    def __init__(self, stream, names, euler):
+
+class CsvTable:
+    """
+    CSV output: a header line, then one row per orientation.
+
+    Rows are formatted with f-strings rather than csv.writer (about twice as fast); the text
+    fields (topic, frame_id, field path) are quoted by the csv module, once per distinct value.
+    Numbers are written as ``repr`` writes them, the shortest text that reads back exactly, or
+    with ``precision`` decimals (printf's ``%.Nf``, about twice as fast to write).
+    """
+
+    def __init__(self, stream, names, euler, precision=None):
         self.stream = stream
         self.euler = euler
         self.width = len(names)
-        self.writer = csv.writer(stream, lineterminator='\n')
-        self.writer.writerow(columns(names, euler))
+        one = '%r' if precision is None else f'%.{precision}f'
+        self.value_format = ','.join([one] * len(names))
+        self.quoted = {}
+        stream.write(','.join(_csv_field(c) for c in columns(names, euler)) + '\n')
+
+    def _quote(self, text):
+        quoted = self.quoted.get(text)
+        if quoted is None:
+            quoted = self.quoted[text] = _csv_field(text)
+        return quoted
 
     def write(self, block, values, locks, problems):
         """Write one converted block."""
-        empty = [''] * self.width
-        rows = []
-        for topic, receive, stamp, frame, label, vals, lock, problem in _Rows.fields(
-                block, values, locks, problems):
-            lock_column = ([] if not self.euler else
-                           [''] if lock is None else ['true' if lock else 'false'])
-            rows.append([topic, receive, '' if stamp is None else stamp, frame, label,
-                         *(empty if vals is None else vals), *lock_column, problem or ''])
-        self.writer.writerows(rows)
+        quote = self._quote
+        quoted = self.quoted
+        value_format = self.value_format
+        empty = ',' * (self.width - 1)
+        lock_text = {None: ',', True: ',true', False: ',false'} if self.euler else None
+        lock_rows = locks.tolist() if locks is not None else [None] * len(block.meta)
+        lines = []
+        append = lines.append
+        for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
+                block.meta, values.tolist(), lock_rows, problems, strict=True):
+            if sec is None:
+                stamp = ''
+            elif sec >= 0 and 0 <= nanosec < _NS:
+                stamp = f'{sec}.{nanosec:09d}'
+            else:
+                stamp = seconds_text(sec, nanosec)
+            head = (f'{quoted.get(topic) or quote(topic)},{receive_ns // _NS}.'
+                    f'{receive_ns % _NS:09d},{stamp},{quoted.get(frame) or quote(frame)},'
+                    f'{quoted.get(label) or quote(label)},')
+            if problem is None:
+                body = value_format % tuple(vals)
+                tail = (lock_text[lock] if lock_text else '') + ','
+            else:
+                body = empty
+                tail = (',' if lock_text else '') + ',' + quote(problem)
+            append(head + body + tail)
+        if lines:
+            lines.append('')
+            self.stream.write('\n'.join(lines))
 
     def close(self):
         """Flush the output."""
@@ -82,10 +130,11 @@ class CsvTable:
 class JsonTable:
     """JSON Lines output: one object per orientation, keys as the CSV columns."""
 
-    def __init__(self, stream, names, euler):
+    def __init__(self, stream, names, euler, precision=None):
         self.stream = stream
         self.names = names
         self.euler = euler
+        self.precision = precision
 
     def write(self, block, values, locks, problems):
         """Write one converted block."""
@@ -99,8 +148,11 @@ class JsonTable:
                     f'"frame_id": {dumps(frame)}, "field": {dumps(label)}')
             if vals is None:
                 body = dict.fromkeys(self.names)
-            else:
+            elif self.precision is None:
                 body = dict(zip(self.names, vals, strict=True))
+            else:
+                body = {name: round(v, self.precision) + 0.0
+                        for name, v in zip(self.names, vals, strict=True)}
             if self.euler:
                 body['gimbal_lock'] = lock
             body['problem'] = problem
