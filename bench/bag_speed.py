@@ -80,8 +80,8 @@ def make_bag(path, count):
 def measure(argv):
     """Run ``argv`` in a fresh process; return (wall s, CPU s, peak RSS MiB)."""
     env = dict(os.environ)
-    env['PYTHONPATH'] = os.pathsep.join(filter(None, [str(REPO / 'rot_convert'),
-                                                     env.get('PYTHONPATH')]))
+    paths = [str(REPO / 'rot_convert'), env.get('PYTHONPATH')]
+    env['PYTHONPATH'] = os.pathsep.join(p for p in paths if p)
     start = time.perf_counter()
     process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
     _, status, usage = os.wait4(process.pid, 0)
