@@ -638,3 +638,63 @@ def test_precision_option(mixed_bag, samples, capsys):
     assert record['roll_rad'] == round(record['roll_rad'], 2)
     with pytest.raises(SystemExit):
         command.main([str(path), '--precision', '18'])
+
+
+def _spin_bag(path, builder, frames=None, count=3601):
+    """Imu bag of ten turns about z at one-degree steps (frames: per message, default 'imu')."""
+    messages = []
+    for i in range(count):
+        half = math.radians(i) / 2.0
+        msg = builder.imu(i, [0.0, 0.0, math.sin(half), math.cos(half)])
+        if frames is not None:
+            msg.header.frame_id = frames[i]
+        messages.append(msg)
+    return write_bag(path, 'mcap', {'/imu': ('sensor_msgs/msg/Imu', messages)})
+
+
+def test_continuous_yaw_over_ten_turns_and_across_blocks(tmp_path, builder, capsys,
+                                                         monkeypatch):
+    monkeypatch.setattr(command, 'BLOCK_MESSAGES', 500)  # continuity must cross blocks
+    bag = _spin_bag(tmp_path / 'spin', builder)
+    code, out, err = run([bag, '--degrees', '--continuous'], capsys)
+    assert code == 0, err
+    rows = read_csv(out)
+    yaw = np.array([float(r['yaw_deg']) for r in rows])
+    assert np.allclose(yaw, np.arange(3601.0), atol=1e-9)
+    for row, i in zip(rows[::97], range(0, 3601, 97), strict=True):  # same rotation as oracle
+        got = [float(row[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
+        same_rotation_euler(got, [0.0, 0.0, float(i)], 'xyz')
+    code, out, _ = run([bag, '--degrees'], capsys)  # without: the principal range
+    plain = np.array([float(r['yaw_deg']) for r in read_csv(out)])
+    assert plain.max() <= 180.0 and plain.min() > -180.0
+
+
+def test_continuous_restarts_on_frame_change(tmp_path, builder, capsys):
+    frames = ['imu_a'] * 400 + ['imu_b'] * 400
+    bag = _spin_bag(tmp_path / 'two_frames', builder, frames=frames, count=800)
+    code, out, _ = run([bag, '--degrees', '--continuous'], capsys)
+    assert code == 0
+    yaw = np.array([float(r['yaw_deg']) for r in read_csv(out)])
+    assert np.allclose(yaw[:400], np.arange(400.0), atol=1e-9)
+    # Message 400 is at 400 degrees = 40 degrees: the new frame starts afresh there.
+    assert np.allclose(yaw[400:], np.arange(400.0, 800.0) - 360.0, atol=1e-9)
+
+
+def test_continuous_write_and_plot(tmp_path, builder, capsys):
+    bag = _spin_bag(tmp_path / 'spin', builder, count=721)
+    out_bag = tmp_path / 'out'
+    png = tmp_path / 'spin.png'
+    code, _, err = run([bag, '--degrees', '--continuous', '--write', out_bag, '--plot', png],
+                       capsys)
+    assert code == 0, err
+    assert _png_size(png) == (1000, 850)
+    with AnyReader([out_bag]) as reader:
+        def series(topic):
+            return [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(
+                [c for c in reader.connections if c.topic == topic])]
+        yaw = np.array([m.vector.z for m in series('/imu/euler')])
+        rotvec = np.array([m.vector.z for m in series('/imu/rotation_vector')])
+        w = np.array([m.quaternion.w for m in series('/imu/quaternion')])
+    assert np.allclose(yaw, np.arange(721.0), atol=1e-9)
+    assert np.allclose(rotvec, np.arange(721.0), atol=1e-9)
+    assert np.allclose(w, np.cos(np.radians(np.arange(721.0)) / 2), atol=1e-12)  # no flips

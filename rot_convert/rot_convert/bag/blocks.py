@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from rot_convert import (
+    ContinuityState,
     ConversionError,
     convert,
     GIMBAL_LOCK_TOLERANCE,
@@ -142,3 +143,54 @@ class Block:
         self.quaternions.clear()
         self.problems.clear()
         self.messages.clear()
+
+
+class Continuity:
+    """
+    ``--continuous``: each series' values continuous over time, across blocks.
+
+    A series is one (topic, field path with indices) pair, e.g. ``/imu`` ``orientation`` or
+    ``/targets`` ``poses[2].orientation``; each has its own
+    :class:`rot_convert.ContinuityState`. As in the node, a series starts afresh when its
+    frame_id changes or its header stamp goes backwards (a bag of two runs, a re-initialised
+    sensor). Invalid rows are skipped: the series continues from the last valid row.
+    """
+
+    def __init__(self, representation, convention=None, degrees=False):
+        self.representation = representation
+        self.convention = convention
+        self.degrees = degrees
+        self.states = {}
+        self.last = {}
+
+    def apply(self, meta, values, problems):
+        """Replace the valid rows of ``values`` (in place) by their continuous values."""
+        series = {}
+        for i, (row, problem) in enumerate(zip(meta, problems, strict=True)):
+            if problem is None:
+                series.setdefault((row[0], row[5]), []).append(i)
+        for key, rows in series.items():
+            state = self.states.get(key)
+            if state is None:
+                state = self.states[key] = ContinuityState(
+                    self.representation, convention=self.convention, degrees=self.degrees)
+            # Split the rows where the series restarts; continue each piece in one call.
+            pieces = []
+            last = self.last.get(key)
+            start = 0
+            for n, i in enumerate(rows):
+                _, _, sec, nanosec, frame, _ = meta[i]
+                stamp = None if sec is None else sec * 1_000_000_000 + nanosec
+                if last is not None and (frame != last[0] or (
+                        stamp is not None and last[1] is not None and stamp < last[1])):
+                    pieces.append((start, n))
+                    start = n
+                last = (frame, stamp)
+            pieces.append((start, len(rows)))
+            self.last[key] = last
+            for number, (begin, end) in enumerate(pieces):
+                if number:
+                    state.reset()
+                index = rows[begin:end]
+                if index:
+                    values[index] = state.step(values[index])

@@ -4,8 +4,8 @@ The ``rot-convert bag`` command (also ``ros2 run rot_convert bag``).
 Usage::
 
     rot-convert bag BAG [--topic T ...] [--field PATH] [--to REPR] [--to-convention C]
-                    [--degrees] [--csv FILE | --json [FILE]] [--plot FILE.png|.svg]
-                    [--write OUT_BAG] [--outputs NAMES] [--quiet]
+                    [--degrees] [--continuous] [--csv FILE | --json [FILE]] [--precision N]
+                    [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES] [--quiet]
 
 Without --csv, --json, --plot and --write, CSV goes to standard output. Exit codes: 0 done
 (invalid orientations are marked in the ``problem`` column and counted on stderr); 2 bad input
@@ -22,6 +22,7 @@ from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
 from rot_convert.bag.blocks import (
     Block,
     BLOCK_MESSAGES,
+    Continuity,
     convert_block,
     gimbal_lock_mask,
     problems_of,
@@ -36,7 +37,7 @@ PROGRESS_PERIOD = 0.5
 _EPILOG = """\
 examples:
   rot-convert bag recording/ --degrees --csv imu.csv          (every orientation topic)
-  rot-convert bag run.mcap --topic /imu/data --degrees --plot imu.png
+  rot-convert bag run.mcap --topic /imu/data --degrees --continuous --plot imu.png
   rot-convert bag recording/ --topic /odom --json | head
   rot-convert bag recording/ --write converted/ --degrees     (input + <topic>/euler, ...)
 
@@ -67,6 +68,10 @@ def _parser():
                         help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
     parser.add_argument('--degrees', action='store_true',
                         help='angles in degrees (default radians)')
+    parser.add_argument('--continuous', action='store_true',
+                        help='values continuous over time per topic and field (no jumps at '
+                             '+-180 degrees, no quaternion sign flips; angles may leave their '
+                             'principal ranges), in the table, the plot and --write')
     table = parser.add_mutually_exclusive_group()
     table.add_argument('--csv', metavar='FILE', default=None,
                        help='write CSV to FILE (- = standard output, the default when no other '
@@ -190,6 +195,8 @@ class _Run:
         self.files = []
         self.invalid = {}
         self.rows = 0
+        self.continuity = Continuity(args.to, self.convention, args.degrees) if (
+            args.continuous) else None
 
     def open_outputs(self, bag, topics):
         args = self.args
@@ -209,7 +216,7 @@ class _Run:
                 raise BagError(f'--outputs: unknown {", ".join(unknown) or "(none given)"}; '
                                f'accepted: {", ".join(OUTPUTS)}')
             self.outbag = OutBag(args.write, bag, topics, outputs, self.convention,
-                                 args.degrees)
+                                 args.degrees, args.continuous)
         if table_path is not None:
             from rot_convert.bag.table import CsvTable, JsonTable
             if table_path == '-':
@@ -234,6 +241,8 @@ class _Run:
                 problems[i] = problem
         values = convert_block(quaternions, problems, self.args.to, self.convention,
                                self.args.degrees)
+        if self.continuity is not None:
+            self.continuity.apply(block.meta, values, problems)
         locks = gimbal_lock_mask(values, self.convention, self.args.degrees) if (
             self.euler) else None
         if self.table is not None:
@@ -258,7 +267,8 @@ class _Run:
             self.outbag.close()
             self.outbag = None
         if self.plot is not None:
-            what = self.args.to + (f' {self.convention}' if self.euler else '')
+            what = self.args.to + (f' {self.convention}' if self.euler else '') + (
+                ', continuous' if self.args.continuous else '')
             self.plot.save(self.args.plot, f'{os.path.basename(str(bag_path).rstrip("/"))}: '
                                            f'{what}')
 

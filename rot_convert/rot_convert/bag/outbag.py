@@ -18,6 +18,8 @@ The header is the nearest header of the orientation, copied; a type without one 
 time as stamp and an empty frame_id. Topics with more than one orientation per message (a
 PoseArray, a custom type) get one output topic per field path with indices:
 ``<topic>/poses_2/orientation/euler``. Invalid orientations publish nothing (as in the node).
+With ``--continuous`` the quaternion, euler and rotation_vector outputs are continuous per
+series, as the node's ``continuous`` parameter makes them.
 """
 
 from pathlib import Path
@@ -28,7 +30,7 @@ import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
 from rosbags.typesys import get_typestore, Stores
 
-from rot_convert.bag.blocks import convert_block
+from rot_convert.bag.blocks import Continuity, convert_block
 from rot_convert.bag.source import BagError
 
 #: The node's outputs this tool writes, in its order, with the core representation of each.
@@ -44,6 +46,8 @@ _TYPES = {
     'rodrigues': 'geometry_msgs/msg/Vector3Stamped',
     'rotation_vector': 'geometry_msgs/msg/Vector3Stamped',
 }
+#: The outputs the node makes continuous with its ``continuous`` parameter.
+_CONTINUOUS = ('quaternion', 'euler', 'rotation_vector')
 _NS = 1_000_000_000
 _INDEX = re.compile(r'\[(\d+)\]')
 
@@ -56,7 +60,8 @@ def label_topic(label):
 class OutBag:
     """A new bag being written from an input bag; use :meth:`write_block`, then :meth:`close`."""
 
-    def __init__(self, path, bag, topics, outputs, convention=None, degrees=False):
+    def __init__(self, path, bag, topics, outputs, convention=None, degrees=False,
+                 continuous=False):
         self.path = Path(path)
         if self.path.exists():
             raise BagError(f'{self.path} exists already; --write makes a new bag and never '
@@ -66,6 +71,10 @@ class OutBag:
         self.convention = convention
         self.degrees = degrees
         self.outputs = list(outputs)
+        self.continuity = {
+            output: Continuity(OUTPUTS[output], convention if output == 'euler' else None,
+                               degrees and output in ('euler', 'rotation_vector'))
+            for output in self.outputs if continuous and output in _CONTINUOUS}
         self.topics = {t.name: t for t in topics}
         self.existing = set(bag.topics())
         self.types = get_typestore(Stores.ROS2_JAZZY)
@@ -141,6 +150,8 @@ class OutBag:
             converted = convert_block(quaternions, list(problems), OUTPUTS[output],
                                       self.convention if output == 'euler' else None,
                                       self.degrees and output in ('euler', 'rotation_vector'))
+            if output in self.continuity:
+                self.continuity[output].apply(block.meta, converted, problems)
             values[output] = converted.tolist()
             values[output + ' ok'] = np.isfinite(converted).all(axis=1).tolist()
         write = self.writer.write
