@@ -698,3 +698,24 @@ def test_continuous_write_and_plot(tmp_path, builder, capsys):
     assert np.allclose(yaw, np.arange(721.0), atol=1e-9)
     assert np.allclose(rotvec, np.arange(721.0), atol=1e-9)
     assert np.allclose(w, np.cos(np.radians(np.arange(721.0)) / 2), atol=1e-12)  # no flips
+
+
+def test_demo_recording(tmp_path, capsys):
+    """The README's demo bag: the tool gives back the angles it was made from (oracle: scipy)."""
+    from rot_convert.bag import demo
+
+    bag = demo.write_demo(tmp_path / 'demo', 'sqlite3')
+    code, out, err = run([bag, '--degrees', '--continuous', '--topic', '/imu/data'], capsys)
+    assert code == 0, err
+    rows = read_csv(out)
+    assert [r['stamp_s'] for r in rows[:2]] == ['1700000000.000000000', '1700000000.010000000']
+    times = np.arange(len(rows)) / 100.0  # 100 Hz, as the stamps say
+    got = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')] for r in rows])
+    want = demo.imu_angles(times)
+    oracle = Rotation.from_euler('xyz', want, degrees=True).as_matrix()
+    assert np.allclose(Rotation.from_euler('xyz', got, degrees=True).as_matrix(), oracle,
+                       atol=1e-9)
+    locked = [r['gimbal_lock'] == 'true' for r in rows]
+    assert [round(t, 2) for t, lock in zip(times, locked, strict=True) if lock] == [10.0, 30.0]
+    away = ~np.isin(np.round(times, 2), [10.0, 30.0])
+    assert np.allclose(got[away], want[away], atol=1e-6)  # smooth: the angles it was made from

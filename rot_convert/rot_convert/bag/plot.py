@@ -81,9 +81,11 @@ class PlotData:
             else:
                 ax.set_ylabel(name)
             ax.grid(True, alpha=0.3)
-        axes[0].set_title(title)
-        if self.series:
-            axes[0].legend(loc='upper right', fontsize='small')
+        axes[0].set_title(title, loc='left')
+        if self.series:  # above the first subplot, right of the title: it hides no data
+            entries = min(len(self.series), LEGEND_ENTRIES) + int(marked)
+            axes[0].legend(loc='lower right', bbox_to_anchor=(1.0, 1.0), fontsize='small',
+                           ncol=min(entries, 3), frameon=False, borderaxespad=0.2)
         axes[-1].set_xlabel('bag receive time since the first sample [s]')
         figure.subplots_adjust(left=0.09, right=0.98, top=0.95, bottom=0.08, hspace=0.15)
         figure.savefig(path, dpi=DPI)
