@@ -719,3 +719,19 @@ def test_demo_recording(tmp_path, capsys):
     assert [round(t, 2) for t, lock in zip(times, locked, strict=True) if lock] == [10.0, 30.0]
     away = ~np.isin(np.round(times, 2), [10.0, 30.0])
     assert np.allclose(got[away], want[away], atol=1e-6)  # smooth: the angles it was made from
+
+
+def test_progress_only_when_enabled(monkeypatch):
+    monkeypatch.setattr(command, 'PROGRESS_PERIOD', 0.0)
+    shown = io.StringIO()
+    progress = command._Progress(1000, shown, enabled=True)
+    progress.update(250)
+    progress.finish()
+    text = shown.getvalue()
+    assert text.startswith('\rrot-convert bag:  25.0% 250/1000 messages, ')
+    assert 'msg/s' in text and text.endswith('\n')
+    silent = io.StringIO()
+    progress = command._Progress(1000, silent, enabled=False)
+    progress.update(250)
+    progress.finish()
+    assert silent.getvalue() == ''
