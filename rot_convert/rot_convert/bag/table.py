@@ -37,25 +37,6 @@ def columns(names, euler):
             *(['gimbal_lock'] if euler else []), 'problem']
 
 
-class _Rows:
-    """Turns one converted block into per-row text fields."""
-
-    @staticmethod
-    def fields(block, values, locks, problems):
-        """Yield ``(topic, receive, stamp, frame, field, values or None, lock, problem)``."""
-        value_rows = values.tolist()
-        lock_rows = locks.tolist() if locks is not None else [None] * len(value_rows)
-        for meta, vals, lock, problem in zip(block.meta, value_rows, lock_rows, problems,
-                                             strict=True):
-            topic, receive_ns, sec, nanosec, frame, label = meta
-            receive = f'{receive_ns // _NS}.{receive_ns % _NS:09d}'
-            stamp = None if sec is None else seconds_text(sec, nanosec)
-            if problem is not None:
-                yield topic, receive, stamp, frame, label, None, None, problem
-            else:
-                yield topic, receive, stamp, frame, label, vals, lock, None
-
-
 def _csv_field(text):
     """Return ``text`` as one CSV field (quoted only when it must be, as the csv module does)."""
     if not text:
@@ -128,37 +109,57 @@ class CsvTable:
 
 
 class JsonTable:
-    """JSON Lines output: one object per orientation, keys as the CSV columns."""
+    """
+    JSON Lines output: one object per orientation, keys as the CSV columns.
+
+    Lines are formatted like the CSV rows: text fields through json.dumps once per distinct
+    value, finite numbers as ``repr`` (valid JSON), times as exact decimal literals.
+    """
 
     def __init__(self, stream, names, euler, precision=None):
         self.stream = stream
-        self.names = names
         self.euler = euler
         self.precision = precision
+        self.value_format = ', '.join(f'{json.dumps(name)}: %r' for name in names)
+        self.empty = ', '.join(f'{json.dumps(name)}: null' for name in names)
+        self.dumped = {}
+
+    def _dump(self, text):
+        dumped = self.dumped.get(text)
+        if dumped is None:
+            dumped = self.dumped[text] = json.dumps(text)
+        return dumped
 
     def write(self, block, values, locks, problems):
         """Write one converted block."""
+        dump = self._dump
+        dumped = self.dumped
+        value_format = self.value_format
+        precision = self.precision
+        lock_text = {None: ', "gimbal_lock": null', True: ', "gimbal_lock": true',
+                     False: ', "gimbal_lock": false'} if self.euler else None
+        lock_rows = locks.tolist() if locks is not None else [None] * len(block.meta)
         lines = []
-        dumps = json.dumps
-        for topic, receive, stamp, frame, label, vals, lock, problem in _Rows.fields(
-                block, values, locks, problems):
-            # Times are written as exact decimal literals (valid JSON numbers).
-            head = (f'{{"topic": {dumps(topic)}, "receive_time_s": {receive}, '
-                    f'"stamp_s": {"null" if stamp is None else stamp}, '
-                    f'"frame_id": {dumps(frame)}, "field": {dumps(label)}')
-            if vals is None:
-                body = dict.fromkeys(self.names)
-            elif self.precision is None:
-                body = dict(zip(self.names, vals, strict=True))
+        append = lines.append
+        for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
+                block.meta, values.tolist(), lock_rows, problems, strict=True):
+            stamp = 'null' if sec is None else seconds_text(sec, nanosec)
+            head = (f'{{"topic": {dumped.get(topic) or dump(topic)}, "receive_time_s": '
+                    f'{receive_ns // _NS}.{receive_ns % _NS:09d}, "stamp_s": {stamp}, '
+                    f'"frame_id": {dumped.get(frame) or dump(frame)}, '
+                    f'"field": {dumped.get(label) or dump(label)}, ')
+            if problem is None:
+                if precision is not None:
+                    vals = [round(v, precision) + 0.0 for v in vals]
+                body = value_format % tuple(vals)
+                tail = (lock_text[lock] if lock_text else '') + ', "problem": null}'
             else:
-                body = {name: round(v, self.precision) + 0.0
-                        for name, v in zip(self.names, vals, strict=True)}
-            if self.euler:
-                body['gimbal_lock'] = lock
-            body['problem'] = problem
-            lines.append(head + ', ' + dumps(body)[1:])
+                body = self.empty
+                tail = (lock_text[None] if lock_text else '') + f', "problem": {dump(problem)}}}'
+            append(head + body + tail)
         if lines:
-            self.stream.write('\n'.join(lines) + '\n')
+            lines.append('')
+            self.stream.write('\n'.join(lines))
 
     def close(self):
         """Flush the output."""
