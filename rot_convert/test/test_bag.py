@@ -735,3 +735,15 @@ def test_progress_only_when_enabled(monkeypatch):
     progress.update(250)
     progress.finish()
     assert silent.getvalue() == ''
+
+
+def test_imports_neither_rclpy_nor_matplotlib_without_plot(mixed_bag, tmp_path):
+    path, _ = mixed_bag
+    code = ('import sys\n'
+            'from rot_convert.bag import command\n'
+            f'assert command.main([{str(path)!r}, "--csv", {str(tmp_path / "x.csv")!r}]) == 0\n'
+            'print(sorted(m for m in ("rclpy", "matplotlib") if m in sys.modules))\n')
+    done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                          timeout=120, cwd=REPO / 'rot_convert', check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == '[]'
