@@ -28,7 +28,7 @@ from rot_convert.bag.blocks import (
     problems_of,
     value_names,
 )
-from rot_convert.bag.source import Bag, BagError, CorruptBag
+from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
 
 EXIT_BAD_INPUT = 2
 #: Seconds between two progress updates.
@@ -145,7 +145,6 @@ def _extractor(topic, block):
         reader = topic.readers[0]
         get_q, get_h, get_c, label = (reader.quaternion, reader.header, reader.covariance,
                                       reader.label)
-        rep145 = reader.read  # the general reader gives the REP 145 reason
 
         def extract_one(msg, receive_ns):
             q = get_q(msg)
@@ -160,7 +159,7 @@ def _extractor(topic, block):
                 problems.append(None)
             else:
                 covariance = get_c(msg)
-                problems.append(rep145(msg)[0][3] if len(covariance) and covariance[0] == -1
+                problems.append(NO_ORIENTATION if len(covariance) and covariance[0] == -1
                                 else None)
         return extract_one
 
@@ -330,7 +329,7 @@ def _read(bag, topics, run, err):
             except StopIteration:
                 break
             except Exception as exc:  # noqa: BLE001 - rosbags raises many kinds on bad data
-                raise CorruptBag(f'{type(exc).__name__}: {exc}') from None
+                raise CorruptBagError(f'{type(exc).__name__}: {exc}') from None
             found = extract.get(connection.id)
             first = len(meta)
             if found is not None:
@@ -338,7 +337,7 @@ def _read(bag, topics, run, err):
                 try:
                     msg = deserialise(raw, msgtype)
                 except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds
-                    raise CorruptBag(f'a {msgtype} message does not decode '
+                    raise CorruptBagError(f'a {msgtype} message does not decode '
                                      f'({type(exc).__name__}: {exc})') from None
                 function(msg, receive_ns)
             if writing:
@@ -350,7 +349,7 @@ def _read(bag, topics, run, err):
                 done += pending
                 pending = 0
                 progress.update(done)
-    except CorruptBag as exc:
+    except CorruptBagError as exc:
         run.convert(block)  # what could be read is written; the message says where it ended
         raise BagError(f'{bag.path}: cannot read past message {done + pending}: the bag is '
                        f'truncated or corrupt ({exc})') from None

@@ -41,7 +41,7 @@ from rot_convert.orientations import (
 NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
 
 #: Errors rosbags and its storage back-ends raise when opening a file that is not a readable
-#: bag (reading messages turns every error of the reader into :class:`CorruptBag`).
+#: bag (reading messages turns every error of the reader into :class:`CorruptBagError`).
 try:
     import apsw
     _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, OverflowError, struct.error,
@@ -54,7 +54,7 @@ class BagError(Exception):
     """Bad input (not a bag, no such topic, no orientation, truncated file): exit code 2."""
 
 
-class CorruptBag(BagError):
+class CorruptBagError(BagError):
     """The bag's data cannot be read past some message (a truncated or damaged file)."""
 
 
@@ -332,6 +332,6 @@ class Bag:
         Return an iterator of ``(connection, receive time ns, raw CDR bytes)`` in time order.
 
         rosbags raises on a damaged file while iterating; the caller turns that into
-        :class:`CorruptBag` (the bag tool's read loop does, without a wrapper per message).
+        :class:`CorruptBagError` (the bag tool's read loop does, without a wrapper per message).
         """
         return self.reader.messages(connections=list(connections))
