@@ -338,7 +338,7 @@ def _read(bag, topics, run, err):
                     msg = deserialise(raw, msgtype)
                 except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds
                     raise CorruptBagError(f'a {msgtype} message does not decode '
-                                     f'({type(exc).__name__}: {exc})') from None
+                                          f'({type(exc).__name__}: {exc})') from None
                 function(msg, receive_ns)
             if writing:
                 messages.append((connection, receive_ns, raw, first, len(meta)))
