@@ -747,3 +747,34 @@ def test_imports_neither_rclpy_nor_matplotlib_without_plot(mixed_bag, tmp_path):
                           timeout=120, cwd=REPO / 'rot_convert', check=False)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == '[]'
+
+
+def test_written_mcap_passes_the_mcap_projects_reader(tmp_path, builder, samples, capsys):
+    """The MCAP library rosbag2 uses (here its Python twin) reads --write's file, CRCs checked."""
+    from mcap.reader import make_reader
+    import yaml
+
+    path = write_bag(tmp_path / 'in', 'mcap', _mixed_topics(builder, samples))
+    out_bag = tmp_path / 'converted'
+    code, _, err = run([path, '--write', out_bag], capsys)
+    assert code == 0, err
+    metadata = yaml.safe_load((out_bag / 'metadata.yaml').read_text())
+    info = metadata['rosbag2_bagfile_information']
+    assert info['version'] == 9 and info['storage_identifier'] == 'mcap'
+    (data_file,) = info['relative_file_paths']
+    with open(out_bag / data_file, 'rb') as stream:
+        reader = make_reader(stream, validate_crcs=True)
+        assert reader.get_header().profile == 'ros2'
+        summary = reader.get_summary()
+        channels = {c.topic: c for c in summary.channels.values()}
+        schemas = {s.id: s for s in summary.schemas.values()}
+        count = sum(1 for _ in reader.iter_messages())
+    assert count == summary.statistics.message_count == info['message_count']
+    euler = channels['/imu/data/euler']
+    assert euler.message_encoding == 'cdr'
+    assert schemas[euler.schema_id].name == 'geometry_msgs/msg/Vector3Stamped'
+    assert schemas[euler.schema_id].encoding == 'ros2msg'
+    assert b'Vector3 vector' in schemas[euler.schema_id].data
+    by_topic = {t['topic_metadata']['name']: t['message_count']
+                for t in info['topics_with_message_count']}
+    assert by_topic['/imu/data/euler'] == 20 and by_topic['/chatter'] == 3
