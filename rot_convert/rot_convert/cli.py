@@ -63,6 +63,7 @@ examples:
   rot-convert euler matrix -1.2 0 0              (negative values need no --)
   rot-convert rotation_vector quaternion --json < vectors.txt
   rot-convert --list
+  rot-convert bag recording/ --degrees --csv imu.csv   (rosbag2 bags: rot-convert bag --help)
 
 exit codes: 0 all converted; 2 usage error or any rotation not converted (message on
 stderr, with the line number for standard input; --keep-going converts the other lines).
