@@ -27,6 +27,12 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <!-- rot-convert bag (offline tool, never the node): its plot needs matplotlib, and it reads
+       and writes bags with rosbags (PyPI, pinned in requirements/tools.txt). rosdep has no key
+       for rosbags, so it cannot be an exec_depend here: a ROS-native user runs
+       `pip install rosbags` (on Ubuntu 24.04 in a venv made with the system-site-packages option,
+       which still sees the apt-installed ROS packages). -->
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
   <test_depend>python3-pytest</test_depend>

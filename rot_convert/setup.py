@@ -28,6 +28,7 @@ setup(
             'demo = rot_convert.ros.demo:main',
             'rot-convert = rot_convert.cli:main',
             'echo = rot_convert.ros.echo:main',
+            'bag = rot_convert.bag.command:main',
         ],
     },
 )

@@ -7,6 +7,7 @@ Usage::
                 [--json] [--precision N] [--keep-going] [--continuous]
     rot-convert --list [--json]
     rot-convert echo TOPIC [...]      (a live ROS topic's orientations: rot_convert.ros.echo)
+    rot-convert bag BAG ...          (recorded bags: see rot_convert.bag.command)
 
 With VALUES (spaces or commas, negative numbers need no ``--``) one rotation is converted. Without
 VALUES one rotation per line is read from standard input (spaces and/or commas between numbers;
@@ -64,6 +65,7 @@ examples:
   rot-convert rotation_vector quaternion --json < vectors.txt
   rot-convert --list
   rot-convert echo /imu/data --degrees        (live topic; rot-convert echo --help)
+  rot-convert bag recording/ --degrees --csv imu.csv   (rosbag2 bags: rot-convert bag --help)
 
 exit codes: 0 all converted; 2 usage error or any rotation not converted (message on
 stderr, with the line number for standard input; --keep-going converts the other lines).
@@ -341,6 +343,9 @@ def main(argv=None):
     if argv[:1] == ['echo']:
         from rot_convert.ros.echo import main as echo_main  # imports rclpy only when run
         return echo_main(argv[1:])
+    if argv[:1] == ['bag']:
+        from rot_convert.bag.command import main as bag_main  # imports rosbags only when used
+        return bag_main(argv[1:])
     parser = _parser()
     args = parser.parse_intermixed_args(_protect_negative_numbers(argv))
     out, err = sys.stdout, sys.stderr
