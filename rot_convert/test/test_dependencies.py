@@ -51,7 +51,7 @@ ROSDEP = {
     # (its sqlite3 back-end) is installed with it.
     'rosbags': 'python3-rosbags-pip',
     'apsw': 'python3-rosbags-pip',
-    'mcap': None,  # no rosdep key: `pip install mcap`; tests that read MCAP directly skip if absent
+    'mcap': None,  # no rosdep key: `pip install mcap`; tests reading MCAP directly skip if absent
     'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
 }
 
