@@ -18,6 +18,12 @@ import time
 from hypothesis import settings
 import pytest
 
+from rot_convert.testing.vmath import (  # noqa: F401 - fixtures, found by pytest by name
+    perturbed_vmath,
+    vmath_session,
+    vmath_test_seed,
+)
+
 os.environ['ROS_DOMAIN_ID'] = str(random.SystemRandom().randint(1, 100))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_STATIC_PEERS', None)

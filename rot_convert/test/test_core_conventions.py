@@ -6,20 +6,17 @@ import math
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-import transforms3d
 
 from rot_convert import CONVENTIONS, ConversionError, convert, parse_convention
-
-SEQUENCES = ['xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
-             'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz']
-TF_SPELLINGS = [p + s for s in SEQUENCES for p in 'sr']
+from rot_convert.testing import oracles
+from rot_convert.testing.samples import SEQUENCES, TF_SPELLINGS
 
 
 def test_all_spellings_listed():
     assert len(CONVENTIONS) == 50
     assert len(set(CONVENTIONS)) == 50
     assert len({parse_convention(c) for c in CONVENTIONS}) == 24
-    for spelling in TF_SPELLINGS + SEQUENCES + [s.upper() for s in SEQUENCES] + ['rpy', 'ypr']:
+    for spelling in (*TF_SPELLINGS, *SEQUENCES, *(s.upper() for s in SEQUENCES), 'rpy', 'ypr'):
         assert spelling in CONVENTIONS
 
 
@@ -62,12 +59,11 @@ def test_bad_spelling_type(bad):
 @pytest.mark.parametrize('spelling', TF_SPELLINGS)
 def test_matches_transforms3d_and_scipy(spelling):
     rng = np.random.default_rng(sum(map(ord, spelling)))
-    conv = parse_convention(spelling)
     for angles in rng.uniform(-math.pi, math.pi, (20, 3)):
         ours = np.reshape(convert(list(angles), 'euler', 'matrix', from_convention=spelling),
                           (3, 3))
-        t3d = transforms3d.euler.euler2mat(*angles, axes=spelling)
-        sci = Rotation.from_euler(conv.scipy, angles).as_matrix()
+        t3d = oracles.transforms3d_euler_matrix(angles, spelling)
+        sci = oracles.euler_matrix(angles, spelling)
         assert np.linalg.norm(ours - t3d) <= 1e-14
         assert np.linalg.norm(ours - sci) <= 1e-14
 
@@ -83,17 +79,13 @@ def test_extrinsic_is_reversed_intrinsic(seq):
 
 @pytest.mark.parametrize('seq', SEQUENCES)
 def test_definition_from_elementary_rotations(seq):
-    # R = R_k(c) R_j(b) R_i(a) for extrinsic ijk, written from rotations.md section 1.
-    def elementary(axis, t):
-        c, s = math.cos(t), math.sin(t)
-        return {'x': np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
-                'y': np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
-                'z': np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+    # R = R_k(c) R_j(b) R_i(a) for extrinsic ijk, R_i(a) R_j(b) R_k(c) for intrinsic
+    # (rotations.md section 1, written out in the oracles module).
     a, b, c = 0.3, -0.7, 1.9
-    expected = elementary(seq[2], c) @ elementary(seq[1], b) @ elementary(seq[0], a)
+    expected = oracles.euler_matrix_by_definition([a, b, c], 's' + seq)
     ours = np.reshape(convert([a, b, c], 'euler', 'matrix', from_convention=seq), (3, 3))
     assert np.linalg.norm(ours - expected) <= 1e-15
-    intrinsic = elementary(seq[0], a) @ elementary(seq[1], b) @ elementary(seq[2], c)
+    intrinsic = oracles.euler_matrix_by_definition([a, b, c], 'r' + seq)
     ours = np.reshape(convert([a, b, c], 'euler', 'matrix', from_convention='r' + seq), (3, 3))
     assert np.linalg.norm(ours - intrinsic) <= 1e-15
 

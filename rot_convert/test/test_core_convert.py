@@ -5,111 +5,27 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 import rot_convert
-from rot_convert import REPRESENTATIONS, convert, parse_convention
+from rot_convert import REPRESENTATIONS, convert
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 
 SQRT_HALF = math.sqrt(0.5)
-OUT_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
-             'mrp': 3, 'axis_angle': 4}
+OUT_COUNT = samples.VALUE_COUNT
 EULER_SAMPLE = ['sxyz', 'rzyx', 'szxz', 'ryxy', 'XZY', 'zyz']
 
 # The scipy oracle warns when it meets a lock; the tests check those cases by matrices.
 pytestmark = pytest.mark.filterwarnings('ignore:Gimbal lock detected:UserWarning')
 
 
-# ---------------------------------------------------------------------------------------------
-# Independent oracles (scipy, or formulas from rotations.md written with numpy).
-
-def skew(v):
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def oracle_matrix(rep, values, conv=None, degrees=False):
-    v = np.asarray(values, dtype=float)
-    if rep == 'quaternion':
-        return Rotation.from_quat(v).as_matrix()
-    if rep == 'matrix':
-        return v.reshape(3, 3)
-    if rep == 'euler':
-        return Rotation.from_euler(parse_convention(conv).scipy, v, degrees=degrees).as_matrix()
-    if rep == 'rotation_vector':
-        return Rotation.from_rotvec(v, degrees=degrees).as_matrix()
-    if rep == 'mrp':
-        return Rotation.from_mrp(v).as_matrix()
-    if rep == 'axis_angle':
-        angle = math.radians(v[3]) if degrees else v[3]
-        return Rotation.from_rotvec(v[:3] / np.linalg.norm(v[:3]) * angle).as_matrix()
-    if rep == 'rodrigues':  # q = (g, 1) / sqrt(1 + |g|^2), rotations.md section 4
-        return Rotation.from_quat(np.append(v, 1.0)).as_matrix()
-    raise AssertionError(rep)
-
-
-def oracle_values(rep, rot, conv=None, degrees=False):
-    """Input values for rep describing scipy rotation rot, computed without rot_convert."""
-    if rep == 'quaternion':
-        return rot.as_quat()
-    if rep == 'matrix':
-        return rot.as_matrix().ravel()
-    if rep == 'euler':
-        return rot.as_euler(parse_convention(conv).scipy, degrees=degrees)
-    if rep == 'rotation_vector':
-        return rot.as_rotvec(degrees=degrees)
-    if rep == 'mrp':
-        return rot.as_mrp()
-    if rep == 'axis_angle':
-        v = rot.as_rotvec()
-        angle = np.linalg.norm(v)
-        axis = v / angle if angle > 0 else np.array([1.0, 0.0, 0.0])
-        return np.append(axis, math.degrees(angle) if degrees else angle)
-    if rep == 'rodrigues':
-        q = rot.as_quat()
-        return q[:3] / q[3]
-    raise AssertionError(rep)
-
-
-def check_range(rep, out, conv=None, degrees=False):
-    out = np.asarray(out, dtype=float)
-    half_turn = 180.0 if degrees else math.pi
-    assert np.isfinite(out).all()
-    if rep == 'quaternion':
-        assert abs(np.linalg.norm(out) - 1.0) <= 4e-16
-        assert out[3] >= 0.0
-        if out[3] == 0.0:
-            assert out[np.flatnonzero(out[:3])[0]] > 0.0
-    elif rep == 'euler':
-        proper = parse_convention(conv).proper
-        assert -half_turn < out[0] <= half_turn and -half_turn < out[2] <= half_turn
-        if proper:
-            assert 0.0 <= out[1] <= half_turn
-        else:
-            assert -half_turn / 2 <= out[1] <= half_turn / 2
-    elif rep == 'rotation_vector':
-        assert np.linalg.norm(out) <= half_turn * (1 + 4e-16)
-    elif rep == 'mrp':
-        assert np.linalg.norm(out) <= 1.0 + 4e-16
-    elif rep == 'axis_angle':
-        assert abs(np.linalg.norm(out[:3]) - 1.0) <= 4e-16
-        assert 0.0 <= out[3] <= half_turn
-
-
 def random_rotations(seed, count):
-    return Rotation.random(count, random_state=np.random.default_rng(seed))
+    return oracles.scipy().from_quat(samples.random_quaternions(count, seed))
 
 
 def hard_rotations():
-    """Near 180 deg, near identity, and half/quarter turns about axes."""
-    rng = np.random.default_rng(99)
-    axes = rng.normal(size=(4, 3))
-    axes /= np.linalg.norm(axes, axis=1)[:, None]
-    axes = np.vstack([axes, np.eye(3), -np.eye(3)])
-    rots = []
-    for axis in axes:
-        for angle in (math.pi, math.pi - 1e-12, math.pi - 1e-9, math.pi - 1e-6, 1e-9, 1e-12,
-                      1e-300, math.pi / 2, 0.0):
-            rots.append(Rotation.from_rotvec(axis * angle))
-    return rots
+    """Near 180 deg, near identity, and half/quarter turns about axes (samples' hard set)."""
+    return list(oracles.scipy().from_quat(samples.hard_quaternions()))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -226,13 +142,13 @@ def test_pair_random_against_oracle(rep_from, rep_to, degrees):
     rots = random_rotations(PAIRS.index((rep_from, rep_to)), 40)
     for index, rot in enumerate(rots):
         cin, cout = conventions_for(rep_from, rep_to, index)
-        values = oracle_values(rep_from, rot, cin, degrees)
+        values = oracles.values_of(rep_from, rot, cin, degrees)
         out = convert(list(values), rep_from, rep_to, from_convention=cin, to_convention=cout,
                       degrees=degrees)
         assert isinstance(out, list) and len(out) == OUT_COUNT[rep_to]
         assert all(type(v) is float for v in out)
-        check_range(rep_to, out, cout, degrees)
-        got = oracle_matrix(rep_to, out, cout, degrees)
+        assert_in_range(rep_to, out, cout, degrees)
+        got = oracles.matrix_of(rep_to, out, cout, degrees)
         assert np.linalg.norm(got - rot.as_matrix()) <= 1e-12, (values, out)
 
 
@@ -242,18 +158,18 @@ def test_pair_hard_set_against_oracle(rep_from, rep_to):
         cin, cout = conventions_for(rep_from, rep_to, index)
         if rep_from == 'rodrigues' and abs(rot.as_quat()[3]) < 1e-12:
             continue
-        values = oracle_values(rep_from, rot, cin)
+        values = oracles.values_of(rep_from, rot, cin)
         if rep_from == 'euler':
             # scipy snaps near gimbal lock; the truth is the rotation these angles describe.
-            rot = Rotation.from_euler(parse_convention(cin).scipy, values)
+            rot = oracles.rotation_of('euler', values, cin)
         w = abs(rot.as_quat()[3])
         if rep_to == 'rodrigues' and w < rot_convert.GIBBS_180_TOLERANCE:
             with pytest.raises(rot_convert.ConversionError, match='180'):
                 convert(list(values), rep_from, rep_to, from_convention=cin)
             continue
         out = convert(list(values), rep_from, rep_to, from_convention=cin, to_convention=cout)
-        check_range(rep_to, out, cout)
-        got = oracle_matrix(rep_to, out, cout)
+        assert_in_range(rep_to, out, cout)
+        got = oracles.matrix_of(rep_to, out, cout)
         assert np.linalg.norm(got - rot.as_matrix()) <= 1e-12, (values, out)
 
 
@@ -272,29 +188,25 @@ def test_outputs_match_scipy_directly(degrees):
 
 
 # ---------------------------------------------------------------------------------------------
-# Batches: row i equals converting row i alone, bit for bit (the single and array code evaluate
-# the same expressions in the same order; sqrt, sin, cos and atan2 round alike in math/numpy).
+# Batches: row i agrees with converting row i alone, within the stated bound (asserts module:
+# 4 ulp of the row's largest component). Not bit for bit: the array path's arctan2, arctan and
+# hypot are numpy's, which on AVX-512 CPUs differ from libm's by one ulp on some arguments.
 
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('rep_from,rep_to', PAIRS)
 def test_batch_equals_rows(rep_from, rep_to, degrees):
     rots = random_rotations(100 + PAIRS.index((rep_from, rep_to)), 30)
-    rots = Rotation.concatenate([rots] + [r for r in hard_rotations()
-                                          if abs(r.as_quat()[3]) > 1e-6])
+    rots = oracles.scipy().concatenate([rots] + [r for r in hard_rotations()
+                                                 if abs(r.as_quat()[3]) > 1e-6])
     cin = 'rzxz' if rep_from == 'euler' else None
     cout = 'sxzy' if rep_to == 'euler' else None
-    batch_in = np.array([oracle_values(rep_from, r, cin, degrees) for r in rots])
+    batch_in = oracles.values_of(rep_from, rots, cin, degrees)
     out = convert(batch_in, rep_from, rep_to, from_convention=cin, to_convention=cout,
                   degrees=degrees)
     assert isinstance(out, np.ndarray) and out.shape == (len(rots), OUT_COUNT[rep_to])
-    rows = np.array([convert(list(row), rep_from, rep_to, from_convention=cin,
-                             to_convention=cout, degrees=degrees) for row in batch_in])
-    scale = np.maximum(1.0, np.abs(rows))
-    diff = np.abs(out - rows) / scale
-    if rep_to == 'euler':  # +-pi wrap is the same angle
-        half = 180.0 if degrees else math.pi
-        diff = np.minimum(diff, np.abs(np.abs(out - rows) - 2 * half) / scale)
-    assert diff.max() == 0.0
+    rows = [convert(list(row), rep_from, rep_to, from_convention=cin, to_convention=cout,
+                    degrees=degrees) for row in batch_in]
+    assert_rows_match_single(out, rows, rep_to, degrees)
 
 
 def test_batch_inputs_of_every_kind():

@@ -3,25 +3,24 @@
 import itertools
 import math
 
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
 
 from rot_convert import (
+    CONVENTIONS,
     REPRESENTATIONS,
     ConversionError,
     convert,
     from_quaternion,
     to_quaternion,
 )
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single, same_quaternion
 
-COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
-         'mrp': 3, 'axis_angle': 4}
-IDENTITY = {'quaternion': [0.0, 0.0, 0.0, 1.0], 'matrix': [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0],
-            'euler': [0.0, 0.0, 0.0], 'rodrigues': [0.0, 0.0, 0.0],
-            'rotation_vector': [0.0, 0.0, 0.0], 'mrp': [0.0, 0.0, 0.0],
-            'axis_angle': [1.0, 0.0, 0.0, 0.0]}
+COUNT = samples.VALUE_COUNT
+IDENTITY = samples.IDENTITY
 
 
 def test_is_value_error():
@@ -210,64 +209,7 @@ def test_subnormal_and_negative_zero(rep):
 
 
 # ---------------------------------------------------------------------------------------------
-# Hostile inputs: only ConversionError (or a finite result) ever comes out.
-
-ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
-SCALARS = st.one_of(ANY_FLOAT, st.integers(min_value=-10**400, max_value=10**400), st.text(),
-                    st.none(), st.booleans(), st.complex_numbers(), st.binary(max_size=4))
-VALUES = st.one_of(
-    SCALARS,
-    st.lists(SCALARS, max_size=10),
-    st.lists(ANY_FLOAT, min_size=3, max_size=9),
-    st.lists(st.lists(ANY_FLOAT, min_size=3, max_size=4), max_size=3),
-    st.lists(st.lists(SCALARS, max_size=4), max_size=3),
-    st.tuples(ANY_FLOAT, ANY_FLOAT, ANY_FLOAT),
-    st.dictionaries(st.text(max_size=3), ANY_FLOAT, max_size=3),
-)
-NAMES = st.one_of(st.sampled_from(REPRESENTATIONS), st.text(max_size=12), st.none(),
-                  st.integers())
-CONVENTION_TEXT = st.one_of(st.none(), st.sampled_from(['sxyz', 'ZYX', 'rpy', 'zxz', '']),
-                            st.text(max_size=6), st.integers(), st.lists(st.text(), max_size=2))
-
-
-@settings(max_examples=400)
-@given(values=VALUES, from_repr=NAMES, to_repr=NAMES, cin=CONVENTION_TEXT, cout=CONVENTION_TEXT,
-       degrees=st.one_of(st.booleans(), st.none(), st.integers()))
-def test_hostile_inputs_only_raise_conversion_error(values, from_repr, to_repr, cin, cout,
-                                                    degrees):
-    try:
-        out = convert(values, from_repr, to_repr, from_convention=cin, to_convention=cout,
-                      degrees=degrees)
-    except ConversionError:
-        return
-    assert np.isfinite(np.asarray(out, dtype=float)).all()
-
-
-@settings(max_examples=300)
-@given(rep=st.sampled_from(REPRESENTATIONS),
-       values=st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=3, max_size=9),
-       degrees=st.booleans())
-def test_hostile_floats_all_pairs(rep, values, degrees):
-    for target in REPRESENTATIONS:
-        try:
-            out = convert(values, rep, target, degrees=degrees, to_convention='rzxz')
-        except ConversionError:
-            continue
-        assert len(values) == COUNT[rep]
-        assert all(type(v) is float and math.isfinite(v) for v in out)
-
-
-@settings(max_examples=150)
-@given(rep=st.sampled_from(REPRESENTATIONS),
-       rows=st.lists(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=3,
-                              max_size=9), min_size=1, max_size=4))
-def test_hostile_batches(rep, rows):
-    try:
-        out = convert(rows, rep, 'euler', to_convention='ZYX')
-    except ConversionError:
-        return
-    assert out.shape == (len(rows), 3) and np.isfinite(out).all()
-
+# Huge values together, and batches against their rows.
 
 @pytest.mark.parametrize('spelling', [p + s for s in ('xyz', 'zyx', 'xyx', 'zxz', 'yzy')
                                       for p in 'sr'])
@@ -291,21 +233,315 @@ def test_all_huge_values_together(rep, spelling):
                 assert all(math.isfinite(v) for v in single)
                 batch = convert([values], rep, 'euler', from_convention=spelling,
                                 to_convention=spelling, degrees=degrees)
-                assert np.array_equal(batch[0], single)
+                assert_rows_match_single(batch, [single], 'euler', degrees)
 
 
+# Found by the hostile-input tests: numpy's asarray(dtype=float) parsed numeric strings in batches.
 @pytest.mark.parametrize('rows', [[['1.0', 0.0, 0.0]], [[0.0, 0.0, '1.0']], [['0', '0', '0']],
-                                  [[1.0, 10 ** 309, 0.0]], [[1.0, 1j, 0.0]],
-                                  [[1.0, None, 0.0]], np.array([['1', '2', '3']])], ids=repr)
+                                  [['0', '0', '0', '1']], [[1.0, 10 ** 309, 0.0]],
+                                  [[1.0, 1j, 0.0]], [[1.0, None, 0.0]],
+                                  np.array([['1', '2', '3']])], ids=repr)
 def test_batch_refuses_what_a_single_rotation_refuses(rows):
+    rep = 'quaternion' if len(rows[0]) == 4 else 'euler'
     with pytest.raises(ConversionError):
-        convert(list(rows[0]), 'euler', 'quaternion')
+        convert(list(rows[0]), rep, 'quaternion')
     with pytest.raises(ConversionError, match='numbers|shape'):
-        convert(rows, 'euler', 'quaternion')
+        convert(rows, rep, 'quaternion')
 
 
 def test_batch_accepts_what_a_single_rotation_accepts():
     rows = [[0.5, True, 0], [np.float64(0.2), 1, 0.0], [0.1, np.float32(0.25), 2]]
     out = convert(rows, 'euler', 'quaternion')
-    for row, got in zip(rows, out, strict=True):
-        assert np.array_equal(got, convert([float(v) for v in row], 'euler', 'quaternion'))
+    assert_rows_match_single(
+        out, [convert([float(v) for v in row], 'euler', 'quaternion') for row in rows],
+        'quaternion')
+
+
+# ---------------------------------------------------------------------------------------------
+# Hostile input (issue 7): hypothesis throws arbitrary floats (NaN, +-inf, subnormals, 1e308,
+# -0.0), lengths and nesting (empty, None, strings, 3-D) and arbitrary names at convert(). Only
+# ConversionError ever escapes; every success is a finite, valid, in-range rotation (the shared
+# range checker, with tolerances for extreme input); a batch agrees with its rows.
+
+ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
+SCALARS = st.one_of(ANY_FLOAT, st.integers(min_value=-10**400, max_value=10**400), st.text(),
+                    st.none(), st.booleans(), st.complex_numbers(), st.binary(max_size=4))
+VALUES = st.one_of(
+    SCALARS,
+    st.lists(SCALARS, max_size=10),
+    st.lists(ANY_FLOAT, min_size=3, max_size=9),
+    st.lists(st.lists(ANY_FLOAT, min_size=3, max_size=4), max_size=3),
+    st.lists(st.lists(SCALARS, max_size=4), max_size=3),
+    st.tuples(ANY_FLOAT, ANY_FLOAT, ANY_FLOAT),
+    st.dictionaries(st.text(max_size=3), ANY_FLOAT, max_size=3),
+)
+NAMES = st.one_of(st.sampled_from(REPRESENTATIONS), st.text(max_size=12), st.none(),
+                  st.integers())
+CONVENTION_TEXT = st.one_of(st.none(), st.sampled_from(['sxyz', 'ZYX', 'rpy', 'zxz', '']),
+                            st.text(max_size=6), st.integers(), st.lists(st.text(), max_size=2))
+#: Result tolerances for extreme input (subnormal and 1e308-sized values lose digits).
+HOSTILE_TOLERANCES = {'unit_tol': 1e-9, 'norm_slack': 1e-12}
+
+any_float = st.one_of(st.sampled_from(samples.EDGE_FLOATS),
+                      st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True))
+finite_float = st.one_of(
+    st.sampled_from([v for v in samples.EDGE_FLOATS if math.isfinite(v)]),
+    st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True))
+# Anything that might end up in a value list.
+any_item = st.one_of(
+    any_float, any_float, st.integers(-10, 10), st.integers(min_value=10 ** 300),
+    st.booleans(), st.none(), st.text(max_size=4), st.just('1.0'), st.complex_numbers(),
+    st.builds(np.float64, finite_float), st.builds(np.float32, st.floats(width=32)),
+    st.lists(any_float, max_size=3))
+
+hostile_text = st.one_of(
+    st.text(max_size=20), st.text(min_size=1000, max_size=3000),
+    st.sampled_from(['', ' ', 'QUATERNION', 'quaternion ', 'Euler', 'sxyz\x00', 'sxyzz', 'xYz',
+                     'rpy ', 'YPR', '\u00e9uler', '\U0001f600', 'x' * 10000, 'matrix\n']))
+representation = st.one_of(st.sampled_from(REPRESENTATIONS), st.sampled_from(REPRESENTATIONS),
+                           hostile_text, st.none(), st.integers(), st.binary(max_size=8),
+                           st.builds(list))
+convention = st.one_of(st.none(), st.just(''), st.sampled_from(CONVENTIONS),
+                       st.sampled_from(CONVENTIONS), hostile_text, st.integers(),
+                       st.binary(max_size=8), st.builds(list), st.just(math.nan))
+
+values_any = st.recursive(
+    st.one_of(any_item, st.lists(any_item, max_size=12)),
+    lambda children: st.one_of(st.lists(children, max_size=5),
+                               st.tuples(children, children)),
+    max_leaves=40)
+
+
+def _proper(conv):
+    return oracles.is_proper_convention(conv)
+
+
+def _check_success(out, to_repr, to_convention, degrees, batch):
+    if batch:
+        arr = np.asarray(out)
+        assert arr.ndim == 2 and arr.shape[1] == COUNT[to_repr], arr.shape
+    else:
+        assert isinstance(out, list), type(out)
+        assert all(type(v) is float for v in out), [type(v) for v in out]
+        arr = np.asarray(out)
+    proper = _proper(to_convention) if to_repr == 'euler' else False
+    assert_in_range(to_repr, arr, proper=proper, degrees=degrees, **HOSTILE_TOLERANCES)
+
+
+def _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees):
+    """convert(); return its result or the ConversionError. Anything else fails the test."""
+    try:
+        return convert(values, from_repr, to_repr, from_convention=from_convention,
+                       to_convention=to_convention, degrees=degrees)
+    except ConversionError as exc:
+        assert str(exc), 'ConversionError without a message'
+        return exc
+
+
+SETTINGS = settings(max_examples=700, suppress_health_check=list(HealthCheck))
+
+
+@SETTINGS
+@given(values=st.one_of(values_any, VALUES), from_repr=st.one_of(representation, NAMES),
+       to_repr=st.one_of(representation, NAMES),
+       from_convention=st.one_of(convention, CONVENTION_TEXT),
+       to_convention=st.one_of(convention, CONVENTION_TEXT),
+       degrees=st.one_of(st.booleans(), st.none(), st.integers()))
+def test_only_conversion_error_escapes_for_anything(values, from_repr, to_repr, from_convention,
+                                                     to_convention, degrees):
+    out = _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees)
+    if not isinstance(out, ConversionError):
+        _check_success(out, to_repr, to_convention, degrees, isinstance(out, np.ndarray))
+
+
+@st.composite
+def single_case(draw, item=any_float):
+    from_repr = draw(st.sampled_from(REPRESENTATIONS))
+    count = COUNT[from_repr]
+    length = draw(st.one_of(st.just(count), st.just(count), st.integers(0, 12)))
+    values = draw(st.lists(item, min_size=length, max_size=length))
+    container = draw(st.sampled_from(['list', 'tuple', 'array']))
+    if container == 'tuple':
+        values = tuple(values)
+    elif container == 'array':
+        try:
+            values = np.asarray(values, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            pass
+    return values, from_repr
+
+
+@SETTINGS
+@given(case=single_case(), to_repr=st.sampled_from(REPRESENTATIONS),
+       from_convention=st.sampled_from(CONVENTIONS), to_convention=st.sampled_from(CONVENTIONS),
+       degrees=st.booleans())
+def test_single_rotation_of_edge_floats_is_valid_or_rejected(case, to_repr, from_convention,
+                                                             to_convention, degrees):
+    values, from_repr = case
+    out = _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees)
+    if isinstance(out, ConversionError):
+        return
+    flat = [float(v) for v in values]
+    assert len(flat) == COUNT[from_repr], 'accepted %d values for %s' % (len(flat), from_repr)
+    assert all(math.isfinite(v) for v in flat), 'accepted non-finite input %r' % (flat,)
+    _check_success(out, to_repr, to_convention, degrees, batch=False)
+    # The result names the same rotation as the input (round trip through the quaternion hub).
+    q_in = convert(values, from_repr, 'quaternion', from_convention=from_convention,
+                   degrees=degrees)
+    q_out = convert(out, to_repr, 'quaternion', from_convention=to_convention, degrees=degrees)
+    assert_in_range('quaternion', q_in, **HOSTILE_TOLERANCES)
+    if to_repr != 'rodrigues':  # a huge Gibbs vector near 180 degrees loses digits
+        assert same_quaternion(q_in, q_out, 1e-6), (q_in, q_out)
+
+
+@SETTINGS
+@given(case=single_case(), to_repr=st.sampled_from(REPRESENTATIONS),
+       to_convention=st.sampled_from(CONVENTIONS), degrees=st.booleans())
+def test_finite_values_of_the_right_count_mostly_convert(case, to_repr, to_convention, degrees):
+    """Finite input of the right count fails only for the documented reasons."""
+    values, from_repr = case
+    flat = [float(v) for v in values]
+    if len(flat) != COUNT[from_repr] or not all(math.isfinite(v) for v in flat):
+        return
+    out = _attempt(values, from_repr, to_repr, None, to_convention, degrees)
+    if isinstance(out, ConversionError):
+        text = str(out)
+        assert any(word in text for word in ('zero', 'orthonormal', 'det', '180')), text
+    else:
+        _check_success(out, to_repr, to_convention, degrees, batch=False)
+
+
+@st.composite
+def batch_case(draw, item=any_float):
+    from_repr = draw(st.sampled_from(REPRESENTATIONS))
+    count = COUNT[from_repr]
+    rows = draw(st.integers(0, 6))
+    width = draw(st.one_of(st.just(count), st.just(count), st.integers(0, 10)))
+    values = draw(st.lists(st.lists(item, min_size=width, max_size=width),
+                           min_size=rows, max_size=rows))
+    if draw(st.booleans()):
+        try:
+            values = np.asarray(values, dtype=float).reshape(rows, width)
+        except (TypeError, ValueError, OverflowError):
+            pass
+    return values, from_repr
+
+
+def _single_outcomes(rows, from_repr, to_repr, from_convention, to_convention, degrees):
+    return [_attempt(list(r) if isinstance(r, np.ndarray) else r, from_repr, to_repr,
+                     from_convention, to_convention, degrees) for r in rows]
+
+
+@SETTINGS
+@given(case=batch_case(), to_repr=st.sampled_from(REPRESENTATIONS),
+       from_convention=st.sampled_from(CONVENTIONS), to_convention=st.sampled_from(CONVENTIONS),
+       degrees=st.booleans())
+def test_batch_of_edge_floats_agrees_with_single_rows(case, to_repr, from_convention,
+                                                      to_convention, degrees):
+    values, from_repr = case
+    out = _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees)
+    if len(values) == 0:
+        return  # an empty list is not a batch; an empty (0, k) array may be
+    singles = _single_outcomes(values, from_repr, to_repr, from_convention, to_convention,
+                               degrees)
+    failed = [s for s in singles if isinstance(s, ConversionError)]
+    if isinstance(out, ConversionError):
+        assert failed, 'batch refused (%s) but every row converts alone' % out
+        return
+    _check_success(out, to_repr, to_convention, degrees, batch=True)
+    assert not failed, 'batch accepted rows that fail alone: %s' % failed[0]
+    proper = to_repr == 'euler' and _proper(to_convention)
+    for row, single in zip(np.asarray(out).tolist(), singles, strict=True):
+        q_b = convert(row, to_repr, 'quaternion', from_convention=to_convention,
+                      degrees=degrees)
+        q_s = convert(single, to_repr, 'quaternion', from_convention=to_convention,
+                      degrees=degrees)
+        if to_repr != 'rodrigues':
+            assert same_quaternion(q_b, q_s, 1e-6), (row, single, proper)
+
+
+mixed_item = st.one_of(any_float, st.integers(-3, 3), st.booleans(), st.just('1.0'),
+                       st.builds(np.float64, finite_float))
+# Numeric strings in a batch are a known, separately tested core bug (see below).
+mixed_number = st.one_of(any_float, st.integers(-3, 3), st.booleans(),
+                         st.builds(np.float64, finite_float), st.integers(min_value=10 ** 309))
+
+
+@SETTINGS
+@given(case=single_case(item=mixed_item), to_repr=st.sampled_from(REPRESENTATIONS))
+def test_single_outcome_does_not_depend_on_the_first_items_type(case, to_repr):
+    """
+    The same numbers give the same answer whether the first one is a float or a numpy float.
+
+    convert() takes a fast path when values[0] is a plain float; the slow path validates with
+    quaternion.clean(). Both must accept and reject the same inputs.
+    """
+    values, from_repr = case
+    if isinstance(values, np.ndarray) or len(values) == 0 or type(values[0]) is not float:
+        return
+    twin = [np.float64(values[0])] + list(values[1:])
+    a = _attempt(list(values), from_repr, to_repr, None, None, False)
+    b = _attempt(twin, from_repr, to_repr, None, None, False)
+    assert isinstance(a, ConversionError) == isinstance(b, ConversionError), (values, a, b)
+
+
+@SETTINGS
+@given(case=batch_case(item=mixed_number), to_repr=st.sampled_from(REPRESENTATIONS))
+def test_batch_of_mixed_items_agrees_with_single_rows(case, to_repr):
+    """Bools, ints, numpy floats and huge ints in a batch: accepted or refused as row by row."""
+    values, from_repr = case
+    if len(values) == 0:
+        return
+    out = _attempt(values, from_repr, to_repr, None, None, False)
+    singles = _single_outcomes(values, from_repr, to_repr, None, None, False)
+    failed = [s for s in singles if isinstance(s, ConversionError)]
+    assert isinstance(out, ConversionError) == bool(failed), (values, out, failed[:1])
+
+
+@settings(max_examples=600, suppress_health_check=list(HealthCheck))
+@given(from_repr=representation, to_repr=representation, from_convention=convention,
+       to_convention=convention)
+def test_arbitrary_names_are_accepted_only_when_listed(from_repr, to_repr, from_convention,
+                                                       to_convention):
+    values = [0.1, 0.2, 0.3, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0]
+    ok_names = from_repr in REPRESENTATIONS if isinstance(from_repr, str) else False
+    ok_names = ok_names and isinstance(to_repr, str) and to_repr in REPRESENTATIONS
+    ok_conv = all(c is None or (isinstance(c, str) and (c == '' or c in CONVENTIONS))
+                  for c in (from_convention, to_convention))
+    if ok_names:
+        values = values[:COUNT[from_repr]]
+        if from_repr == 'matrix':
+            values = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    out = _attempt(values, from_repr, to_repr, from_convention, to_convention, False)
+    if ok_names and ok_conv:
+        assert not isinstance(out, ConversionError), out
+        _check_success(out, to_repr, to_convention, False, batch=False)
+    else:
+        assert isinstance(out, ConversionError), 'accepted %r' % (
+            (from_repr, to_repr, from_convention, to_convention),)
+
+
+@pytest.mark.parametrize('values', [
+    None, '', 'abcd', b'\x00\x01\x02\x03', [], [[]], [[[]]], (), {}, set(), [None] * 4,
+    ['1', '0', '0', '0'], [[1.0, 0.0, 0.0, 0.0], [1.0, 0.0]], [[[1.0, 0.0, 0.0, 0.0]]],
+    np.zeros((2, 2, 4)), np.zeros(0), np.array(['a', 'b', 'c', 'd']), np.array([1j, 0, 0, 1]),
+    [1.0, 0.0, 0.0, math.nan], [1.0, 0.0, 0.0, math.inf], [0.0, 0.0, 0.0, 0.0],
+    [-0.0, -0.0, -0.0, -0.0], [5e-324, 0.0, 0.0, 0.0], [1e308, 1e308, 1e308, 1e308],
+    [1.0, [0.0], 0.0, 0.0], [1.0, 0.0, 0.0, 10 ** 400], iter([1.0, 0.0, 0.0, 0.0]),
+], ids=repr)
+@pytest.mark.parametrize('to_repr', REPRESENTATIONS)
+def test_quaternion_edge_inputs(values, to_repr):
+    out = _attempt(values, 'quaternion', to_repr, None, None, False)
+    if not isinstance(out, ConversionError):
+        _check_success(out, to_repr, None, False, isinstance(out, np.ndarray))
+
+
+PROPER = [c for c in samples.TF_SPELLINGS if samples.is_proper(c)]
+
+
+# Found by this suite: 0.5 * (a + c) overflowed to inf and math.cos(inf) raised ValueError.
+@pytest.mark.parametrize('convention', PROPER)
+def test_proper_euler_with_huge_first_and_third_angle(convention):
+    out = _attempt([1e308, 0.0, 1e308], 'euler', 'quaternion', convention, None, False)
+    if not isinstance(out, ConversionError):
+        assert_in_range('quaternion', out, **HOSTILE_TOLERANCES)

@@ -12,48 +12,24 @@ from rot_convert import (
     convert,
     euler_second_solution,
     is_gimbal_lock,
-    parse_convention,
 )
-from rot_convert.core import euler as euler_module
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 
-SEQUENCES = ['xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
-             'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz']
-ALL = [p + s for s in SEQUENCES for p in 'sr']
-DISTANCES = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12]
-
-
-def matrix(angles, spelling, degrees=False):
-    return Rotation.from_euler(parse_convention(spelling).scipy, angles,
-                               degrees=degrees).as_matrix()
-
-
-def locks(spelling):
-    return [0.0, math.pi] if parse_convention(spelling).proper else [math.pi / 2, -math.pi / 2]
+ALL = samples.TF_SPELLINGS
+DISTANCES = samples.LOCK_DISTANCES
+matrix = oracles.euler_matrix
+locks = samples.lock_angles
+seed = samples.spelling_seed
 
 
 def in_range(out, spelling, degrees=False):
-    half = 180.0 if degrees else math.pi
-    assert -half < out[0] <= half
-    assert -half < out[2] <= half
-    if parse_convention(spelling).proper:
-        assert 0.0 <= out[1] <= half
-    else:
-        assert -half / 2 <= out[1] <= half / 2
+    assert_in_range('euler', out, spelling, degrees)
 
 
 def principal(spelling, rng, count):
     """Random angle triples in the principal range."""
-    a = rng.uniform(-math.pi, math.pi, count)
-    c = rng.uniform(-math.pi, math.pi, count)
-    if parse_convention(spelling).proper:
-        b = rng.uniform(0.0, math.pi, count)
-    else:
-        b = rng.uniform(-math.pi / 2, math.pi / 2, count)
-    return np.stack([a, b, c], axis=1)
-
-
-def seed(spelling):
-    return sum(map(ord, spelling))
+    return samples.principal_euler(spelling, count, rng)
 
 
 @pytest.mark.parametrize('degrees', [False, True])
@@ -78,9 +54,9 @@ def test_round_trip_euler_quaternion_euler(spelling, degrees):
 def test_agrees_with_scipy_away_from_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 11)
     rots = Rotation.random(300, random_state=rng)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     ours = convert(rots.as_quat(), 'quaternion', 'euler', to_convention=spelling)
-    theirs = rots.as_euler(conv.scipy)
+    theirs = rots.as_euler(seq)
     dist = np.min([np.abs(ours[:, 1] - lock) for lock in locks(spelling)], axis=0)
     far = dist >= 1e-6
     diff = np.abs(ours - theirs)
@@ -92,7 +68,7 @@ def test_agrees_with_scipy_away_from_lock(spelling):
 def test_agrees_with_scipy_near_lock(spelling):
     # 1e-6 .. 1e-3 rad from the lock: still well defined, scipy and we must agree to 1e-9 rad.
     rng = np.random.default_rng(seed(spelling) + 13)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     rows = []
     for lock in locks(spelling):
         for d in (1e-3, 1e-4, 1e-5, 1e-6):
@@ -100,9 +76,9 @@ def test_agrees_with_scipy_near_lock(spelling):
             for a, c in rng.uniform(-3.0, 3.0, (5, 2)):
                 rows.append([a, b, c])
     rows = np.array(rows)
-    q = Rotation.from_euler(conv.scipy, rows).as_quat()
+    q = Rotation.from_euler(seq, rows).as_quat()
     ours = convert(q, 'quaternion', 'euler', to_convention=spelling)
-    theirs = Rotation.from_quat(q).as_euler(conv.scipy)
+    theirs = Rotation.from_quat(q).as_euler(seq)
     diff = np.abs(ours - theirs)
     diff = np.minimum(diff, 2 * math.pi - diff)
     assert diff.max() <= 1e-9
@@ -112,20 +88,20 @@ def test_agrees_with_scipy_near_lock(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_near_gimbal_lock_reproduces_rotation(spelling):
     rng = np.random.default_rng(seed(spelling) + 3)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     worst = 0.0
     for lock in locks(spelling):
         for d in DISTANCES:
             for side in (-1.0, 1.0):
                 b = lock + side * d
-                if conv.proper and not 0.0 <= b <= math.pi:
+                if proper and not 0.0 <= b <= math.pi:
                     continue
-                if not conv.proper and abs(b) > math.pi / 2:
+                if not proper and abs(b) > math.pi / 2:
                     continue
                 for a, c in rng.uniform(-math.pi, math.pi, (4, 2)):
                     angles = [a, b, c]
                     truth = matrix(angles, spelling)
-                    q = Rotation.from_euler(conv.scipy, angles).as_quat()
+                    q = Rotation.from_euler(seq, angles).as_quat()
                     out = convert(list(q), 'quaternion', 'euler', to_convention=spelling)
                     in_range(out, spelling)
                     assert out[2] != 0.0 or d == 0.0  # no snapping near the lock
@@ -140,7 +116,7 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_exact_gimbal_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 5)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     for lock in locks(spelling):
         for a, c in rng.uniform(-math.pi, math.pi, (10, 2)):
             angles = [a, lock, c]
@@ -157,7 +133,7 @@ def test_exact_gimbal_lock(spelling):
                 assert np.linalg.norm(matrix(out, spelling) - truth) <= 4e-15
                 # scipy makes the same choice (third angle 0), so the first angle agrees.
                 with pytest.warns(UserWarning):
-                    theirs = Rotation.from_matrix(truth).as_euler(conv.scipy)
+                    theirs = Rotation.from_matrix(truth).as_euler(seq)
                 d = abs(out[0] - theirs[0])
                 assert min(d, 2 * math.pi - d) <= 1e-12
 
@@ -165,10 +141,10 @@ def test_exact_gimbal_lock(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_tiny_angles(spelling):
     rng = np.random.default_rng(seed(spelling) + 9)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     for scale in (1e-9, 1e-12, 1e-15):
         for angles in rng.uniform(-scale, scale, (5, 3)):
-            if conv.proper:
+            if proper:
                 angles[1] = abs(angles[1]) + math.pi / 3
             q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling)
             out = convert(q, 'quaternion', 'euler', to_convention=spelling)
@@ -204,34 +180,32 @@ def test_minus_pi_folds_to_plus_pi():
 
 @pytest.mark.parametrize('spelling', ALL)
 def test_single_and_batch_formulas_agree(spelling):
+    # Euler -> quaternion and back, as a batch and row by row, at random angles and at and near
+    # each lock: the rows agree within the batch-versus-single bound.
     rng = np.random.default_rng(seed(spelling) + 21)
-    conv = parse_convention(spelling)
-    angles = principal(spelling, rng, 50)
-    lock_rows = []
-    for lock in locks(spelling):
-        for d in [0.0] + DISTANCES:
-            lock_rows.append([0.4, lock + (d if lock <= 0 or conv.proper and lock == 0 else -d),
-                              -1.1])
-    angles = np.vstack([angles, lock_rows])
+    angles = np.vstack([principal(spelling, rng, 50), samples.lock_rows(spelling)])
     for degrees in (False, True):
         data = np.degrees(angles) if degrees else angles
-        qb = euler_module.to_quat_batch(data, conv, degrees)
-        qs = np.array([euler_module.to_quat(list(r), conv, degrees) for r in data])
-        assert np.array_equal(qb, qs)
-        eb = euler_module.from_quat_batch(qs, conv, degrees)
-        es = np.array([euler_module.from_quat(tuple(q), conv, degrees) for q in qs])
-        assert np.array_equal(eb, es)
+        qb = convert(data, 'euler', 'quaternion', from_convention=spelling, degrees=degrees)
+        qs = [convert(list(r), 'euler', 'quaternion', from_convention=spelling,
+                      degrees=degrees) for r in data]
+        assert_rows_match_single(qb, qs, 'quaternion')
+        eb = convert(np.array(qs), 'quaternion', 'euler', to_convention=spelling,
+                     degrees=degrees)
+        es = [convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+              for q in qs]
+        assert_rows_match_single(eb, es, 'euler', degrees)
 
 
 @pytest.mark.parametrize('spelling', ALL)
 def test_second_solution(spelling):
     rng = np.random.default_rng(seed(spelling) + 31)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     for angles in principal(spelling, rng, 10):
         other = euler_second_solution(list(angles), spelling)
         assert np.linalg.norm(matrix(other, spelling) - matrix(angles, spelling)) <= 1e-14
         assert -math.pi < other[0] <= math.pi and -math.pi < other[2] <= math.pi
-        if conv.proper:
+        if proper:
             assert other[1] == -angles[1]
         else:
             assert other[1] == pytest.approx(math.pi - angles[1])

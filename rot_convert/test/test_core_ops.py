@@ -25,15 +25,13 @@ from rot_convert import (
     transform_to_pose,
     transform_to_rt,
 )
+from rot_convert.testing import samples
+from rot_convert.testing.asserts import canonical
+from rot_convert.testing.oracles import skew
 
 
 def rots(seed, count):
-    return Rotation.random(count, random_state=np.random.default_rng(seed))
-
-
-def canonical(q):
-    q = np.asarray(q, dtype=float)
-    return -q if q[3] < 0 else q
+    return Rotation.from_quat(samples.random_quaternions(count, seed))
 
 
 def test_multiply_matches_scipy():
@@ -167,18 +165,14 @@ def test_transforms():
         transform_to_rt(np.eye(3))
 
 
-def skew3(v):
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
 def test_cayley_3d_is_gibbs():
     for r in rots(11, 20):
         g = convert(r.as_quat(), 'quaternion', 'rodrigues')
-        assert np.allclose(cayley_from_skew(skew3(g)), r.as_matrix(), atol=1e-13)
-        assert np.allclose(cayley_to_skew(r.as_matrix()), skew3(g), rtol=1e-12, atol=1e-13)
+        assert np.allclose(cayley_from_skew(skew(g)), r.as_matrix(), atol=1e-13)
+        assert np.allclose(cayley_to_skew(r.as_matrix()), skew(g), rtol=1e-12, atol=1e-13)
     theta = 0.8  # rotations.md: Rz(theta) <-> s = (0, 0, tan(theta / 2))
     rz = Rotation.from_rotvec([0, 0, theta]).as_matrix()
-    assert np.allclose(cayley_to_skew(rz), skew3([0, 0, math.tan(theta / 2)]), atol=1e-15)
+    assert np.allclose(cayley_to_skew(rz), skew([0, 0, math.tan(theta / 2)]), atol=1e-15)
 
 
 @pytest.mark.parametrize('n', [2, 4, 5])

@@ -7,16 +7,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from rot_convert import (
     CONVENTIONS,
     REPRESENTATIONS,
     ConversionError,
     convert,
-    parse_convention,
     to_quaternion,
 )
+from rot_convert.testing import oracles
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 
 UNIT = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False)
 QUATS = st.tuples(UNIT, UNIT, UNIT, UNIT).filter(lambda q: math.hypot(*q) > 1e-3)
@@ -26,7 +26,7 @@ PAIRS = list(itertools.product(REPRESENTATIONS, REPRESENTATIONS))
 
 
 def scipy_matrix(q):
-    return Rotation.from_quat(q).as_matrix()
+    return oracles.matrix_of('quaternion', q)
 
 
 def values_for(rep, q, conv, degrees):
@@ -58,24 +58,17 @@ def test_any_pair_preserves_the_rotation(rep_from, rep_to, q, cin, cout, degrees
 @settings(max_examples=300)
 @given(a=ANGLE, b=ANGLE, c=ANGLE, spelling=SPELLINGS, degrees=st.booleans())
 def test_euler_round_trip_every_convention(a, b, c, spelling, degrees):
-    conv = parse_convention(spelling)
     angles = [math.degrees(v) for v in (a, b, c)] if degrees else [a, b, c]
     q = to_quaternion(angles, 'euler', convention=spelling, degrees=degrees)
     back = convert(list(q), 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
-    truth = Rotation.from_euler(conv.scipy, angles, degrees=degrees).as_matrix()
-    got = Rotation.from_euler(conv.scipy, back, degrees=degrees).as_matrix()
+    truth = oracles.euler_matrix(angles, spelling, degrees)
+    got = oracles.euler_matrix(back, spelling, degrees)
     assert np.linalg.norm(got - truth) <= 1e-12
-    half = 180.0 if degrees else math.pi
-    assert -half < back[0] <= half and -half < back[2] <= half
-    if conv.proper:
-        assert 0.0 <= back[1] <= half
-    else:
-        assert -half / 2 <= back[1] <= half / 2
+    assert_in_range('euler', back, spelling, degrees)
     again = convert(back, 'euler', 'euler', from_convention=spelling, to_convention=spelling,
                     degrees=degrees)
     assert np.allclose(again, back, rtol=0, atol=1e-12 * (57.3 if degrees else 1.0)) or \
-        np.linalg.norm(Rotation.from_euler(conv.scipy, again, degrees=degrees).as_matrix()
-                       - truth) <= 1e-12
+        np.linalg.norm(oracles.euler_matrix(again, spelling, degrees) - truth) <= 1e-12
 
 
 @settings(max_examples=100)
@@ -88,11 +81,11 @@ def test_batch_equals_row_by_row(qs, rep, spelling, degrees):
         return
     rows = [convert(list(q), 'quaternion', rep, to_convention=spelling, degrees=degrees)
             for q in qs]
-    assert np.array_equal(batch, np.array(rows))
+    assert_rows_match_single(batch, rows, rep, degrees)
     back = convert(batch, rep, 'quaternion', from_convention=spelling, degrees=degrees)
-    rows_back = [convert(list(r), rep, 'quaternion', from_convention=spelling, degrees=degrees)
-                 for r in rows]
-    assert np.array_equal(back, np.array(rows_back))
+    rows_back = [convert(r, rep, 'quaternion', from_convention=spelling, degrees=degrees)
+                 for r in batch.tolist()]
+    assert_rows_match_single(back, rows_back, 'quaternion')
 
 
 @settings(max_examples=200)

@@ -1,0 +1,167 @@
+"""
+Independent oracles: scipy's ``Rotation``, transforms3d, Gohlke's ``transformations``, and the
+definitions of docs/rotations.md written with numpy.
+
+Nothing here calls rot_convert, so a value computed here can be an expected value. scipy,
+transforms3d and transformations are imported on first use, not when this module is imported
+(the ROS-free suite and the benchmark import it without all of them). Convention spellings are
+mapped to scipy's by their own rule below, not by rot_convert's table.
+"""
+
+import importlib
+import math
+
+import numpy as np
+
+from rot_convert.testing.samples import is_proper
+
+#: Aliases of the transforms3d spelling.
+_ALIASES = {'rpy': 'sxyz', 'ypr': 'rzyx', '': 'sxyz', None: 'sxyz'}
+
+
+def scipy():
+    """scipy.spatial.transform.Rotation (imported on first use)."""
+    return importlib.import_module('scipy.spatial.transform').Rotation
+
+
+def transforms3d():
+    """The transforms3d package with its euler and quaternions modules loaded."""
+    module = importlib.import_module('transforms3d')
+    importlib.import_module('transforms3d.euler')
+    importlib.import_module('transforms3d.quaternions')
+    return module
+
+
+def transformations():
+    """Christoph Gohlke's transformations module (the C-accelerated PyPI package)."""
+    return importlib.import_module('transformations')
+
+
+def tf_spelling(spelling):
+    """
+    The transforms3d spelling (``sxyz``, ``rzyx``) of any accepted spelling.
+
+    ``xyz`` (lower case, scipy) is extrinsic, ``XYZ`` intrinsic; ``rpy`` = ``sxyz``,
+    ``ypr`` = ``rzyx``; None or '' is the default ``sxyz``.
+    """
+    spelling = _ALIASES.get(spelling, spelling)
+    if len(spelling) == 4:
+        return spelling
+    return ('s' + spelling) if spelling.islower() else ('r' + spelling.lower())
+
+
+def scipy_sequence(spelling):
+    """scipy's sequence string for a convention: lower case extrinsic, upper case intrinsic."""
+    tf = tf_spelling(spelling)
+    return tf[1:] if tf[0] == 's' else tf[1:].upper()
+
+
+def elementary(axis, angle):
+    """The matrix of a rotation by `angle` (rad) about coordinate axis 'x', 'y' or 'z'."""
+    c, s = math.cos(angle), math.sin(angle)
+    return {'x': np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]]),
+            'y': np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]]),
+            'z': np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])}[axis]
+
+
+def skew(v):
+    """The 3x3 skew-symmetric cross-product matrix of v."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def rotation_of(rep, values, convention=None, degrees=False):
+    """
+    scipy Rotation of values in representation `rep` (one row, or (N, k) rows).
+
+    rodrigues uses q = (g, 1) / sqrt(1 + |g|^2) and axis_angle the normalised axis times the
+    angle (rotations.md sections 4 and 5); the rest go to scipy's constructor of that name.
+    """
+    rotation = scipy()
+    v = np.asarray(values, dtype=float)
+    single = v.ndim == 1
+    v = np.atleast_2d(v)
+    if rep == 'quaternion':
+        out = rotation.from_quat(v)
+    elif rep == 'matrix':
+        out = rotation.from_matrix(v.reshape(-1, 3, 3))
+    elif rep == 'euler':
+        out = rotation.from_euler(scipy_sequence(convention), v, degrees=degrees)
+    elif rep == 'rotation_vector':
+        out = rotation.from_rotvec(v, degrees=degrees)
+    elif rep == 'mrp':
+        out = rotation.from_mrp(v)
+    elif rep == 'axis_angle':
+        angle = np.radians(v[:, 3]) if degrees else v[:, 3]
+        axis = v[:, :3] / np.linalg.norm(v[:, :3], axis=1, keepdims=True)
+        out = rotation.from_rotvec(axis * angle[:, None])
+    elif rep == 'rodrigues':
+        out = rotation.from_quat(np.hstack([v, np.ones((len(v), 1))]))
+    else:
+        raise ValueError('unknown representation %r' % (rep,))
+    return out[0] if single else out
+
+
+def matrix_of(rep, values, convention=None, degrees=False):
+    """The 3x3 matrix (or (N, 3, 3) matrices) of values in representation `rep`, by scipy."""
+    return rotation_of(rep, values, convention, degrees).as_matrix()
+
+
+def values_of(rep, rot, convention=None, degrees=False):
+    """
+    Values in representation `rep` describing the scipy Rotation `rot` (one or several).
+
+    The axis of a zero rotation is (1, 0, 0); a Gibbs vector is xyz / w.
+    """
+    single = rot.single
+    if rep == 'quaternion':
+        out = rot.as_quat()
+    elif rep == 'matrix':
+        out = rot.as_matrix().reshape(-1, 9)
+    elif rep == 'euler':
+        out = rot.as_euler(scipy_sequence(convention), degrees=degrees)
+    elif rep == 'rotation_vector':
+        out = rot.as_rotvec(degrees=degrees)
+    elif rep == 'mrp':
+        out = rot.as_mrp()
+    elif rep == 'axis_angle':
+        v = np.atleast_2d(rot.as_rotvec())
+        angle = np.linalg.norm(v, axis=1)
+        axis = np.where(angle[:, None] > 0, v / np.where(angle > 0, angle, 1.0)[:, None],
+                        [1.0, 0.0, 0.0])
+        out = np.hstack([axis, (np.degrees(angle) if degrees else angle)[:, None]])
+    elif rep == 'rodrigues':
+        q = np.atleast_2d(rot.as_quat())
+        out = q[:, :3] / q[:, 3:]
+    else:
+        raise ValueError('unknown representation %r' % (rep,))
+    out = np.atleast_2d(out)
+    return out[0] if single else out
+
+
+def euler_matrix(angles, spelling, degrees=False):
+    """The matrix of Euler angles in a convention, by scipy."""
+    return scipy().from_euler(scipy_sequence(spelling), angles, degrees=degrees).as_matrix()
+
+
+def euler_matrix_by_definition(angles, spelling):
+    """
+    The matrix of Euler angles (rad) from elementary rotations, rotations.md section 1.
+
+    Extrinsic ijk: R = R_k(c) R_j(b) R_i(a); intrinsic ijk: R = R_i(a) R_j(b) R_k(c).
+    """
+    tf = tf_spelling(spelling)
+    a, b, c = angles
+    i, j, k = tf[1:]
+    if tf[0] == 's':
+        return elementary(k, c) @ elementary(j, b) @ elementary(i, a)
+    return elementary(i, a) @ elementary(j, b) @ elementary(k, c)
+
+
+def transforms3d_euler_matrix(angles, spelling):
+    """transforms3d's euler2mat for a convention (transforms3d spelling)."""
+    return transforms3d().euler.euler2mat(*angles, axes=tf_spelling(spelling))
+
+
+def is_proper_convention(spelling):
+    """Whether any accepted spelling (including aliases) is a proper Euler convention."""
+    return is_proper(tf_spelling(spelling))

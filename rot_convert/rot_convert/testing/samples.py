@@ -1,0 +1,157 @@
+"""
+Seeded sample rotations for tests and benchmarks: random ones, and hard sets on purpose.
+
+Everything here is written from the definitions (docs/rotations.md), never from rot_convert's
+code, and needs only numpy. Every random draw takes a seed, so a failure names its data. Arrays
+are float64; quaternions are x, y, z, w and canonical (w >= 0).
+
+Hard sets, after transforms3d's ``tests/samples.py``: rotations near and at gimbal lock for every
+convention, tiny angles, and angles near 180 degrees.
+"""
+
+import math
+
+import numpy as np
+
+#: Values per rotation, per representation (the input and output layout of every one).
+VALUE_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
+               'mrp': 3, 'axis_angle': 4}
+#: The identity rotation in every representation.
+IDENTITY = {'quaternion': (0.0, 0.0, 0.0, 1.0), 'matrix': (1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0),
+            'euler': (0.0, 0.0, 0.0), 'rodrigues': (0.0, 0.0, 0.0),
+            'rotation_vector': (0.0, 0.0, 0.0), 'mrp': (0.0, 0.0, 0.0),
+            'axis_angle': (1.0, 0.0, 0.0, 0.0)}
+#: Representations whose values carry an angle in degrees when ``degrees=True`` (all but the
+#: angle-free quaternion, matrix, rodrigues and mrp).
+ANGULAR = ('euler', 'rotation_vector', 'axis_angle')
+
+#: The 12 axis sequences: six Tait-Bryan, then six proper Euler.
+SEQUENCES = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
+             'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz')
+#: The 24 conventions in transforms3d's spelling (s = static/extrinsic, r = rotating/intrinsic).
+TF_SPELLINGS = tuple(p + s for s in SEQUENCES for p in 'sr')
+#: Distances (rad) from gimbal lock of the near-lock sets.
+LOCK_DISTANCES = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
+#: Angles (rad) of the near-180-degree and tiny sets.
+NEAR_HALF_TURN = (math.pi, math.pi - 1e-12, math.pi - 1e-9, math.pi - 1e-6)
+TINY = (1e-6, 1e-9, 1e-12, 1e-15, 1e-300)
+
+#: Floats that break careless code: signed zeros, subnormals, the largest finite, +-pi, NaN, inf.
+EDGE_FLOATS = (0.0, -0.0, 1.0, -1.0, 0.5, math.pi, -math.pi, math.pi / 2, 2 * math.pi, 180.0,
+               90.0, 1e308, -1e308, 1.7976931348623157e308, 5e-324, -5e-324,
+               2.2250738585072014e-308, 1e-160, 1e160, 1e-16, math.nan, math.inf, -math.inf)
+
+
+def is_proper(spelling):
+    """Whether a convention spelling is proper Euler (first and last axis equal)."""
+    seq = spelling[-3:].lower()
+    return seq[0] == seq[2]
+
+
+def spelling_seed(spelling, offset=0):
+    """A seed derived from a convention spelling, so every convention gets its own draw."""
+    return sum(map(ord, spelling)) + offset
+
+
+def rng_of(seed):
+    """A numpy Generator from a seed (an existing Generator is returned as it is)."""
+    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+
+
+def random_unit_vectors(count, seed):
+    """(count, 3) unit vectors, uniform on the sphere."""
+    v = rng_of(seed).normal(size=(count, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def random_quaternions(count, seed):
+    """(count, 4) unit quaternions x, y, z, w, uniform over rotations, canonical (w >= 0)."""
+    q = rng_of(seed).normal(size=(count, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    q[q[:, 3] < 0] *= -1.0
+    return q
+
+
+def quaternions_from_axis_angle(axes, angles):
+    """Rows (axis sin(angle/2), cos(angle/2)) of unit axes and angles (rad), rotations.md (2)."""
+    axes = np.asarray(axes, dtype=float).reshape(-1, 3)
+    angles = np.asarray(angles, dtype=float).reshape(-1, 1)
+    return np.hstack([axes * np.sin(angles / 2), np.cos(angles / 2)])
+
+
+def lock_angles(spelling):
+    """Middle angles (rad) at which a convention is in gimbal lock."""
+    return (0.0, math.pi) if is_proper(spelling) else (math.pi / 2, -math.pi / 2)
+
+
+def middle_range(spelling, degrees=False):
+    """The closed range of the middle angle: [0, 180] proper, [-90, 90] Tait-Bryan."""
+    half = 180.0 if degrees else math.pi
+    return (0.0, half) if is_proper(spelling) else (-half / 2, half / 2)
+
+
+def principal_euler(spelling, count, seed):
+    """(count, 3) random angle triples (rad) in the convention's principal range."""
+    rng = rng_of(seed)
+    low, high = middle_range(spelling)
+    a = rng.uniform(-math.pi, math.pi, count)
+    b = rng.uniform(low, high, count)
+    c = rng.uniform(-math.pi, math.pi, count)
+    return np.stack([a, b, c], axis=1)
+
+
+def near_lock_euler(spelling, distances=LOCK_DISTANCES, per_distance=4, seed=0, sides=(-1, 1)):
+    """
+    Angle triples (rad) whose middle angle is `distances` from each lock, inside the range.
+
+    Returns (rows, distance of each row). The first and third angles are random in (-pi, pi).
+    """
+    rng = rng_of(seed)
+    low, high = middle_range(spelling)
+    rows, dist = [], []
+    for lock in lock_angles(spelling):
+        for d in distances:
+            for side in sides:
+                b = lock + side * d
+                if not low <= b <= high:
+                    continue
+                for a, c in rng.uniform(-math.pi, math.pi, (per_distance, 2)):
+                    rows.append([a, b, c])
+                    dist.append(d)
+    return np.array(rows), np.array(dist)
+
+
+def lock_rows(spelling, distances=(0.0,) + LOCK_DISTANCES, first=0.4, third=-1.1):
+    """Angle triples (rad) at and near each lock, inside the range, with fixed outer angles."""
+    low, high = middle_range(spelling)
+    rows = []
+    for lock in lock_angles(spelling):
+        for d in distances:
+            b = lock + d if lock + d <= high else lock - d
+            assert low <= b <= high
+            rows.append([first, b, third])
+    return np.array(rows)
+
+
+def hard_quaternions(seed=99):
+    """
+    Unit quaternions of the hard set: half turns and near half turns, tiny angles, quarter turns
+    and the identity, about random axes and the +-coordinate axes.
+    """
+    axes = np.vstack([random_unit_vectors(4, seed), np.eye(3), -np.eye(3)])
+    angles = NEAR_HALF_TURN + (1e-9, 1e-12, 1e-300, math.pi / 2, 0.0)
+    rows = [quaternions_from_axis_angle(axis, angle)[0] for axis in axes for angle in angles]
+    return np.array(rows)
+
+
+def tiny_rotation_vectors(count_per_size=5, seed=0, sizes=TINY):
+    """Rotation vectors (rad) of the given tiny magnitudes about random axes."""
+    axes = random_unit_vectors(count_per_size * len(sizes), seed)
+    sizes = np.repeat(np.asarray(sizes, dtype=float), count_per_size)
+    return axes * sizes[:, None]
+
+
+def near_half_turn_quaternions(count_per_angle=5, seed=0, angles=NEAR_HALF_TURN):
+    """Unit quaternions of rotations by `angles` (near 180 degrees) about random axes."""
+    axes = random_unit_vectors(count_per_angle * len(angles), seed)
+    return quaternions_from_axis_angle(axes, np.repeat(angles, count_per_angle))
