@@ -90,6 +90,7 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
     rng = np.random.default_rng(seed(spelling) + 3)
     seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     worst = 0.0
+    cases = []
     for lock in locks(spelling):
         for d in DISTANCES:
             for side in (-1.0, 1.0):
@@ -110,7 +111,17 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
                     assert abs(out[1] - b) <= 1e-15
                     if d != GIMBAL_LOCK_TOLERANCE:  # the boundary itself is rounding's call
                         assert is_gimbal_lock(out, spelling) == (d < GIMBAL_LOCK_TOLERANCE)
+                    cases.append((q, b, truth))
     assert worst <= 2e-15
+    # The array path on the same rotations: the same middle angle, and the single path's matrix
+    # error plus what numpy's arctan2 may add (one ulp on an angle near pi moves the matrix by
+    # about 5e-16; measured under the perturbed-vmath mode: 2.3e-15 at the default share, 2.75e-15
+    # with every arctan2 and arctan result moved).
+    qs, bs, truths = (np.array(column) for column in zip(*cases, strict=True))
+    out = convert(qs, 'quaternion', 'euler', to_convention=spelling)
+    in_range(out, spelling)
+    assert np.abs(out[:, 1] - bs).max() <= 1e-15
+    assert np.linalg.norm((matrix(out, spelling) - truths).reshape(-1, 9), axis=1).max() <= 3e-15
 
 
 @pytest.mark.parametrize('spelling', ALL)

@@ -43,9 +43,10 @@ def test_perturbation_reaches_the_array_path_and_changes_results(perturbed_vmath
     calls, shifted = (after - b for after, b in zip(perturbed_vmath.counts['arctan2'], before,
                                                     strict=True))
     assert calls >= 2 * len(q)  # the array path's two arctan2 per row went through the wrapper
-    assert 0.07 * calls < shifted < 0.13 * calls  # about the default share of 10 %
+    share = perturbed_vmath.share  # 10 % unless ROT_CONVERT_TEST_VMATH says otherwise
+    assert 0.7 * share * calls < shifted < 1.3 * share * calls, (shifted, calls)
     changed = np.count_nonzero((moved != libm).any(axis=1))
-    assert changed > 0.05 * len(q), changed
+    assert changed > 0.5 * share * len(q), changed
     # Changed, yet within the batch-versus-single bound.
     assert_rows_match_single(moved, singles, 'euler')
     assert_rows_match_single(libm, singles, 'euler')

@@ -18,8 +18,8 @@ share of its elements one ulp (``np.nextafter`` towards +inf or -inf, at random)
 generator, so a run is reproducible. Calls with keyword arguments or other dtypes than float64 go
 to numpy unchanged (the core makes none). It keeps what any faithfully rounded library keeps:
 exact special cases (zero, non-finite results, ``arctan2`` with a zero argument, ``hypot`` with
-a zero argument), the sign, ``|arctan2| <= pi``, ``|arctan| <= pi / 2`` and
-``hypot >= max(|x|, |y|)``.
+a zero argument), the sign, ``|arctan2| <= pi`` (``<= pi / 2`` for ``x >= 0``),
+``|arctan| <= pi / 2`` and ``hypot >= max(|x|, |y|)``.
 
 Turn it on for a whole pytest session with ``ROT_CONVERT_TEST_VMATH=perturb`` (conftest reads it
 through the ``vmath_session`` fixture), or per test with the ``perturbed_vmath`` fixture. Both
@@ -96,7 +96,9 @@ class Perturbation:
             if kwargs or len(args) != original.nin or np.result_type(*operands) != np.float64:
                 return original(*args, **kwargs)  # not the core's plain float64 calls: exact
             base = np.asarray(libm(*operands), dtype=float)
-            return self._move(name, base, keep(*operands))
+            # arctan2(y, x >= 0) stays in [-pi/2, pi/2], as libm's does.
+            half_plane = np.asarray(operands[1]) >= 0.0 if name == 'arctan2' else False
+            return self._move(name, base, keep(*operands), half_plane)
 
         perturbed.__name__ = name
         perturbed.__doc__ = 'libm %s, one ulp off on a seeded share of results.' % name
@@ -116,15 +118,16 @@ class Perturbation:
         # hypot(x, +-0) = |x| exactly.
         return (np.asarray(x) == 0.0) | (np.asarray(y) == 0.0)
 
-    def _move(self, name, values, keep):
+    def _move(self, name, values, keep, half_plane=False):
         flat = values.reshape(-1)
+        half_plane = np.broadcast_to(half_plane, values.shape).reshape(-1)
         keep = np.broadcast_to(keep, values.shape).reshape(-1)
         chosen = self.rng.random(flat.size) < self.share
         up = self.rng.random(flat.size) < 0.5
         chosen &= ~keep & np.isfinite(flat) & (flat != 0.0)
         moved = np.where(up, np.nextafter(flat, math.inf), np.nextafter(flat, -math.inf))
         if name == 'arctan2':
-            chosen &= np.abs(moved) <= math.pi
+            chosen &= np.abs(moved) <= np.where(half_plane, math.pi / 2, math.pi)
         elif name == 'arctan':
             chosen &= np.abs(moved) <= math.pi / 2
         chosen &= np.sign(moved) == np.sign(flat)
