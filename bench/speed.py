@@ -40,6 +40,8 @@ sys.path.insert(0, str(HERE))
 
 import numpy as np  # noqa: E402
 
+from rot_convert.testing.samples import random_quaternions  # noqa: E402
+
 SECTIONS = ('single', 'arrays', 'node', 'memory')
 
 # Targets (issue 6).
@@ -52,14 +54,6 @@ MEMORY_GROWTH_MB = 5.0
 
 
 # --------------------------------------------------------------------------- inputs
-
-def random_quaternions(n, seed):
-    rng = np.random.default_rng(seed)
-    q = rng.normal(size=(n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    q[q[:, 3] < 0] *= -1.0
-    return q
-
 
 def inputs(n, seed=6):
     """N random rotations in every representation the benchmark feeds (float64, xyzw)."""

@@ -18,7 +18,8 @@ processing stops at the first bad line (the lines before it are already written)
 bad line is reported and all the others are converted, and the exit code is still 2.
 
 Standard input is converted in blocks through the core's (N, k) array path; a block containing a
-bad line is converted again line by line, so the results are identical either way. When standard
+bad line is converted again line by line, with the same results either way (within the core's
+batch-versus-single bound: 4 units in the last place of the row's largest value). When standard
 input is a terminal every line is converted as soon as it is typed.
 
 This module imports no rclpy.

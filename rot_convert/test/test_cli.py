@@ -11,10 +11,13 @@ import shutil
 import subprocess
 import sys
 
-from conftest import process_env
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
+
+from rot_convert.testing.asserts import assert_rows_match_single
+from rot_convert.testing.processes import process_env
+from rot_convert.testing.samples import random_quaternions
 
 S = math.sqrt(0.5)  # sin 45 deg = cos 45 deg
 TIMEOUT = 60
@@ -62,16 +65,12 @@ def test_hand_derived_values(args, expected):
     assert row == pytest.approx(expected, abs=2e-9)
 
 
-def _random_quaternions(n, seed):
-    return Rotation.random(n, random_state=np.random.default_rng(seed)).as_quat()
-
-
 @pytest.mark.parametrize('ours, scipy_seq', [
     ('sxyz', 'xyz'), ('rzyx', 'ZYX'), ('rxyz', 'XYZ'), ('szxz', 'zxz'), ('rzyz', 'ZYZ'),
     ('ypr', 'ZYX'), ('rpy', 'xyz'), ('YXY', 'YXY'),
 ])
 def test_quaternion_to_euler_matches_scipy(ours, scipy_seq):
-    quats = _random_quaternions(20, seed=len(ours) * 7 + ord(ours[0]))
+    quats = random_quaternions(20, seed=len(ours) * 7 + ord(ours[0]))
     stdin = ''.join(' '.join(map(repr, q.tolist())) + '\n' for q in quats)
     got = ok_json('quaternion', 'euler', '--to-convention', ours, stdin=stdin)
     expected = Rotation.from_quat(quats).as_euler(scipy_seq)
@@ -99,7 +98,7 @@ def ok_json(*args, stdin=''):
     ('quaternion', lambda r: r.as_quat(canonical=True)),
 ])
 def test_quaternion_batch_matches_scipy(to_repr, scipy_of):
-    quats = _random_quaternions(50, seed=3)
+    quats = random_quaternions(50, seed=3)
     stdin = ''.join(','.join(map(repr, q.tolist())) + '\n' for q in quats)
     got = ok_json('quaternion', to_repr, stdin=stdin)
     np.testing.assert_allclose(got, scipy_of(Rotation.from_quat(quats)), atol=1e-12)
@@ -288,11 +287,12 @@ def test_empty_stdin_prints_nothing_and_succeeds():
     assert run('euler', 'matrix', stdin='# only a comment\n\n') == (0, '', '')
 
 
-def test_array_path_and_line_by_line_path_give_identical_output():
+def test_array_path_and_line_by_line_path_agree():
     # An all-good input goes through the core's (N, k) path in blocks; one bad line sends its
-    # block through the one-rotation path. The good lines must print the same numbers (the two
-    # core paths may differ by a few units in the last place, so compare at 1e-13).
-    quats = _random_quaternions(2000, seed=11)
+    # block through the one-rotation path. The good lines must print the same numbers, within
+    # the core's batch-versus-single bound (not bit for bit: numpy's arctan2 may differ from
+    # libm's by an ulp).
+    quats = random_quaternions(2000, seed=11)
     body = ''.join(' '.join(map(repr, q.tolist())) + '\n' for q in quats)
     for to_repr in ('euler', 'matrix', 'axis_angle', 'rodrigues'):
         fast = run('quaternion', to_repr, '--json', stdin=body)
@@ -301,12 +301,12 @@ def test_array_path_and_line_by_line_path_give_identical_output():
         assert slow[2].startswith('rot-convert: line 1: zero quaternion')
         fast_rows, slow_rows = numbers_json(fast[1]), numbers_json(slow[1])
         assert len(fast_rows) == len(slow_rows) == 2000
-        np.testing.assert_allclose(fast_rows, slow_rows, rtol=1e-13, atol=1e-13)
+        assert_rows_match_single(fast_rows, slow_rows, to_repr)
         assert [json.loads(r)['line'] for r in slow[1].splitlines()] == list(range(2, 2002))
 
 
 def test_bulk_input_is_fast():
-    quats = _random_quaternions(20000, seed=5)
+    quats = random_quaternions(20000, seed=5)
     body = ''.join(' '.join(map(repr, q.tolist())) + '\n' for q in quats)
     code, out, err = run('quaternion', 'euler', stdin=body)
     assert code == 0 and len(out.splitlines()) == 20000
