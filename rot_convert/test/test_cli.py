@@ -13,11 +13,10 @@ import sys
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from rot_convert.testing.asserts import assert_rows_match_single
 from rot_convert.testing.processes import process_env
 from rot_convert.testing.samples import random_quaternions
+from scipy.spatial.transform import Rotation
 
 S = math.sqrt(0.5)  # sin 45 deg = cos 45 deg
 TIMEOUT = 60

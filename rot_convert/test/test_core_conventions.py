@@ -5,11 +5,10 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from rot_convert import CONVENTIONS, ConversionError, convert, parse_convention
 from rot_convert.testing import oracles
 from rot_convert.testing.samples import SEQUENCES, TF_SPELLINGS
+from scipy.spatial.transform import Rotation
 
 
 def test_all_spellings_listed():

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rot_convert
-from rot_convert import REPRESENTATIONS, convert
+from rot_convert import convert, REPRESENTATIONS
 from rot_convert.testing import oracles, samples
 from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 

@@ -3,17 +3,17 @@
 import itertools
 import math
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
 
 from rot_convert import (
     CONVENTIONS,
-    REPRESENTATIONS,
     ConversionError,
     convert,
     from_quaternion,
+    REPRESENTATIONS,
     to_quaternion,
 )
 from rot_convert.testing import oracles, samples
@@ -348,7 +348,7 @@ SETTINGS = settings(max_examples=700, suppress_health_check=list(HealthCheck))
        to_convention=st.one_of(convention, CONVENTION_TEXT),
        degrees=st.one_of(st.booleans(), st.none(), st.integers()))
 def test_only_conversion_error_escapes_for_anything(values, from_repr, to_repr, from_convention,
-                                                     to_convention, degrees):
+                                                    to_convention, degrees):
     out = _attempt(values, from_repr, to_repr, from_convention, to_convention, degrees)
     if not isinstance(out, ConversionError):
         _check_success(out, to_repr, to_convention, degrees, isinstance(out, np.ndarray))

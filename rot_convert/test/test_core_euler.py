@@ -4,17 +4,16 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from rot_convert import (
-    GIMBAL_LOCK_TOLERANCE,
     ConversionError,
     convert,
     euler_second_solution,
+    GIMBAL_LOCK_TOLERANCE,
     is_gimbal_lock,
 )
 from rot_convert.testing import oracles, samples
 from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
+from scipy.spatial.transform import Rotation
 
 ALL = samples.TF_SPELLINGS
 DISTANCES = samples.LOCK_DISTANCES
@@ -54,7 +53,7 @@ def test_round_trip_euler_quaternion_euler(spelling, degrees):
 def test_agrees_with_scipy_away_from_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 11)
     rots = Rotation.random(300, random_state=rng)
-    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
+    seq = oracles.scipy_sequence(spelling)
     ours = convert(rots.as_quat(), 'quaternion', 'euler', to_convention=spelling)
     theirs = rots.as_euler(seq)
     dist = np.min([np.abs(ours[:, 1] - lock) for lock in locks(spelling)], axis=0)
@@ -68,7 +67,7 @@ def test_agrees_with_scipy_away_from_lock(spelling):
 def test_agrees_with_scipy_near_lock(spelling):
     # 1e-6 .. 1e-3 rad from the lock: still well defined, scipy and we must agree to 1e-9 rad.
     rng = np.random.default_rng(seed(spelling) + 13)
-    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
+    seq = oracles.scipy_sequence(spelling)
     rows = []
     for lock in locks(spelling):
         for d in (1e-3, 1e-4, 1e-5, 1e-6):
@@ -127,7 +126,7 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_exact_gimbal_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 5)
-    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
+    seq = oracles.scipy_sequence(spelling)
     for lock in locks(spelling):
         for a, c in rng.uniform(-math.pi, math.pi, (10, 2)):
             angles = [a, lock, c]
@@ -152,7 +151,7 @@ def test_exact_gimbal_lock(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_tiny_angles(spelling):
     rng = np.random.default_rng(seed(spelling) + 9)
-    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
+    proper = samples.is_proper(spelling)
     for scale in (1e-9, 1e-12, 1e-15):
         for angles in rng.uniform(-scale, scale, (5, 3)):
             if proper:
@@ -211,7 +210,7 @@ def test_single_and_batch_formulas_agree(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_second_solution(spelling):
     rng = np.random.default_rng(seed(spelling) + 31)
-    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
+    proper = samples.is_proper(spelling)
     for angles in principal(spelling, rng, 10):
         other = euler_second_solution(list(angles), spelling)
         assert np.linalg.norm(matrix(other, spelling) - matrix(angles, spelling)) <= 1e-14

@@ -4,12 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation, Slerp
 
 from rot_convert import (
-    ConversionError,
     cayley_from_skew,
     cayley_to_skew,
+    ConversionError,
     convert,
     matrix_nearest_rotation,
     quaternion_angle,
@@ -28,6 +27,7 @@ from rot_convert import (
 from rot_convert.testing import samples
 from rot_convert.testing.asserts import canonical
 from rot_convert.testing.oracles import skew
+from scipy.spatial.transform import Rotation, Slerp
 
 
 def rots(seed, count):

@@ -10,9 +10,9 @@ import pytest
 
 from rot_convert import (
     CONVENTIONS,
-    REPRESENTATIONS,
     ConversionError,
     convert,
+    REPRESENTATIONS,
     to_quaternion,
 )
 from rot_convert.testing import oracles

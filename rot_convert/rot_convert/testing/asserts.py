@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from rot_convert.testing import oracles
-from rot_convert.testing.samples import ANGULAR, VALUE_COUNT, is_proper
+from rot_convert.testing.samples import ANGULAR, is_proper, VALUE_COUNT
 
 #: Bound of the batch-versus-single contract, in ulp of the row's largest component.
 ROWS_MATCH_ULP = 4
@@ -39,8 +39,10 @@ def _rows(values, width=None):
 
 def canonical(q):
     """
-    The canonical sign of quaternion(s) x, y, z, w: w > 0, or w = 0 and the first non-zero
-    component positive. Accepts one quaternion or (N, 4) rows; returns float arrays.
+    Return quaternion(s) x, y, z, w with the canonical sign.
+
+    Canonical: w > 0, or w = 0 and the first non-zero component positive. Accepts one quaternion
+    or (N, 4) rows; returns float arrays (no negative zeros).
     """
     arr = np.array(q, dtype=float)
     rows = arr.reshape(-1, 4)
@@ -52,13 +54,13 @@ def canonical(q):
 
 
 def quaternion_distance(p, q):
-    """min(|p - q|, |p + q|) (max norm) of two quaternions of one rotation: 0 for q and -q."""
+    """Return min(|p - q|, |p + q|) (max norm): 0 for q and -q, the same rotation."""
     p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
     return float(min(np.abs(p - q).max(), np.abs(p + q).max()))
 
 
 def same_quaternion(p, q, tol=1e-9):
-    """Whether quaternions p and q describe one rotation (q or -q) to `tol` per component."""
+    """Return whether quaternions p and q are one rotation (q or -q) to `tol` per component."""
     return quaternion_distance(p, q) <= tol
 
 
@@ -70,7 +72,7 @@ def assert_same_quaternion(p, q, tol=1e-15):
 
 def rotation_error(rep, values, truth, convention=None, degrees=False):
     """
-    Frobenius norm of (matrix of `values`) - `truth`, per row.
+    Return the Frobenius norm of (matrix of `values`) - `truth`, per row.
 
     `truth` is a 3x3 matrix, (N, 3, 3) matrices or a scipy Rotation; the matrix of `values` comes
     from the oracle. Returns a float for one row, an (N,) array for rows.
@@ -141,8 +143,9 @@ def _groups(rep):
 
 def rows_mismatch_ulp(batch, rows, rep, degrees=False):
     """
-    Per row, max |batch - single| in ulp of the row's largest component (see module docstring).
+    Return, per row, max |batch - single| in ulp of the row's largest component.
 
+    The measure is the module docstring's.
     Euler first and third angles are compared modulo a full turn (-pi and pi are one angle).
     """
     batch = _rows(batch, VALUE_COUNT[rep])

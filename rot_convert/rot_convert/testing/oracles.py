@@ -1,6 +1,8 @@
 """
-Independent oracles: scipy's ``Rotation``, transforms3d, Gohlke's ``transformations``, and the
-definitions of docs/rotations.md written with numpy.
+Independent oracles: scipy, transforms3d, transformations and docs/rotations.md's definitions.
+
+scipy's ``Rotation``, transforms3d, Gohlke's ``transformations``, and the definitions of
+docs/rotations.md written with numpy.
 
 Nothing here calls rot_convert, so a value computed here can be an expected value. scipy,
 transforms3d and transformations are imported on first use, not when this module is imported
@@ -20,12 +22,12 @@ _ALIASES = {'rpy': 'sxyz', 'ypr': 'rzyx', '': 'sxyz', None: 'sxyz'}
 
 
 def scipy():
-    """scipy.spatial.transform.Rotation (imported on first use)."""
+    """Return scipy.spatial.transform.Rotation (imported on first use)."""
     return importlib.import_module('scipy.spatial.transform').Rotation
 
 
 def transforms3d():
-    """The transforms3d package with its euler and quaternions modules loaded."""
+    """Return the transforms3d package with its euler and quaternions modules loaded."""
     module = importlib.import_module('transforms3d')
     importlib.import_module('transforms3d.euler')
     importlib.import_module('transforms3d.quaternions')
@@ -33,13 +35,13 @@ def transforms3d():
 
 
 def transformations():
-    """Christoph Gohlke's transformations module (the C-accelerated PyPI package)."""
+    """Return Christoph Gohlke's transformations module (the C-accelerated PyPI package)."""
     return importlib.import_module('transformations')
 
 
 def tf_spelling(spelling):
     """
-    The transforms3d spelling (``sxyz``, ``rzyx``) of any accepted spelling.
+    Return the transforms3d spelling (``sxyz``, ``rzyx``) of any accepted spelling.
 
     ``xyz`` (lower case, scipy) is extrinsic, ``XYZ`` intrinsic; ``rpy`` = ``sxyz``,
     ``ypr`` = ``rzyx``; None or '' is the default ``sxyz``.
@@ -51,13 +53,13 @@ def tf_spelling(spelling):
 
 
 def scipy_sequence(spelling):
-    """scipy's sequence string for a convention: lower case extrinsic, upper case intrinsic."""
+    """Return scipy's sequence for a convention: lower case extrinsic, upper case intrinsic."""
     tf = tf_spelling(spelling)
     return tf[1:] if tf[0] == 's' else tf[1:].upper()
 
 
 def elementary(axis, angle):
-    """The matrix of a rotation by `angle` (rad) about coordinate axis 'x', 'y' or 'z'."""
+    """Return the matrix of a rotation by `angle` (rad) about axis 'x', 'y' or 'z'."""
     c, s = math.cos(angle), math.sin(angle)
     return {'x': np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]]),
             'y': np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]]),
@@ -65,13 +67,13 @@ def elementary(axis, angle):
 
 
 def skew(v):
-    """The 3x3 skew-symmetric cross-product matrix of v."""
+    """Return the 3x3 skew-symmetric cross-product matrix of v."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def rotation_of(rep, values, convention=None, degrees=False):
     """
-    scipy Rotation of values in representation `rep` (one row, or (N, k) rows).
+    Return the scipy Rotation of values in representation `rep` (one row, or (N, k) rows).
 
     rodrigues uses q = (g, 1) / sqrt(1 + |g|^2) and axis_angle the normalised axis times the
     angle (rotations.md sections 4 and 5); the rest go to scipy's constructor of that name.
@@ -102,13 +104,13 @@ def rotation_of(rep, values, convention=None, degrees=False):
 
 
 def matrix_of(rep, values, convention=None, degrees=False):
-    """The 3x3 matrix (or (N, 3, 3) matrices) of values in representation `rep`, by scipy."""
+    """Return the 3x3 matrix (or (N, 3, 3) matrices) of values in `rep`, by scipy."""
     return rotation_of(rep, values, convention, degrees).as_matrix()
 
 
 def values_of(rep, rot, convention=None, degrees=False):
     """
-    Values in representation `rep` describing the scipy Rotation `rot` (one or several).
+    Return values in representation `rep` describing the scipy Rotation `rot` (one or more).
 
     The axis of a zero rotation is (1, 0, 0); a Gibbs vector is xyz / w.
     """
@@ -139,13 +141,13 @@ def values_of(rep, rot, convention=None, degrees=False):
 
 
 def euler_matrix(angles, spelling, degrees=False):
-    """The matrix of Euler angles in a convention, by scipy."""
+    """Return the matrix of Euler angles in a convention, by scipy."""
     return scipy().from_euler(scipy_sequence(spelling), angles, degrees=degrees).as_matrix()
 
 
 def euler_matrix_by_definition(angles, spelling):
     """
-    The matrix of Euler angles (rad) from elementary rotations, rotations.md section 1.
+    Return the matrix of Euler angles (rad) from elementary rotations, rotations.md section 1.
 
     Extrinsic ijk: R = R_k(c) R_j(b) R_i(a); intrinsic ijk: R = R_i(a) R_j(b) R_k(c).
     """
@@ -158,10 +160,10 @@ def euler_matrix_by_definition(angles, spelling):
 
 
 def transforms3d_euler_matrix(angles, spelling):
-    """transforms3d's euler2mat for a convention (transforms3d spelling)."""
+    """Return transforms3d's euler2mat of Euler angles (rad) in a convention."""
     return transforms3d().euler.euler2mat(*angles, axes=tf_spelling(spelling))
 
 
 def is_proper_convention(spelling):
-    """Whether any accepted spelling (including aliases) is a proper Euler convention."""
+    """Return whether any accepted spelling (aliases too) is a proper Euler convention."""
     return is_proper(tf_spelling(spelling))

@@ -43,29 +43,29 @@ EDGE_FLOATS = (0.0, -0.0, 1.0, -1.0, 0.5, math.pi, -math.pi, math.pi / 2, 2 * ma
 
 
 def is_proper(spelling):
-    """Whether a convention spelling is proper Euler (first and last axis equal)."""
+    """Return whether a convention spelling is proper Euler (first and last axis equal)."""
     seq = spelling[-3:].lower()
     return seq[0] == seq[2]
 
 
 def spelling_seed(spelling, offset=0):
-    """A seed derived from a convention spelling, so every convention gets its own draw."""
+    """Return a seed derived from a convention spelling, so each convention gets its own draw."""
     return sum(map(ord, spelling)) + offset
 
 
 def rng_of(seed):
-    """A numpy Generator from a seed (an existing Generator is returned as it is)."""
+    """Return a numpy Generator from a seed (an existing Generator is returned as it is)."""
     return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
 
 def random_unit_vectors(count, seed):
-    """(count, 3) unit vectors, uniform on the sphere."""
+    """Return (count, 3) unit vectors, uniform on the sphere."""
     v = rng_of(seed).normal(size=(count, 3))
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
 def random_quaternions(count, seed):
-    """(count, 4) unit quaternions x, y, z, w, uniform over rotations, canonical (w >= 0)."""
+    """Return (count, 4) unit quaternions x, y, z, w, uniform over rotations, w >= 0."""
     q = rng_of(seed).normal(size=(count, 4))
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     q[q[:, 3] < 0] *= -1.0
@@ -73,25 +73,25 @@ def random_quaternions(count, seed):
 
 
 def quaternions_from_axis_angle(axes, angles):
-    """Rows (axis sin(angle/2), cos(angle/2)) of unit axes and angles (rad), rotations.md (2)."""
+    """Return rows (axis sin(angle/2), cos(angle/2)) of unit axes and angles (rad)."""
     axes = np.asarray(axes, dtype=float).reshape(-1, 3)
     angles = np.asarray(angles, dtype=float).reshape(-1, 1)
     return np.hstack([axes * np.sin(angles / 2), np.cos(angles / 2)])
 
 
 def lock_angles(spelling):
-    """Middle angles (rad) at which a convention is in gimbal lock."""
+    """Return the middle angles (rad) at which a convention is in gimbal lock."""
     return (0.0, math.pi) if is_proper(spelling) else (math.pi / 2, -math.pi / 2)
 
 
 def middle_range(spelling, degrees=False):
-    """The closed range of the middle angle: [0, 180] proper, [-90, 90] Tait-Bryan."""
+    """Return the closed range of the middle angle: [0, pi] proper, [-pi/2, pi/2] Tait-Bryan."""
     half = 180.0 if degrees else math.pi
     return (0.0, half) if is_proper(spelling) else (-half / 2, half / 2)
 
 
 def principal_euler(spelling, count, seed):
-    """(count, 3) random angle triples (rad) in the convention's principal range."""
+    """Return (count, 3) random angle triples (rad) in the convention's principal range."""
     rng = rng_of(seed)
     low, high = middle_range(spelling)
     a = rng.uniform(-math.pi, math.pi, count)
@@ -102,7 +102,7 @@ def principal_euler(spelling, count, seed):
 
 def near_lock_euler(spelling, distances=LOCK_DISTANCES, per_distance=4, seed=0, sides=(-1, 1)):
     """
-    Angle triples (rad) whose middle angle is `distances` from each lock, inside the range.
+    Return angle triples (rad) whose middle angle is `distances` from each lock, in range.
 
     Returns (rows, distance of each row). The first and third angles are random in (-pi, pi).
     """
@@ -122,7 +122,7 @@ def near_lock_euler(spelling, distances=LOCK_DISTANCES, per_distance=4, seed=0, 
 
 
 def lock_rows(spelling, distances=(0.0,) + LOCK_DISTANCES, first=0.4, third=-1.1):
-    """Angle triples (rad) at and near each lock, inside the range, with fixed outer angles."""
+    """Return angle triples (rad) at and near each lock, in range, with fixed outer angles."""
     low, high = middle_range(spelling)
     rows = []
     for lock in lock_angles(spelling):
@@ -135,8 +135,10 @@ def lock_rows(spelling, distances=(0.0,) + LOCK_DISTANCES, first=0.4, third=-1.1
 
 def hard_quaternions(seed=99):
     """
-    Unit quaternions of the hard set: half turns and near half turns, tiny angles, quarter turns
-    and the identity, about random axes and the +-coordinate axes.
+    Return the unit quaternions of the hard set.
+
+    Half turns and near half turns, tiny angles, quarter turns and the identity, about random
+    axes and the +-coordinate axes.
     """
     axes = np.vstack([random_unit_vectors(4, seed), np.eye(3), -np.eye(3)])
     angles = NEAR_HALF_TURN + (1e-9, 1e-12, 1e-300, math.pi / 2, 0.0)
@@ -145,13 +147,13 @@ def hard_quaternions(seed=99):
 
 
 def tiny_rotation_vectors(count_per_size=5, seed=0, sizes=TINY):
-    """Rotation vectors (rad) of the given tiny magnitudes about random axes."""
+    """Return rotation vectors (rad) of the given tiny magnitudes about random axes."""
     axes = random_unit_vectors(count_per_size * len(sizes), seed)
     sizes = np.repeat(np.asarray(sizes, dtype=float), count_per_size)
     return axes * sizes[:, None]
 
 
 def near_half_turn_quaternions(count_per_angle=5, seed=0, angles=NEAR_HALF_TURN):
-    """Unit quaternions of rotations by `angles` (near 180 degrees) about random axes."""
+    """Return unit quaternions of rotations by `angles` (near 180 degrees) about random axes."""
     axes = random_unit_vectors(count_per_angle * len(angles), seed)
     return quaternions_from_axis_angle(axes, np.repeat(angles, count_per_angle))

@@ -1,6 +1,8 @@
 """
-A test mode standing in for another vector math library: numpy's arctan2, arctan and hypot off
-by one ulp on a seeded share of their results.
+A test mode standing in for another vector math library (numpy's AVX-512 code, for example).
+
+numpy's arctan2, arctan and hypot, as rot_convert sees them, are off by one ulp on a seeded
+share of their results.
 
 On CPUs with AVX-512 numpy dispatches its own SIMD ``arctan2``, ``arctan`` and ``hypot``; those
 differ from libm (``math.atan2``, ...) by one ulp on a few percent of arguments. Elsewhere numpy
@@ -217,7 +219,7 @@ def _patched_module(name):
 
 def from_environment(environ=None):
     """
-    The Perturbation that ``ROT_CONVERT_TEST_VMATH`` asks for, not yet active, or None.
+    Return the Perturbation that ``ROT_CONVERT_TEST_VMATH`` asks for (not yet active) or None.
 
     ``perturb`` selects the default share and seed; ``perturb:SHARE`` or ``perturb:SHARE:SEED``
     set them. Unset or empty means no perturbation; anything else is an error naming the value.
@@ -238,13 +240,13 @@ def from_environment(environ=None):
 
 
 def seed_of(nodeid):
-    """A generator seed derived from a pytest node id (stable across runs and machines)."""
+    """Return a generator seed derived from a pytest node id (stable across runs, machines)."""
     return zlib.crc32(nodeid.encode('utf-8'))
 
 
 @pytest.fixture(scope='session', autouse=True)
 def vmath_session():
-    """The session's Perturbation, active for the whole run, if ROT_CONVERT_TEST_VMATH asks."""
+    """Yield the session's Perturbation, active for the run, if ROT_CONVERT_TEST_VMATH asks."""
     perturbation = from_environment()
     if perturbation is None:
         yield None
@@ -262,7 +264,7 @@ def vmath_test_seed(request, vmath_session):
 
 @pytest.fixture
 def perturbed_vmath(request, vmath_session):
-    """An active Perturbation for this test: the session's, or one made for the test alone."""
+    """Yield an active Perturbation for this test: the session's, or one for the test alone."""
     if vmath_session is not None:
         yield vmath_session
         return
