@@ -19,10 +19,6 @@ EULER_SAMPLE = ['sxyz', 'rzyx', 'szxz', 'ryxy', 'XZY', 'zyz']
 pytestmark = pytest.mark.filterwarnings('ignore:Gimbal lock detected:UserWarning')
 
 
-def random_rotations(seed, count):
-    return oracles.scipy().from_quat(samples.random_quaternions(count, seed))
-
-
 def hard_rotations():
     """Near 180 deg, near identity, and half/quarter turns about axes (samples' hard set)."""
     return list(oracles.scipy().from_quat(samples.hard_quaternions()))
@@ -139,7 +135,7 @@ def conventions_for(rep_from, rep_to, index):
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('rep_from,rep_to', PAIRS)
 def test_pair_random_against_oracle(rep_from, rep_to, degrees):
-    rots = random_rotations(PAIRS.index((rep_from, rep_to)), 40)
+    rots = oracles.random_rotations(40, PAIRS.index((rep_from, rep_to)))
     for index, rot in enumerate(rots):
         cin, cout = conventions_for(rep_from, rep_to, index)
         values = oracles.values_of(rep_from, rot, cin, degrees)
@@ -175,7 +171,7 @@ def test_pair_hard_set_against_oracle(rep_from, rep_to):
 
 @pytest.mark.parametrize('degrees', [False, True])
 def test_outputs_match_scipy_directly(degrees):
-    rots = random_rotations(5, 200)
+    rots = oracles.random_rotations(200, 5)
     q = rots.as_quat(canonical=True)
     assert np.abs(convert(q, 'quaternion', 'quaternion') - q).max() <= 4e-16
     assert np.abs(convert(q, 'quaternion', 'matrix')
@@ -195,7 +191,7 @@ def test_outputs_match_scipy_directly(degrees):
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('rep_from,rep_to', PAIRS)
 def test_batch_equals_rows(rep_from, rep_to, degrees):
-    rots = random_rotations(100 + PAIRS.index((rep_from, rep_to)), 30)
+    rots = oracles.random_rotations(30, 100 + PAIRS.index((rep_from, rep_to)))
     rots = oracles.scipy().concatenate([rots] + [r for r in hard_rotations()
                                                  if abs(r.as_quat()[3]) > 1e-6])
     cin = 'rzxz' if rep_from == 'euler' else None

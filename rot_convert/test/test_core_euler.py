@@ -22,26 +22,17 @@ locks = samples.lock_angles
 seed = samples.spelling_seed
 
 
-def in_range(out, spelling, degrees=False):
-    assert_in_range('euler', out, spelling, degrees)
-
-
-def principal(spelling, rng, count):
-    """Random angle triples in the principal range."""
-    return samples.principal_euler(spelling, count, rng)
-
-
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('spelling', ALL)
 def test_round_trip_euler_quaternion_euler(spelling, degrees):
     rng = np.random.default_rng(seed(spelling) + degrees)
-    for angles in principal(spelling, rng, 50):
+    for angles in samples.principal_euler(spelling, 50, rng):
         if degrees:
             angles = np.degrees(angles)
         q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling,
                     degrees=degrees)
         back = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
-        in_range(back, spelling, degrees)
+        assert_in_range('euler', back, spelling, degrees)
         assert np.linalg.norm(matrix(back, spelling, degrees)
                               - matrix(angles, spelling, degrees)) <= 1e-12
         # Away from the lock the principal triple is unique, so the angles come back.
@@ -103,7 +94,7 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
                     truth = matrix(angles, spelling)
                     q = Rotation.from_euler(seq, angles).as_quat()
                     out = convert(list(q), 'quaternion', 'euler', to_convention=spelling)
-                    in_range(out, spelling)
+                    assert_in_range('euler', out, spelling)
                     assert out[2] != 0.0 or d == 0.0  # no snapping near the lock
                     err = np.linalg.norm(matrix(out, spelling) - truth)
                     worst = max(worst, err)
@@ -118,7 +109,7 @@ def test_near_gimbal_lock_reproduces_rotation(spelling):
     # with every arctan2 and arctan result moved).
     qs, bs, truths = (np.array(column) for column in zip(*cases, strict=True))
     out = convert(qs, 'quaternion', 'euler', to_convention=spelling)
-    in_range(out, spelling)
+    assert_in_range('euler', out, spelling)
     assert np.abs(out[:, 1] - bs).max() <= 1e-15
     assert np.linalg.norm((matrix(out, spelling) - truths).reshape(-1, 9), axis=1).max() <= 3e-15
 
@@ -137,7 +128,7 @@ def test_exact_gimbal_lock(spelling):
                                   to_convention=spelling)
                 else:
                     out = convert(list(truth.ravel()), 'matrix', 'euler', to_convention=spelling)
-                in_range(out, spelling)
+                assert_in_range('euler', out, spelling)
                 assert out[2] == 0.0, out
                 assert is_gimbal_lock(out, spelling)
                 assert np.linalg.norm(matrix(out, spelling) - truth) <= 4e-15
@@ -193,7 +184,7 @@ def test_single_and_batch_formulas_agree(spelling):
     # Euler -> quaternion and back, as a batch and row by row, at random angles and at and near
     # each lock: the rows agree within the batch-versus-single bound.
     rng = np.random.default_rng(seed(spelling) + 21)
-    angles = np.vstack([principal(spelling, rng, 50), samples.lock_rows(spelling)])
+    angles = np.vstack([samples.principal_euler(spelling, 50, rng), samples.lock_rows(spelling)])
     for degrees in (False, True):
         data = np.degrees(angles) if degrees else angles
         qb = convert(data, 'euler', 'quaternion', from_convention=spelling, degrees=degrees)
@@ -211,7 +202,7 @@ def test_single_and_batch_formulas_agree(spelling):
 def test_second_solution(spelling):
     rng = np.random.default_rng(seed(spelling) + 31)
     proper = samples.is_proper(spelling)
-    for angles in principal(spelling, rng, 10):
+    for angles in samples.principal_euler(spelling, 10, rng):
         other = euler_second_solution(list(angles), spelling)
         assert np.linalg.norm(matrix(other, spelling) - matrix(angles, spelling)) <= 1e-14
         assert -math.pi < other[0] <= math.pi and -math.pi < other[2] <= math.pi

@@ -24,18 +24,14 @@ from rot_convert import (
     transform_to_pose,
     transform_to_rt,
 )
-from rot_convert.testing import samples
+from rot_convert.testing import oracles
 from rot_convert.testing.asserts import canonical
 from rot_convert.testing.oracles import skew
 from scipy.spatial.transform import Rotation, Slerp
 
 
-def rots(seed, count):
-    return Rotation.from_quat(samples.random_quaternions(count, seed))
-
-
 def test_multiply_matches_scipy():
-    a, b = rots(1, 50), rots(2, 50)
+    a, b = oracles.random_rotations(50, 1), oracles.random_rotations(50, 2)
     for ra, rb in zip(a, b, strict=True):
         ours = quaternion_multiply(ra.as_quat(), rb.as_quat())
         assert np.abs(np.array(ours) - (ra * rb).as_quat(canonical=True)).max() <= 1e-15
@@ -50,7 +46,7 @@ def test_multiply_hand_value():
 
 
 def test_inverse():
-    for r in rots(3, 30):
+    for r in oracles.random_rotations(30, 3):
         q = r.as_quat()
         inv = quaternion_inverse(q)
         assert np.abs(np.array(inv) - r.inv().as_quat(canonical=True)).max() <= 2.3e-16
@@ -60,7 +56,7 @@ def test_inverse():
 
 def test_apply():
     rng = np.random.default_rng(4)
-    for r in rots(4, 20):
+    for r in oracles.random_rotations(20, 4):
         v = rng.normal(size=3)
         assert np.allclose(quaternion_apply(r.as_quat(), v), r.apply(v), atol=1e-14)
         many = rng.normal(size=(7, 3))
@@ -77,7 +73,7 @@ def test_apply():
 
 
 def test_slerp():
-    a, b = rots(5, 20), rots(6, 20)
+    a, b = oracles.random_rotations(20, 5), oracles.random_rotations(20, 6)
     for ra, rb in zip(a, b, strict=True):
         qa, qb = ra.as_quat(), rb.as_quat()
         assert quaternion_slerp(qa, qb, 0.0) == pytest.approx(canonical(qa), abs=1e-15)
@@ -96,7 +92,7 @@ def test_slerp():
 
 
 def test_angle_between():
-    a, b = rots(7, 30), rots(8, 30)
+    a, b = oracles.random_rotations(30, 7), oracles.random_rotations(30, 8)
     for ra, rb in zip(a, b, strict=True):
         expected = (ra.inv() * rb).magnitude()
         assert quaternion_angle(ra.as_quat(), rb.as_quat()) == pytest.approx(expected, abs=1e-14)
@@ -109,7 +105,7 @@ def test_angle_between():
 
 def test_nearest_rotation():
     rng = np.random.default_rng(9)
-    for r in rots(9, 20):
+    for r in oracles.random_rotations(20, 9):
         noisy = r.as_matrix() + rng.normal(scale=1e-3, size=(3, 3))
         with pytest.raises(ConversionError, match='not orthonormal'):
             convert(list(noisy.ravel()), 'matrix', 'quaternion')
@@ -133,7 +129,7 @@ def test_nearest_rotation():
 
 def test_transforms():
     rng = np.random.default_rng(10)
-    r1, r2 = rots(10, 2)
+    r1, r2 = oracles.random_rotations(2, 10)
     t1, t2 = rng.normal(size=3), rng.normal(size=3)
     a = transform_from_rt(r1.as_matrix(), t1)
     b = transform_from_pose(t2, r2.as_quat())
@@ -166,7 +162,7 @@ def test_transforms():
 
 
 def test_cayley_3d_is_gibbs():
-    for r in rots(11, 20):
+    for r in oracles.random_rotations(20, 11):
         g = convert(r.as_quat(), 'quaternion', 'rodrigues')
         assert np.allclose(cayley_from_skew(skew(g)), r.as_matrix(), atol=1e-13)
         assert np.allclose(cayley_to_skew(r.as_matrix()), skew(g), rtol=1e-12, atol=1e-13)

@@ -25,10 +25,6 @@ SPELLINGS = st.sampled_from(CONVENTIONS)
 PAIRS = list(itertools.product(REPRESENTATIONS, REPRESENTATIONS))
 
 
-def scipy_matrix(q):
-    return oracles.matrix_of('quaternion', q)
-
-
 def values_for(rep, q, conv, degrees):
     # Input values produced by convert itself from a quaternion; the check below is against
     # scipy's matrix of that quaternion, so any inconsistency between legs shows.
@@ -51,7 +47,7 @@ def test_any_pair_preserves_the_rotation(rep_from, rep_to, q, cin, cout, degrees
         assert rep_to == 'rodrigues'
         return
     m = np.reshape(convert(out, rep_to, 'matrix', from_convention=cout, degrees=degrees), (3, 3))
-    assert np.linalg.norm(m - scipy_matrix(q)) <= 1e-12
+    assert np.linalg.norm(m - oracles.matrix_of('quaternion', q)) <= 1e-12
     assert all(type(v) is float and math.isfinite(v) for v in out)
 
 
@@ -92,6 +88,6 @@ def test_batch_equals_row_by_row(qs, rep, spelling, degrees):
 @given(q=QUATS)
 def test_quaternion_output_is_canonical_unit(q):
     out = convert(list(q), 'quaternion', 'quaternion')
-    assert abs(math.hypot(*out) - 1.0) <= 4.5e-16
-    assert out[3] > 0.0 or (out[3] == 0.0 and [v for v in out[:3] if v != 0.0][0] > 0.0)
-    assert np.allclose(scipy_matrix(out), scipy_matrix(q), atol=1e-15)
+    assert_in_range('quaternion', out, unit_tol=4.5e-16)  # unit, canonical sign
+    assert np.allclose(oracles.matrix_of('quaternion', out), oracles.matrix_of('quaternion', q),
+                       atol=1e-15)

@@ -39,6 +39,13 @@ def transformations():
     return importlib.import_module('transformations')
 
 
+def random_rotations(count, seed):
+    """Return `count` seeded random rotations (uniform) as one scipy Rotation."""
+    from rot_convert.testing.samples import random_quaternions
+
+    return scipy().from_quat(random_quaternions(count, seed))
+
+
 def tf_spelling(spelling):
     """
     Return the transforms3d spelling (``sxyz``, ``rzyx``) of any accepted spelling.
