@@ -25,6 +25,11 @@ from rot_convert.testing.processes import (  # noqa: F401 - fixtures, found by p
     start_node,
     start_process,
 )
+from rot_convert.testing.vmath import (  # noqa: F401 - fixtures, found by pytest by name
+    perturbed_vmath,
+    vmath_session,
+    vmath_test_seed,
+)
 
 processes.isolate_ros_environment()
 

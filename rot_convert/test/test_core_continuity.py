@@ -21,6 +21,7 @@ from rot_convert import (
     convert,
     parse_convention,
 )
+from rot_convert.testing import oracles
 from scipy.spatial.transform import Rotation
 from transforms3d.euler import euler2mat
 
@@ -29,32 +30,12 @@ TRANSFORMS3D = tuple(c for c in CONVENTIONS if len(c) == 4)  # sxyz ... rzyz
 SCIPY = tuple(c for c in CONVENTIONS if len(c) == 3 and c not in ('rpy', 'ypr'))
 
 
-def oracle(rows, representation, convention='sxyz', degrees=False):
-    """Return scipy's rotation matrices (N, 3, 3) of rows in any representation (any range)."""
-    rows = np.asarray(rows, dtype=float)
-    if representation == 'quaternion':
-        return Rotation.from_quat(rows).as_matrix()
-    if representation == 'euler':
-        return Rotation.from_euler(parse_convention(convention).scipy, rows,
-                                   degrees=degrees).as_matrix()
-    if representation == 'rotation_vector':
-        return Rotation.from_rotvec(rows, degrees=degrees).as_matrix()
-    if representation == 'mrp':
-        return Rotation.from_mrp(rows).as_matrix()
-    if representation == 'axis_angle':
-        axis = rows[:, :3] / np.linalg.norm(rows[:, :3], axis=1)[:, None]
-        return Rotation.from_rotvec(axis * rows[:, 3:], degrees=degrees).as_matrix()
-    if representation == 'rodrigues':
-        return Rotation.from_mrp(rows / (1.0 + np.sqrt(1.0 + (rows ** 2).sum(axis=1)))[:, None]
-                                 ).as_matrix()
-    return rows.reshape(-1, 3, 3)
-
-
 def assert_same_rotations(out, rows, representation, convention='sxyz', degrees=False):
     """Assert row i of ``out`` is the rotation of row i of ``rows`` (scipy matrices, 1e-12)."""
     assert np.shape(out) == np.shape(rows)
-    diff = np.abs(oracle(out, representation, convention, degrees)
-                  - oracle(rows, representation, convention, degrees)).max(axis=(1, 2))
+    got = oracles.matrix_of(representation, np.atleast_2d(out), convention, degrees)
+    want = oracles.matrix_of(representation, np.atleast_2d(rows), convention, degrees)
+    diff = np.abs(got - want).max(axis=(1, 2))
     assert diff.max() <= SAME, 'row %d differs by %g' % (int(diff.argmax()), diff.max())
 
 

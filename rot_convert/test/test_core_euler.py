@@ -7,71 +7,40 @@ import re
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 import rot_convert
 from rot_convert import (
-    GIMBAL_LOCK_TOLERANCE,
     ConversionError,
     convert,
     euler_second_solution,
+    GIMBAL_LOCK_TOLERANCE,
     is_gimbal_lock,
     parse_convention,
 )
 from rot_convert.core import euler as euler_module
 from rot_convert.core import euler_generated, euler_generator
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
+from scipy.spatial.transform import Rotation
 
-SEQUENCES = ['xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
-             'xyx', 'xzx', 'yxy', 'yzy', 'zxz', 'zyz']
-ALL = [p + s for s in SEQUENCES for p in 'sr']
-DISTANCES = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12]
-
-
-def matrix(angles, spelling, degrees=False):
-    return Rotation.from_euler(parse_convention(spelling).scipy, angles,
-                               degrees=degrees).as_matrix()
-
-
-def locks(spelling):
-    return [0.0, math.pi] if parse_convention(spelling).proper else [math.pi / 2, -math.pi / 2]
-
-
-def in_range(out, spelling, degrees=False):
-    half = 180.0 if degrees else math.pi
-    assert -half < out[0] <= half
-    assert -half < out[2] <= half
-    if parse_convention(spelling).proper:
-        assert 0.0 <= out[1] <= half
-    else:
-        assert -half / 2 <= out[1] <= half / 2
-
-
-def principal(spelling, rng, count):
-    """Random angle triples in the principal range."""
-    a = rng.uniform(-math.pi, math.pi, count)
-    c = rng.uniform(-math.pi, math.pi, count)
-    if parse_convention(spelling).proper:
-        b = rng.uniform(0.0, math.pi, count)
-    else:
-        b = rng.uniform(-math.pi / 2, math.pi / 2, count)
-    return np.stack([a, b, c], axis=1)
-
-
-def seed(spelling):
-    return sum(map(ord, spelling))
+ALL = samples.TF_SPELLINGS
+DISTANCES = samples.LOCK_DISTANCES
+matrix = oracles.euler_matrix
+locks = samples.lock_angles
+seed = samples.spelling_seed
 
 
 @pytest.mark.parametrize('degrees', [False, True])
 @pytest.mark.parametrize('spelling', ALL)
 def test_round_trip_euler_quaternion_euler(spelling, degrees):
     rng = np.random.default_rng(seed(spelling) + degrees)
-    for angles in principal(spelling, rng, 50):
+    for angles in samples.principal_euler(spelling, 50, rng):
         if degrees:
             angles = np.degrees(angles)
         q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling,
                     degrees=degrees)
         back = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
-        in_range(back, spelling, degrees)
+        assert_in_range('euler', back, spelling, degrees)
         assert np.linalg.norm(matrix(back, spelling, degrees)
                               - matrix(angles, spelling, degrees)) <= 1e-12
         # Away from the lock the principal triple is unique, so the angles come back.
@@ -83,9 +52,9 @@ def test_round_trip_euler_quaternion_euler(spelling, degrees):
 def test_agrees_with_scipy_away_from_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 11)
     rots = Rotation.random(300, random_state=rng)
-    conv = parse_convention(spelling)
+    seq = oracles.scipy_sequence(spelling)
     ours = convert(rots.as_quat(), 'quaternion', 'euler', to_convention=spelling)
-    theirs = rots.as_euler(conv.scipy)
+    theirs = rots.as_euler(seq)
     dist = np.min([np.abs(ours[:, 1] - lock) for lock in locks(spelling)], axis=0)
     far = dist >= 1e-6
     diff = np.abs(ours - theirs)
@@ -97,7 +66,7 @@ def test_agrees_with_scipy_away_from_lock(spelling):
 def test_agrees_with_scipy_near_lock(spelling):
     # 1e-6 .. 1e-3 rad from the lock: still well defined, scipy and we must agree to 1e-9 rad.
     rng = np.random.default_rng(seed(spelling) + 13)
-    conv = parse_convention(spelling)
+    seq = oracles.scipy_sequence(spelling)
     rows = []
     for lock in locks(spelling):
         for d in (1e-3, 1e-4, 1e-5, 1e-6):
@@ -105,9 +74,9 @@ def test_agrees_with_scipy_near_lock(spelling):
             for a, c in rng.uniform(-3.0, 3.0, (5, 2)):
                 rows.append([a, b, c])
     rows = np.array(rows)
-    q = Rotation.from_euler(conv.scipy, rows).as_quat()
+    q = Rotation.from_euler(seq, rows).as_quat()
     ours = convert(q, 'quaternion', 'euler', to_convention=spelling)
-    theirs = Rotation.from_quat(q).as_euler(conv.scipy)
+    theirs = Rotation.from_quat(q).as_euler(seq)
     diff = np.abs(ours - theirs)
     diff = np.minimum(diff, 2 * math.pi - diff)
     assert diff.max() <= 1e-9
@@ -117,35 +86,46 @@ def test_agrees_with_scipy_near_lock(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_near_gimbal_lock_reproduces_rotation(spelling):
     rng = np.random.default_rng(seed(spelling) + 3)
-    conv = parse_convention(spelling)
+    seq, proper = oracles.scipy_sequence(spelling), samples.is_proper(spelling)
     worst = 0.0
+    cases = []
     for lock in locks(spelling):
         for d in DISTANCES:
             for side in (-1.0, 1.0):
                 b = lock + side * d
-                if conv.proper and not 0.0 <= b <= math.pi:
+                if proper and not 0.0 <= b <= math.pi:
                     continue
-                if not conv.proper and abs(b) > math.pi / 2:
+                if not proper and abs(b) > math.pi / 2:
                     continue
                 for a, c in rng.uniform(-math.pi, math.pi, (4, 2)):
                     angles = [a, b, c]
                     truth = matrix(angles, spelling)
-                    q = Rotation.from_euler(conv.scipy, angles).as_quat()
+                    q = Rotation.from_euler(seq, angles).as_quat()
                     out = convert(list(q), 'quaternion', 'euler', to_convention=spelling)
-                    in_range(out, spelling)
+                    assert_in_range('euler', out, spelling)
                     assert out[2] != 0.0 or d == 0.0  # no snapping near the lock
                     err = np.linalg.norm(matrix(out, spelling) - truth)
                     worst = max(worst, err)
                     assert abs(out[1] - b) <= 1e-15
                     if d != GIMBAL_LOCK_TOLERANCE:  # the boundary itself is rounding's call
                         assert is_gimbal_lock(out, spelling) == (d < GIMBAL_LOCK_TOLERANCE)
+                    cases.append((q, b, truth))
     assert worst <= 2e-15
+    # The array path on the same rotations: the same middle angle, and the single path's matrix
+    # error plus what numpy's arctan2 may add (one ulp on an angle near pi moves the matrix by
+    # about 5e-16; measured under the perturbed-vmath mode: 2.3e-15 at the default share, 2.75e-15
+    # with every arctan2 and arctan result moved).
+    qs, bs, truths = (np.array(column) for column in zip(*cases, strict=True))
+    out = convert(qs, 'quaternion', 'euler', to_convention=spelling)
+    assert_in_range('euler', out, spelling)
+    assert np.abs(out[:, 1] - bs).max() <= 1e-15
+    assert np.linalg.norm((matrix(out, spelling) - truths).reshape(-1, 9), axis=1).max() <= 3e-15
 
 
 @pytest.mark.parametrize('spelling', ALL)
 def test_exact_gimbal_lock(spelling):
     rng = np.random.default_rng(seed(spelling) + 5)
-    conv = parse_convention(spelling)
+    seq = oracles.scipy_sequence(spelling)
     for lock in locks(spelling):
         for a, c in rng.uniform(-math.pi, math.pi, (10, 2)):
             angles = [a, lock, c]
@@ -156,13 +136,13 @@ def test_exact_gimbal_lock(spelling):
                                   to_convention=spelling)
                 else:
                     out = convert(list(truth.ravel()), 'matrix', 'euler', to_convention=spelling)
-                in_range(out, spelling)
+                assert_in_range('euler', out, spelling)
                 assert out[2] == 0.0, out
                 assert is_gimbal_lock(out, spelling)
                 assert np.linalg.norm(matrix(out, spelling) - truth) <= 4e-15
                 # scipy makes the same choice (third angle 0), so the first angle agrees.
                 with pytest.warns(UserWarning):
-                    theirs = Rotation.from_matrix(truth).as_euler(conv.scipy)
+                    theirs = Rotation.from_matrix(truth).as_euler(seq)
                 d = abs(out[0] - theirs[0])
                 assert min(d, 2 * math.pi - d) <= 1e-12
 
@@ -170,10 +150,10 @@ def test_exact_gimbal_lock(spelling):
 @pytest.mark.parametrize('spelling', ALL)
 def test_tiny_angles(spelling):
     rng = np.random.default_rng(seed(spelling) + 9)
-    conv = parse_convention(spelling)
+    proper = samples.is_proper(spelling)
     for scale in (1e-9, 1e-12, 1e-15):
         for angles in rng.uniform(-scale, scale, (5, 3)):
-            if conv.proper:
+            if proper:
                 angles[1] = abs(angles[1]) + math.pi / 3
             q = convert(list(angles), 'euler', 'quaternion', from_convention=spelling)
             out = convert(q, 'quaternion', 'euler', to_convention=spelling)
@@ -207,46 +187,34 @@ def test_minus_pi_folds_to_plus_pi():
         assert (out[:, 0::2] > -180.0).all()
 
 
-def _rows_close(batch, single, half=None):
-    """Batch vs single within 4 ulp of each row's largest component (issue 11's contract)."""
-    batch, single = np.atleast_2d(batch), np.atleast_2d(np.asarray(single, dtype=float))
-    diff = np.abs(batch - single)
-    if half is not None:  # +-pi (or +-180) wrap is the same angle
-        diff = np.minimum(diff, np.abs(diff - 2 * half))
-    scale = np.maximum(1.0, np.abs(single).max(axis=1, keepdims=True))
-    return bool(np.all(diff <= 4 * np.spacing(scale)))
-
-
 @pytest.mark.parametrize('spelling', ALL)
 def test_single_and_batch_formulas_agree(spelling):
+    # Euler -> quaternion and back, as a batch and row by row, at random angles and at and near
+    # each lock: the rows agree within the batch-versus-single bound.
     rng = np.random.default_rng(seed(spelling) + 21)
-    conv = parse_convention(spelling)
-    angles = principal(spelling, rng, 50)
-    lock_rows = []
-    for lock in locks(spelling):
-        for d in [0.0] + DISTANCES:
-            lock_rows.append([0.4, lock + (d if lock <= 0 or conv.proper and lock == 0 else -d),
-                              -1.1])
-    angles = np.vstack([angles, lock_rows])
+    angles = np.vstack([samples.principal_euler(spelling, 50, rng), samples.lock_rows(spelling)])
     for degrees in (False, True):
         data = np.degrees(angles) if degrees else angles
-        qb = euler_module.to_unit_quaternion_rows(data, conv, degrees)
-        qs = np.array([euler_module.to_unit_quaternion(r.tolist(), conv, degrees) for r in data])
-        assert _rows_close(qb, qs)
-        eb = euler_module.from_unit_quaternion_rows(qs, conv, degrees)
-        es = np.array([euler_module.from_unit_quaternion(tuple(q), conv, degrees) for q in qs])
-        assert _rows_close(eb, es, 180.0 if degrees else math.pi)
+        qb = convert(data, 'euler', 'quaternion', from_convention=spelling, degrees=degrees)
+        qs = [convert(list(r), 'euler', 'quaternion', from_convention=spelling,
+                      degrees=degrees) for r in data]
+        assert_rows_match_single(qb, qs, 'quaternion')
+        eb = convert(np.array(qs), 'quaternion', 'euler', to_convention=spelling,
+                     degrees=degrees)
+        es = [convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+              for q in qs]
+        assert_rows_match_single(eb, es, 'euler', degrees)
 
 
 @pytest.mark.parametrize('spelling', ALL)
 def test_second_solution(spelling):
     rng = np.random.default_rng(seed(spelling) + 31)
-    conv = parse_convention(spelling)
-    for angles in principal(spelling, rng, 10):
+    proper = samples.is_proper(spelling)
+    for angles in samples.principal_euler(spelling, 10, rng):
         other = euler_second_solution(list(angles), spelling)
         assert np.linalg.norm(matrix(other, spelling) - matrix(angles, spelling)) <= 1e-14
         assert -math.pi < other[0] <= math.pi and -math.pi < other[2] <= math.pi
-        if conv.proper:
+        if proper:
             assert other[1] == -angles[1]
         else:
             assert other[1] == pytest.approx(math.pi - angles[1])
@@ -423,7 +391,7 @@ def test_snapped_band_reproduces_the_rotation(spelling):
     for row, q, ref in zip(batch, qs, truth, strict=True):
         single = convert(q.tolist(), 'quaternion', 'euler', to_convention=spelling)
         for angles in (single, row):
-            in_range(angles, spelling)
+            assert_in_range('euler', angles, spelling)
             assert np.linalg.norm(_matrix_math(angles, spelling) - ref) <= 4e-15, (q, angles)
 
 

@@ -7,26 +7,22 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from rot_convert import (
     CONVENTIONS,
-    REPRESENTATIONS,
     ConversionError,
     convert,
-    parse_convention,
+    REPRESENTATIONS,
     to_quaternion,
 )
+from rot_convert.testing import oracles
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 
 UNIT = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False)
 QUATS = st.tuples(UNIT, UNIT, UNIT, UNIT).filter(lambda q: math.hypot(*q) > 1e-3)
 ANGLE = st.floats(min_value=-4 * math.pi, max_value=4 * math.pi, allow_nan=False)
 SPELLINGS = st.sampled_from(CONVENTIONS)
 PAIRS = list(itertools.product(REPRESENTATIONS, REPRESENTATIONS))
-
-
-def scipy_matrix(q):
-    return Rotation.from_quat(q).as_matrix()
 
 
 def values_for(rep, q, conv, degrees):
@@ -51,41 +47,24 @@ def test_any_pair_preserves_the_rotation(rep_from, rep_to, q, cin, cout, degrees
         assert rep_to == 'rodrigues'
         return
     m = np.reshape(convert(out, rep_to, 'matrix', from_convention=cout, degrees=degrees), (3, 3))
-    assert np.linalg.norm(m - scipy_matrix(q)) <= 1e-12
+    assert np.linalg.norm(m - oracles.matrix_of('quaternion', q)) <= 1e-12
     assert all(type(v) is float and math.isfinite(v) for v in out)
 
 
 @settings(max_examples=300)
 @given(a=ANGLE, b=ANGLE, c=ANGLE, spelling=SPELLINGS, degrees=st.booleans())
 def test_euler_round_trip_every_convention(a, b, c, spelling, degrees):
-    conv = parse_convention(spelling)
     angles = [math.degrees(v) for v in (a, b, c)] if degrees else [a, b, c]
     q = to_quaternion(angles, 'euler', convention=spelling, degrees=degrees)
     back = convert(list(q), 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
-    truth = Rotation.from_euler(conv.scipy, angles, degrees=degrees).as_matrix()
-    got = Rotation.from_euler(conv.scipy, back, degrees=degrees).as_matrix()
+    truth = oracles.euler_matrix(angles, spelling, degrees)
+    got = oracles.euler_matrix(back, spelling, degrees)
     assert np.linalg.norm(got - truth) <= 1e-12
-    half = 180.0 if degrees else math.pi
-    assert -half < back[0] <= half and -half < back[2] <= half
-    if conv.proper:
-        assert 0.0 <= back[1] <= half
-    else:
-        assert -half / 2 <= back[1] <= half / 2
+    assert_in_range('euler', back, spelling, degrees)
     again = convert(back, 'euler', 'euler', from_convention=spelling, to_convention=spelling,
                     degrees=degrees)
     assert np.allclose(again, back, rtol=0, atol=1e-12 * (57.3 if degrees else 1.0)) or \
-        np.linalg.norm(Rotation.from_euler(conv.scipy, again, degrees=degrees).as_matrix()
-                       - truth) <= 1e-12
-
-
-def _rows_close(batch, single, half=None):
-    """Batch vs single within 4 ulp of each row's largest component (issue 11's contract)."""
-    batch, single = np.atleast_2d(batch), np.atleast_2d(np.asarray(single, dtype=float))
-    diff = np.abs(batch - single)
-    if half is not None:  # +-pi (or +-180) wrap is the same angle
-        diff = np.minimum(diff, np.abs(diff - 2 * half))
-    scale = np.maximum(1.0, np.abs(single).max(axis=1, keepdims=True))
-    return bool(np.all(diff <= 4 * np.spacing(scale)))
+        np.linalg.norm(oracles.euler_matrix(again, spelling, degrees) - truth) <= 1e-12
 
 
 @settings(max_examples=100)
@@ -98,17 +77,17 @@ def test_batch_equals_row_by_row(qs, rep, spelling, degrees):
         return
     rows = [convert(list(q), 'quaternion', rep, to_convention=spelling, degrees=degrees)
             for q in qs]
-    assert _rows_close(batch, rows, None if rep != 'euler' else 180.0 if degrees else math.pi)
+    assert_rows_match_single(batch, rows, rep, degrees)
     back = convert(batch, rep, 'quaternion', from_convention=spelling, degrees=degrees)
-    rows_back = [convert(list(r), rep, 'quaternion', from_convention=spelling, degrees=degrees)
-                 for r in rows]
-    assert _rows_close(back, rows_back)
+    rows_back = [convert(r, rep, 'quaternion', from_convention=spelling, degrees=degrees)
+                 for r in batch.tolist()]
+    assert_rows_match_single(back, rows_back, 'quaternion')
 
 
 @settings(max_examples=200)
 @given(q=QUATS)
 def test_quaternion_output_is_canonical_unit(q):
     out = convert(list(q), 'quaternion', 'quaternion')
-    assert abs(math.hypot(*out) - 1.0) <= 4.5e-16
-    assert out[3] > 0.0 or (out[3] == 0.0 and [v for v in out[:3] if v != 0.0][0] > 0.0)
-    assert np.allclose(scipy_matrix(out), scipy_matrix(q), atol=1e-15)
+    assert_in_range('quaternion', out, unit_tol=4.5e-16)  # unit, canonical sign
+    assert np.allclose(oracles.matrix_of('quaternion', out), oracles.matrix_of('quaternion', q),
+                       atol=1e-15)
