@@ -39,7 +39,7 @@ import re
 import sys
 
 import rot_convert
-from rot_convert import CONVENTIONS, REPRESENTATIONS, ConversionError, convert, parse_convention
+from rot_convert import CONVENTIONS, ConversionError, convert, parse_convention, REPRESENTATIONS
 
 #: Exit code for bad input or usage, as argparse uses for usage errors.
 EXIT_BAD_INPUT = 2
@@ -257,7 +257,7 @@ def _check_names(args):
     for name in (args.from_repr, args.to_repr):
         if name not in REPRESENTATIONS:
             raise _UsageError('unknown representation %r; accepted: %s'
-                         % (name, ', '.join(REPRESENTATIONS)))
+                              % (name, ', '.join(REPRESENTATIONS)))
     for option, repr_name, value in (('--from-convention', args.from_repr, args.from_convention),
                                      ('--to-convention', args.to_repr, args.to_convention)):
         if value is None:
@@ -265,8 +265,8 @@ def _check_names(args):
         parse_convention(value)  # raises ConversionError with the accepted spellings
         if repr_name != 'euler':
             raise _UsageError('%s applies only when the %s representation is euler, not %s'
-                         % (option, 'input' if option.startswith('--from') else 'output',
-                            repr_name))
+                              % (option, 'input' if option.startswith('--from') else 'output',
+                                 repr_name))
 
 
 def _read_lines(stream):
@@ -388,4 +388,3 @@ def main(argv=None):
 
 if __name__ == '__main__':
     sys.exit(main())
-

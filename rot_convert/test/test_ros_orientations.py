@@ -3,8 +3,6 @@
 from geometry_msgs.msg import Pose, PoseArray, PoseWithCovarianceStamped, TransformStamped
 from nav_msgs.msg import Odometry
 import pytest
-from sensor_msgs.msg import Imu
-
 from rot_convert.orientations import (
     message_class,
     orientation_problem,
@@ -12,6 +10,7 @@ from rot_convert.orientations import (
     rclpy_fields_of,
     read_quaternions,
 )
+from sensor_msgs.msg import Imu
 
 
 @pytest.mark.parametrize('type_name, expected', [
