@@ -143,8 +143,8 @@ class Target:
         d = self.driver
         if not d.spin_until(lambda: self.pub.get_subscription_count() >= 1 and all(
                 s.get_publisher_count() >= 1 for s in self.subs), timeout):
-            raise RuntimeError('%s: no match on its topics\n%s' % (self.label,
-                                                                    self.child.output()))
+            raise RuntimeError('%s: no match on its topics\n%s'
+                               % (self.label, self.child.output()))
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             self.new_phase()
@@ -315,6 +315,8 @@ class Target:
 
 
 class Driver:
+    """The benchmark's own rclpy node and executor, in a private context."""
+
     def __init__(self):
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
@@ -338,8 +340,8 @@ class Driver:
 
         def look():
             if not child.running():
-                raise RuntimeError('process exited (%s)\n%s' % (child.proc.returncode,
-                                                                 child.output()))
+                raise RuntimeError('process exited (%s)\n%s'
+                                   % (child.proc.returncode, child.output()))
             for name, types in self.node.get_topic_names_and_types():
                 if name in topics and self.node.count_publishers(name) > 0:
                     found[name] = types[0]
@@ -582,8 +584,8 @@ def _compare_executors(rows):
         a, b = by.get(('single', outputs)), by.get(('events', outputs))
         if not (a and b):
             continue
-        for key, what, _unit in (('latency_median_us', 'latency median', 'us'),
-                                ('max_rate_hz', 'max lossless rate', 'msg/s')):
+        for key, what in (('latency_median_us', 'latency median'),
+                          ('max_rate_hz', 'max lossless rate')):
             node_ratio = b['node'][key] / a['node'][key]
             relay_ratio = b['relay'][key] / a['relay'][key]
             entry = {'what': 'events/single %s [%s]' % (what, outputs), 'unit': 'ratio',

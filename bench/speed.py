@@ -280,6 +280,12 @@ def _met(ok):
     return '-' if ok is None else ('MET' if ok else 'MISSED')
 
 
+def _row(section, what, unit, values, ratio='-', target='-', met=None):
+    """Return one table row (a dict, also stored in the JSON)."""
+    return {'section': section, 'what': what, 'unit': unit, 'values': values, 'ratio': ratio,
+            'target': target, 'met': met}
+
+
 def table_rows(results):
     """Every result as one uniform table row (also stored in the JSON)."""
     rows = []
@@ -288,12 +294,12 @@ def table_rows(results):
         rc = us['rot_convert']
         speedup = us['scipy'] / rc
         vals = {lib: us.get(lib, 'n/a') for lib in ('rot_convert',) + REFERENCES}
-        rows.append(dict(section='1 single', what=r['case'], unit='us/call', values=vals,
+        rows.append(_row(section='1 single', what=r['case'], unit='us/call', values=vals,
                          ratio='scipy/rc %sx' % _fmt(speedup), target='>= 10x vs scipy',
                          met=speedup >= SINGLE_VS_SCIPY))
         if r['case'].startswith('quaternion -> euler'):
             rel = rc / us['transformations']
-            rows.append(dict(section='1 single', what=r['case'], unit='us/call', values={},
+            rows.append(_row(section='1 single', what=r['case'], unit='us/call', values={},
                              ratio='rc/transformations %sx' % _fmt(rel),
                              target='<= 1.2x transformations',
                              met=rel <= SINGLE_VS_TRANSFORMATIONS))
@@ -301,7 +307,7 @@ def table_rows(results):
         ns = r['ns_per_rotation']
         speedup = ns['scipy'] / ns['rot_convert']
         is_top = r['n'] == max(x['n'] for x in results['arrays'])
-        rows.append(dict(section='2 arrays', what='%s  N=%s' % (r['case'], _count(r['n'])),
+        rows.append(_row(section='2 arrays', what='%s  N=%s' % (r['case'], _count(r['n'])),
                          unit='ns/rot', values={'rot_convert': ns['rot_convert'],
                                                 'scipy': ns['scipy']},
                          ratio='scipy/rc %sx' % _fmt(speedup),
@@ -318,7 +324,7 @@ def table_rows(results):
                            ('latency_p99_us', 'latency p99')):
             ratio = node[key] / relay[key]
             gate = gated and key == 'latency_median_us'
-            rows.append(dict(section='3 node', what='%s %s' % (label, tag), unit='us',
+            rows.append(_row(section='3 node', what='%s %s' % (label, tag), unit='us',
                              values={'rot_convert': node[key], 'relay': relay[key]},
                              ratio='node/relay %sx' % _fmt(ratio),
                              target='<= 1.1x relay' if gate else '-',
@@ -327,39 +333,39 @@ def table_rows(results):
         note = ''
         if node.get('driver_limited') or relay.get('driver_limited'):
             note = ' (driver-limited)'
-        rows.append(dict(section='3 node', what='max lossless rate %s%s' % (tag, note),
+        rows.append(_row(section='3 node', what='max lossless rate %s%s' % (tag, note),
                          unit='msg/s', values={'rot_convert': node['max_rate_hz'],
                                                'relay': relay['max_rate_hz']},
                          ratio='node/relay %sx' % _fmt(ratio),
                          target='>= 0.9x relay' if gated else '-',
                          met=(ratio >= RATE_VS_RELAY) if gated else None))
     for r in results.get('executors', []):
-        rows.append(dict(section='3 node', what=r['what'], unit=r['unit'],
+        rows.append(_row(section='3 node', what=r['what'], unit=r['unit'],
                          values={'rot_convert': r.get('node'), 'relay': r.get('relay')},
                          ratio=r['ratio'], target='-', met=None))
     rej = results.get('rejection')
     if rej:
         tag = '[%s] %s msgs at %s Hz' % (rej['executor'], _count(rej['messages_per_kind']),
                                          _fmt(rej['rate_hz']))
-        rows.append(dict(section='3 node', what='node CPU/msg, good QuaternionStamped -> 5 '
+        rows.append(_row(section='3 node', what='node CPU/msg, good QuaternionStamped -> 5 '
                          'outputs %s' % tag, unit='us', values={'rot_convert': rej['good_cpu_us']},
                          ratio='-', target='-', met=None))
         ratio = rej['nan_cpu_us'] / rej['good_cpu_us'] if rej['good_cpu_us'] > 0 else math.inf
-        rows.append(dict(section='3 node', what='node CPU/msg, NaN QuaternionStamped rejected %s'
+        rows.append(_row(section='3 node', what='node CPU/msg, NaN QuaternionStamped rejected %s'
                          % tag, unit='us', values={'rot_convert': rej['nan_cpu_us']},
                          ratio='rejected/good %sx' % _fmt(ratio), target='<= 1x good',
                          met=ratio <= REJECTED_VS_GOOD))
     mem = results.get('memory')
     if mem:
         n = _count(mem['messages'])
-        rows.append(dict(section='4 memory', what='node RSS at start [%s]' % mem['outputs'],
+        rows.append(_row(section='4 memory', what='node RSS at start [%s]' % mem['outputs'],
                          unit='MB', values={'rot_convert': mem['rss_start_mb']}, ratio='-',
                          target='-', met=None))
-        rows.append(dict(section='4 memory', what='node RSS after %s msgs' % n, unit='MB',
+        rows.append(_row(section='4 memory', what='node RSS after %s msgs' % n, unit='MB',
                          values={'rot_convert': mem['rss_end_mb']}, ratio='-', target='-',
                          met=None))
         growth = mem['rss_end_mb'] - mem['rss_start_mb']
-        rows.append(dict(section='4 memory', what='RSS growth over %s msgs (after 1k: %s)'
+        rows.append(_row(section='4 memory', what='RSS growth over %s msgs (after 1k: %s)'
                          % (n, _fmt(mem['rss_end_mb'] - mem['rss_warm_mb'])), unit='MB',
                          values={'rot_convert': growth}, ratio='-', target='< 5 MB',
                          met=growth < MEMORY_GROWTH_MB))

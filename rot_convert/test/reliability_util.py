@@ -19,7 +19,7 @@ def _flat(values):
 
 
 def check_quaternion(q, what='quaternion'):
-    """Unit quaternion (x, y, z, w) with w >= 0, all finite."""
+    """Assert q is a finite unit quaternion (x, y, z, w) with w >= 0."""
     q = _flat(q)
     assert len(q) == 4, '%s: %d values' % (what, len(q))
     assert all(math.isfinite(v) for v in q), '%s not finite: %r' % (what, q)
@@ -82,7 +82,7 @@ def check_result(rep, values, proper=False, degrees=False):
 
 
 def quaternions_close(p, q, tol=1e-9):
-    """Same rotation: q or -q."""
+    """Return whether p and q are the same rotation (q or -q) to `tol` per component."""
     p, q = _flat(p), _flat(q)
     d1 = max(abs(a - b) for a, b in zip(p, q, strict=True))
     d2 = max(abs(a + b) for a, b in zip(p, q, strict=True))

@@ -29,7 +29,7 @@ def demo_cmd(*args):
 
 
 def parsed(output):
-    """(inputs rpy, unit, convention, euler, quaternion, rotvec) arrays from the printed lines."""
+    """Return (rows, rpy, units, conventions, euler, quaternion, rotvec) of the printed lines."""
     rows = LINE.findall(output)
     rpy = np.array([[float(v) for v in r[1:4]] for r in rows])
     euler = np.array([[float(v) for v in r[6:9]] for r in rows])

@@ -17,9 +17,9 @@ import ast
 import re
 
 import pytest
+from rot_convert.testing.processes import package_file, repository_root
 import yaml
 
-from rot_convert.testing.processes import package_file, repository_root
 
 pytestmark = pytest.mark.ros  # imports the node's modules (rclpy, message packages)
 

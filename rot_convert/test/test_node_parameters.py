@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
+from rot_convert.testing.ros_messages import stamp, with_stamp
 from scipy.spatial.transform import Rotation
 
-from rot_convert.testing.ros_messages import stamp, with_stamp
 
 pytestmark = pytest.mark.ros
 
@@ -38,7 +38,7 @@ class Params:
         for client in (self.set_client, self.get_client, self.describe_client):
             ros.wait_for_service(client, process)
 
-    def set(self, name, value):
+    def set_value(self, name, value):
         request = SetParameters.Request(parameters=[Parameter(name=name, value=value)])
         response = self.ros.call(self.set_client, request)
         assert response is not None
@@ -78,8 +78,8 @@ def quaternion_in(module_ros, node):
 @pytest.fixture(autouse=True)
 def restore_defaults(params):
     yield
-    params.set('euler_convention', string_value('sxyz'))
-    params.set('degrees', bool_value(False))
+    params.set_value('euler_convention', string_value('sxyz'))
+    params.set_value('degrees', bool_value(False))
 
 
 def euler_of(ros, publisher, received, rotation=ROTATION):
@@ -112,7 +112,7 @@ def test_descriptors_describe_every_parameter_and_mark_inputs_outputs_read_only(
                                                 ('szxz', 'zxz'), ('XYX', 'XYX')])
 def test_valid_convention_applies_from_the_next_message(module_ros, params, quaternion_in,
                                                         euler_out, spelling, scipy_seq):
-    result = params.set('euler_convention', string_value(spelling))
+    result = params.set_value('euler_convention', string_value(spelling))
     assert result.successful, result.reason
     assert params.get('euler_convention').string_value == spelling
     np.testing.assert_allclose(euler_of(module_ros, quaternion_in, euler_out),
@@ -120,7 +120,7 @@ def test_valid_convention_applies_from_the_next_message(module_ros, params, quat
 
 
 def test_degrees_applies_from_the_next_message(module_ros, params, quaternion_in, euler_out):
-    assert params.set('degrees', bool_value(True)).successful
+    assert params.set_value('degrees', bool_value(True)).successful
     np.testing.assert_allclose(euler_of(module_ros, quaternion_in, euler_out),
                                ROTATION.as_euler('xyz', degrees=True), atol=1e-7)
 
@@ -137,9 +137,9 @@ def test_degrees_applies_from_the_next_message(module_ros, params, quaternion_in
 ])
 def test_invalid_value_is_rejected_old_value_stays_node_keeps_converting(
         module_ros, params, quaternion_in, euler_out, node, name, value, reason):
-    assert params.set('euler_convention', string_value('rzyx')).successful
+    assert params.set_value('euler_convention', string_value('rzyx')).successful
     before = params.get(name)
-    result = params.set(name, value)
+    result = params.set_value(name, value)
     assert not result.successful
     assert reason in result.reason
     assert params.get(name) == before

@@ -11,12 +11,11 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from scipy.spatial.transform import Rotation
-from sensor_msgs.msg import Imu
-
 from rot_convert.testing.processes import package_file, process_env
 from rot_convert.testing.ros_messages import stamp, with_stamp
 from rot_convert_interfaces.srv import ConvertRotation
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import Imu
 
 pytestmark = pytest.mark.ros
 
@@ -203,8 +202,8 @@ def test_proper_euler_convention_in_degrees_on_the_topics(ros, start_node):
     msg = Vector3Stamped()
     msg.vector.x, msg.vector.y, msg.vector.z = angles
     sec = stamp(msg, 'zxz_frame')
-    assert ros.publish_until(publisher, msg,
-                         lambda: all(with_stamp(r, sec) for r in outs.values())), node.output()
+    assert ros.publish_until(
+        publisher, msg, lambda: all(with_stamp(r, sec) for r in outs.values())), node.output()
     got = {name: with_stamp(r, sec)[0] for name, r in outs.items()}
     q = got['quaternion'].quaternion
     want_q = rotation.as_quat()

@@ -11,11 +11,11 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
+from rot_convert.ros.topics import INPUTS, OUTPUTS
+from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
-from rot_convert.ros.topics import INPUTS, OUTPUTS
-from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
 
 pytestmark = pytest.mark.ros
 
@@ -52,7 +52,7 @@ def set_vector(field, v):
 
 
 def make_input(name, rotation, position=(0.0, 0.0, 0.0), quaternion=None):
-    """An input message of topic `name` holding `rotation` (or a raw quaternion)."""
+    """Return an input message of topic `name` holding `rotation` (or a raw quaternion)."""
     q = rotation.as_quat() if quaternion is None else quaternion
     msg = INPUT_TYPES[name]()
     if name == 'pose':

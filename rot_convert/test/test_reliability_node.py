@@ -102,9 +102,11 @@ def _expectations(names, count, prefix, convention, degrees):
 def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, convention,
                                                degrees):
     """
-    NaN, inf, 1e308, max-float, zero, -0.0 and subnormal fields, interleaved with good messages
-    at 8 x 150 msg/s: the node stays up, publishes only finite, valid values, and converts every
-    good message exactly once on every output (rodrigues: all but 180-degree rotations).
+    Send hostile and good messages interleaved on all eight inputs at 8 x 150 msg/s.
+
+    NaN, inf, 1e308, max-float, zero, -0.0 and subnormal fields: the node stays up, publishes
+    only finite, valid values, and converts every good message exactly once on every output
+    (rodrigues: all but 180-degree rotations).
     """
     count, rate = 240, 150.0
     node = _start_reliable_node(start_node, '-p', f'euler_convention:={convention}',
@@ -259,8 +261,10 @@ def _setting_of_quaternion_output(q):
 
 def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start_process):
     """
-    100 SetParameters calls (euler_convention and degrees in turn, through the four settings of
-    SETTINGS_CYCLE) while ~/in/quaternion and ~/in/euler flow at 250 Hz each.
+    Change parameters 100 times while ~/in/quaternion and ~/in/euler flow at 250 Hz each.
+
+    SetParameters calls set euler_convention and degrees in turn, through the four settings of
+    SETTINGS_CYCLE.
 
     ~/in/quaternion carries one fixed rotation and ~/in/euler fixed numbers; each setting gives a
     different ~/out/euler for the first and a different ~/out/quaternion for the second, so every
@@ -386,7 +390,7 @@ def _random_request(rng):
 
 
 def _oracle(req, node_convention='sxyz'):
-    """The core's answer for a request: (True, values) or (False, None)."""
+    """Return the core's answer for a request: (True, values) or (False, None)."""
     try:
         out = convert(list(req.values), req.from_representation, req.to_representation,
                       from_convention=req.from_convention or node_convention,
@@ -516,9 +520,11 @@ def _abandon_calls(ros, start_process, clients=3, calls=300):
                          ids=['concurrent', 'after_abandoned'])
 def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, abandon):
     """
-    8 client processes x 50 calls at once while ~/in/pose flows at 200 Hz (after_abandoned:
-    first, three clients fire 300 calls each and are SIGKILLed with the calls pending). Every
-    call is answered correctly, no pose message is lost, and a fresh client is served after.
+    Serve 8 client processes x 50 calls at once while ~/in/pose flows at 200 Hz.
+
+    after_abandoned: first, three clients fire 300 calls each and are SIGKILLed with the calls
+    pending. Every call is answered correctly, no pose message is lost, and a fresh client is
+    served after.
     """
     node = _start_reliable_node(start_node)
     received = ros.collect(PoseStamped, f'{rm.NODE}/out/pose', rm.reliable_qos(10000))

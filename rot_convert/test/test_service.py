@@ -27,7 +27,7 @@ def canonical(q):
 
 
 def oracle(rotation, rep, seq='xyz', degrees=False):
-    """The values of `rotation` in `rep`, from scipy."""
+    """Return the values of `rotation` in `rep`, from scipy."""
     if rep == 'quaternion':
         return canonical(rotation.as_quat())
     if rep == 'matrix':

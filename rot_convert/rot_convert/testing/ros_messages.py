@@ -53,7 +53,7 @@ _STAMPS = itertools.count(1000)
 # -- stamps and diagnostics ---------------------------------------------------------------------
 
 def stamp(msg, frame_id='test_frame'):
-    """Give msg.header a unique stamp (sec) and `frame_id`; return the sec used as a key."""
+    """Stamp msg.header uniquely (sec) with `frame_id`; return the sec used as a key."""
     sec = next(_STAMPS)
     msg.header.stamp.sec = sec
     msg.header.stamp.nanosec = 987654321
