@@ -184,9 +184,9 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
         topic = f'{rm.NODE}/in/{name}:'
         lines = [line for line in text.splitlines() if topic in line and 'rejected' in line]
         assert 0 < len(lines) <= 2 * (elapsed + 1), (name, len(lines), lines[:3])
+    counts = ', '.join(f'{n} {len(m)}' for n, m in outputs.items())
     print(f'\nhostile[{convention}, degrees={degrees}]: {len(table)} in '
-          f'({len(good)} good), outputs ' + ', '.join(f'{n} {len(m)}'
-                                                       for n, m in outputs.items()))
+          f'({len(good)} good), outputs {counts}')
 
 
 def test_qos_override_makes_the_subscription_reliable(ros, start_node):
@@ -494,8 +494,7 @@ def test_service_malformed_and_random_requests(ros, start_node):
 
 
 def _run_clients(ros, start_process, n_clients, calls, offset=0):
-    clients = [start_process(child_command('client', {'calls': calls,
-                                                         'offset': offset + 100 * k}))
+    clients = [start_process(child_command('client', {'calls': calls, 'offset': offset + 100 * k}))
                for k in range(n_clients)]
     assert ros.spin_until(lambda: all(c.proc.poll() is not None for c in clients), 150.0), \
         [c.output()[-500:] for c in clients]

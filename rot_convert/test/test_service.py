@@ -10,9 +10,8 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
-from scipy.spatial.transform import Rotation
-
 from rot_convert_interfaces.srv import ConvertRotation
+from scipy.spatial.transform import Rotation
 
 pytestmark = pytest.mark.ros
 
@@ -159,8 +158,8 @@ def test_empty_convention_is_the_nodes_euler_convention(module_ros, call, node):
     ('rzxz', [0.4, 0.0, 0.3], 'ZXZ'),
     ('szyz', [0.4, math.pi, -0.3], 'zyz'),
 ])
-def test_gimbal_lock_is_reported_and_the_angles_still_give_the_rotation(call, convention,
-                                                                         angles, seq):
+def test_gimbal_lock_is_reported_and_the_angles_still_give_the_rotation(
+        call, convention, angles, seq):
     rotation = Rotation.from_euler(seq, angles)
     response = call('quaternion', oracle(rotation, 'quaternion'), 'euler',
                     to_convention=convention)
