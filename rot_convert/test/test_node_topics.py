@@ -12,6 +12,8 @@ from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 from rot_convert.ros.topics import INPUTS, OUTPUTS
+from rot_convert.testing import oracles
+from rot_convert.testing.asserts import canonical
 from rot_convert.testing.ros_messages import latest_diagnostics, stamp, with_stamp
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
@@ -27,15 +29,8 @@ OUTPUT_TYPES = {topic.name: topic.msg_type for topic in OUTPUTS}
 INPUT_TYPES = {topic.name: topic.msg_type for topic in INPUTS}
 
 
-def canonical(q):
-    q = np.asarray(q, dtype=float)
-    return -q if q[3] < 0 else q
-
-
 def gibbs(rotation):
-    rotvec = rotation.as_rotvec()
-    angle = np.linalg.norm(rotvec)
-    return rotvec / angle * math.tan(angle / 2) if angle else rotvec
+    return oracles.values_of('rodrigues', rotation)
 
 
 def expected(rotation):

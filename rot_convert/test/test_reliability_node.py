@@ -19,14 +19,18 @@ import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import ReliabilityPolicy
-import reliability_util as ru
 
 from rot_convert import convert, parse_convention
 from rot_convert.testing import ros_messages as rm
+from rot_convert.testing.asserts import assert_in_range, same_quaternion
 from rot_convert.testing.children import child_command
 from rot_convert_interfaces.srv import ConvertRotation
 
 pytestmark = pytest.mark.ros
+
+#: Slack of the node's outputs: unit norms, and the closed norm bounds (pi, 1), relative.
+UNIT_TOL = 1e-9
+NORM_SLACK = 1e-12
 
 
 def _start_reliable_node(start_node, *extra):
@@ -70,8 +74,8 @@ def _check_output(name, msg, q_expected, convention, degrees, position):
     assert not bad, f'~/out/{name} published non-finite {bad}'
     if name in ('quaternion', 'pose'):
         q = _orientation(name, msg)
-        ru.check_quaternion(q, f'~/out/{name}')
-        assert ru.quaternions_close(q, q_expected, 1e-9), (name, q, q_expected)
+        assert_in_range('quaternion', q, unit_tol=UNIT_TOL)
+        assert same_quaternion(q, q_expected, 1e-9), (name, q, q_expected)
         if name == 'pose':
             p = msg.pose.position
             want = position if position is not None else (0.0, 0.0, 0.0)
@@ -80,10 +84,11 @@ def _check_output(name, msg, q_expected, convention, degrees, position):
     values = _vector(msg)
     rep = name
     proper = parse_convention(convention).proper
-    ru.check_result(rep, values, proper=proper, degrees=degrees)
+    assert_in_range(rep, values, degrees=degrees, proper=proper,
+                    unit_tol=UNIT_TOL, norm_slack=NORM_SLACK)
     q = convert(list(values), rep, 'quaternion', from_convention=convention,
                 degrees=degrees and rep in ('euler', 'rotation_vector'))
-    assert ru.quaternions_close(q, q_expected, 1e-6), (name, values, q, q_expected)
+    assert same_quaternion(q, q_expected, 1e-6), (name, values, q, q_expected)
 
 
 def _expectations(names, count, prefix, convention, degrees):
@@ -224,7 +229,7 @@ def test_publisher_killed_and_restarted_conversion_resumes(ros, start_node, star
     client = ros.node.create_client(ConvertRotation, f'{rm.NODE}/convert')
     req, expected = rm.good_request(1)
     res = ros.call(client, req)
-    assert res is not None and res.success and ru.quaternions_close(res.values, expected)
+    assert res is not None and res.success and same_quaternion(res.values, expected)
 
 
 SETTINGS_CYCLE = (('sxyz', False), ('rzyx', False), ('rzyx', True), ('sxyz', True))
@@ -254,7 +259,7 @@ def _setting_of_quaternion_output(q):
     for k, (conv, deg) in enumerate(SETTINGS_CYCLE):
         want = convert(list(rm.PARAM_EULER_VALUES), 'euler', 'quaternion', from_convention=conv,
                        degrees=deg)
-        if ru.quaternions_close(q, want, 1e-9):
+        if same_quaternion(q, want, 1e-9):
             matches.append(k)
     return matches
 
@@ -316,7 +321,7 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
             [None] if max(abs(a - b) for a, b in zip(_vector(m), rm.PARAM_EULER_VALUES,
                                                      strict=True)) < 1e-9 else []),
         ('quaternion', 'quaternion'): lambda m: (
-            [None] if ru.quaternions_close(_orientation('quaternion', m), q_fixed) else []),
+            [None] if same_quaternion(_orientation('quaternion', m), q_fixed) else []),
     }
     problems = []
     for (out_name, in_name), classify in checks.items():
@@ -413,10 +418,11 @@ def _check_response(req, res):
         assert q == (0.0, 0.0, 0.0, 1.0), f'quaternion {q} not identity on failure: {what}'
         return
     assert all(math.isfinite(v) for v in list(res.values) + list(q)), what
-    ru.check_quaternion(q)
+    assert_in_range('quaternion', q, unit_tol=UNIT_TOL)
     to_conv = req.to_convention or 'sxyz'
     proper = parse_convention(to_conv).proper
-    ru.check_result(req.to_representation, list(res.values), proper=proper, degrees=req.degrees)
+    assert_in_range(req.to_representation, list(res.values), degrees=req.degrees, proper=proper,
+                    unit_tol=UNIT_TOL, norm_slack=NORM_SLACK)
     assert max(abs(a - b) for a, b in zip(res.values, want, strict=True)) <= 1e-9 * max(
         1.0, max(abs(v) for v in want)), (list(res.values), want, what)
 
@@ -469,7 +475,7 @@ def test_service_malformed_and_random_requests(ros, start_node):
                   'ConversionError; see test_reliability_core)')
         after = ros.call(client, good)
         assert after is not None and after.success, (spec, after)
-        assert ru.quaternions_close(after.values, expected)
+        assert same_quaternion(after.values, expected)
     # Huge but finite angles are valid input: converted, not refused.
     huge = ros.call(client, _request('euler', 'szxz', [1e308, 0.0, 1e308], 'quaternion', '',
                                      False))
@@ -502,7 +508,7 @@ def _run_clients(ros, start_process, n_clients, calls, offset=0):
     assert all(r is not None for r in results), [c.output()[-500:] for c in clients]
     for r in results:  # the answers the clients got, against the values their requests must get
         r['ok'] = sum(1 for index, success, values in r['answers']
-                      if success and ru.quaternions_close(values, rm.good_request(index)[1]))
+                      if success and same_quaternion(values, rm.good_request(index)[1]))
     return results
 
 
@@ -551,7 +557,7 @@ def test_concurrent_clients_while_topics_flow(ros, start_node, start_process, ab
           f'attempts unanswered in 3 s and sent again; max latency '
           f'{max(latencies) * 1000:.0f} ms; {len(set(ids))}/{count} pose outputs')
     assert ids == list(range(count)), f'{count - len(set(ids))} pose messages lost'
-    assert res is not None and res.success and ru.quaternions_close(res.values, expected)
+    assert res is not None and res.success and same_quaternion(res.values, expected)
     assert ok == 8 * 50, results
     # Every client kept being served: none lost more than a few answers.
     assert all(len(r['lost']) <= 5 for r in results), [r['lost'] for r in results]

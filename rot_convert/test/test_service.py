@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
+from rot_convert.testing import oracles
+from rot_convert.testing.asserts import canonical
 from rot_convert_interfaces.srv import ConvertRotation
 from scipy.spatial.transform import Rotation
 
@@ -20,29 +22,10 @@ REPRESENTATIONS = ('quaternion', 'matrix', 'euler', 'rodrigues', 'rotation_vecto
 ROTATION = Rotation.from_euler('xyz', [0.3, -0.4, 0.5])
 
 
-def canonical(q):
-    q = np.asarray(q, dtype=float)
-    return -q if q[3] < 0 else q
-
-
 def oracle(rotation, rep, seq='xyz', degrees=False):
-    """Return the values of `rotation` in `rep`, from scipy."""
-    if rep == 'quaternion':
-        return canonical(rotation.as_quat())
-    if rep == 'matrix':
-        return rotation.as_matrix().ravel()
-    if rep == 'euler':
-        return rotation.as_euler(seq, degrees=degrees)
-    if rep == 'mrp':
-        return rotation.as_mrp()
-    rotvec = rotation.as_rotvec()
-    angle = float(np.linalg.norm(rotvec))
-    axis = rotvec / angle
-    if rep == 'rodrigues':
-        return axis * math.tan(angle / 2)
-    if rep == 'rotation_vector':
-        return rotation.as_rotvec(degrees=degrees)
-    return np.array([*axis, math.degrees(angle) if degrees else angle])
+    """Return the values of `rotation` in `rep`, from scipy (quaternions: canonical sign)."""
+    values = oracles.values_of(rep, rotation, convention=seq, degrees=degrees)
+    return canonical(values) if rep == 'quaternion' else values
 
 
 @pytest.fixture(scope='module')
