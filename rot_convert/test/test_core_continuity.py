@@ -533,3 +533,24 @@ def test_property_euler_is_the_nearest_candidate_by_brute_force(rows, convention
         cands = np.vstack([rows[i] + turns, second + turns])
         best = np.linalg.norm(cands - out[i - 1], axis=1).min()
         assert np.linalg.norm(out[i] - out[i - 1]) <= best + 1e-9
+
+
+@pytest.mark.parametrize('representation, row, previous', [
+    ('euler', [0.1, 0.2, 0.3], [0.0, 0.0, 1e200]),
+    ('rotation_vector', [0.0, 0.0, 1.0], [0.0, 0.0, 1e300]),
+    ('axis_angle', [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 1.0, -1e250]),
+])
+def test_previous_too_large_to_resolve_a_turn(representation, row, previous):
+    with pytest.raises(ConversionError, match='no longer resolve a turn'):
+        continuous([row], representation, previous=previous)
+    # A stream starting at such a row starts from its canonical values instead.
+    state = ContinuityState(representation)
+    start = state.step(previous)
+    assert np.abs(start).max() <= math.pi
+    if representation == 'euler':  # scipy gives nan for a rotation vector or angle of 1e250
+        assert_same_rotations([start], [previous], representation)
+
+
+def test_huge_mrp_shadows_are_fine():
+    out = continuous([[0.0, 0.0, 1e-200], [0.0, 0.0, 1e-200]], 'mrp', previous=[0, 0, -9e199])
+    np.testing.assert_allclose(out, [[0.0, 0.0, -1e200], [0.0, 0.0, -1e200]], rtol=1e-15)

@@ -85,6 +85,9 @@ EXACT_LOCK_TOLERANCE = 1e-14
 # their canonical values: adding half a turn to them would lose digits.
 _REDUCE_ABOVE = 65536.0
 _MAX_PASSES = 64
+# Outputs (angles, rotation-vector components) must stay below this: beyond it the spacing of
+# floats exceeds 2.4e-4 (rad or degrees), and the values no longer resolve the rotation well.
+_LARGEST = 2.0 ** 40
 _LOCK_OFF = math.sin(EXACT_LOCK_TOLERANCE)
 _CHUNK = 8192  # rows per chunk of the distance passes (temporaries stay in the CPU cache)
 _IDENTITY = [0.0, 0.0, 0.0, 1.0]
@@ -271,14 +274,12 @@ def _axis_angle(arr, start, turn):
 
 
 def _mrp(arr, start):
-    n2 = (arr ** 2).sum(axis=1)
+    norm = _norms(arr)
     shadow = arr.copy()  # p = 0 has no shadow: both candidates are p
-    big = n2 > 0.0
-    if big.any():
-        sub = arr[big]
-        norm = _norms(sub)
-        unit = sub / norm[:, None]
-        shadow[big] = -unit / norm[:, None]
+    some = norm > 0.0
+    if some.any():
+        sub, size = arr[some], norm[some][:, None]
+        shadow[some] = -(sub / size) / size
     lost = ~np.isfinite(shadow).all(axis=1)
     shadow[lost] = arr[lost]
     return _pick(arr, shadow, start)
@@ -414,11 +415,23 @@ def continuous(values, representation, *, convention=None, degrees=False, previo
             out = _mrp(arr, start)
         else:
             out = arr  # matrix, rodrigues: unique values
-    if not np.isfinite(out).all():
-        row = int(np.flatnonzero(~np.isfinite(out).all(axis=1))[0])
-        raise core.ConversionError('continuous: row %d cannot be continued from the previous row '
-                                   '(values overflow): %s' % (row, arr[row]))
+    _check_size(out, representation, arr)
     return out
+
+
+def _check_size(out, representation, rows):
+    """Raise ConversionError where an output is not finite or too large to resolve its turn."""
+    sizes = np.abs(out[:, 3:] if representation == 'axis_angle' else out)
+    if representation in ('quaternion', 'mrp', 'matrix', 'rodrigues'):
+        sizes = np.where(np.isfinite(sizes), 0.0, np.inf)
+    with np.errstate(invalid='ignore'):
+        bad = ~(sizes <= _LARGEST)
+    if bad.any():
+        row = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise core.ConversionError(
+            'continuous: row %d %s cannot be continued from the previous row: the values would '
+            'exceed %g, where floats no longer resolve a turn (start afresh: previous=None or '
+            'reset())' % (row, np.asarray(rows)[row].tolist(), _LARGEST))
 
 
 def _start(previous, representation, convention, degrees):
@@ -501,14 +514,15 @@ def _row_axis_angle(row, prev, turn):
 
 def _row_mrp(row, prev):
     x, y, z = row
-    n2 = x * x + y * y + z * z
-    if not 0.0 < n2 < math.inf:
-        return list(row)
     norm = math.hypot(x, y, z)
+    if norm == 0.0:
+        return list(row)
     f = -1.0 / norm / norm
     shadow = (x * f, y * f, z * f)
-    own = sum((u - p) ** 2 for u, p in zip(row, prev, strict=True))
-    other = sum((u - p) ** 2 for u, p in zip(shadow, prev, strict=True))
+    if not all(map(math.isfinite, shadow)):  # a shadow beyond the floats is never the nearer
+        return list(row)
+    own = math.hypot(x - prev[0], y - prev[1], z - prev[2])
+    other = math.hypot(shadow[0] - prev[0], shadow[1] - prev[1], shadow[2] - prev[2])
     return list(shadow if other < own else row)
 
 
@@ -555,15 +569,22 @@ def _row(values, representation, conv, convention, degrees, prev):
             return [row[0] / norm, row[1] / norm, row[2] / norm, row[3]]
         return row
     turn = 360.0 if degrees else 2.0 * math.pi
-    if representation == 'euler':
-        return _row_euler(row, conv, prev, turn)
-    if representation == 'rotation_vector':
-        return _row_rotation_vector(row, prev, turn)
-    if representation == 'axis_angle':
-        return _row_axis_angle(row, prev, turn)
-    if representation == 'mrp':
-        return _row_mrp(row, prev)
-    return row
+    try:
+        if representation == 'euler':
+            out = _row_euler(row, conv, prev, turn)
+        elif representation == 'rotation_vector':
+            out = _row_rotation_vector(row, prev, turn)
+        elif representation == 'axis_angle':
+            out = _row_axis_angle(row, prev, turn)
+        elif representation == 'mrp':
+            out = _row_mrp(row, prev)
+        else:
+            out = row
+    except (OverflowError, ValueError):  # round() of an infinity: values beyond the floats
+        out = [math.inf] * len(row)
+    if not all(abs(v) <= _LARGEST for v in out):  # as _check_size(), without numpy
+        _check_size(np.array([out]), representation, [row])
+    return out
 
 
 class ContinuityState:
