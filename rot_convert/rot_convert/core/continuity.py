@@ -107,15 +107,17 @@ def _distance(prev, cur, periodic, turn, weight):
     """
     Return the squared distance of each row of ``cur`` from the same row of ``prev``.
 
-    ``periodic`` (a slice, or None) selects the components taken modulo ``turn``, and ``weight``
-    scales them in the distance.
+    ``periodic`` (a slice) selects the components taken modulo ``turn``, and ``weight`` scales
+    them in the distance. With ``periodic`` None the plain distance is returned (not squared:
+    the values may be too large to square).
     """
     diff = cur - prev
-    if periodic is not None:
-        part = diff[:, periodic]  # a view: wrapped in place
-        part -= turn * np.round(part / turn)
-        if weight != 1.0:
-            part *= weight
+    if periodic is None:  # unbounded values (MRP shadows): the norm, without overflow
+        return _norms(diff)
+    part = diff[:, periodic]  # a view: wrapped in place
+    part -= turn * np.round(part / turn)
+    if weight != 1.0:
+        part *= weight
     return np.einsum('ij,ij->i', diff, diff)
 
 
