@@ -30,6 +30,9 @@ isometries, so no output step is larger than the input's raw step. For rotation 
 they are not: the output is still the nearest candidate, but a step can exceed the raw one (an
 MRP spin must come back from the shadow near infinity to p = 0 at each full turn).
 
+Outputs grow without bound, up to 2^40 (about 1.1e12, where floats are 2.4e-4 apart): beyond
+that a row cannot be continued (ConversionError; start afresh).
+
 Without ``previous``, the first row is returned as given (normalised for quaternions and axes).
 Units are those of the input (``degrees`` as in :func:`rot_convert.convert`); the distance that
 picks the nearest axis-angle is measured with the angle in radians, so the choice does not depend
