@@ -116,7 +116,11 @@ def _distance(prev, cur, periodic, turn, weight):
     """
     diff = cur - prev
     if periodic is None:  # unbounded values (MRP shadows): the norm, without overflow
-        return _norms(diff)
+        norm = np.sqrt(np.einsum('ij,ij->i', diff, diff))
+        over = np.isinf(norm)
+        if over.any():
+            norm[over] = _norms(diff[over])
+        return norm
     part = diff[:, periodic]  # a view: wrapped in place
     part -= turn * np.round(part / turn)
     if weight != 1.0:
