@@ -8,9 +8,13 @@
     euler_convention: sxyz
     # Angles of the euler and rotation_vector topics in degrees instead of radians.
     degrees: false
+    # Quaternion, Euler and rotation-vector outputs continuous per input topic (no sign flips, no
+    # jumps at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts
+    # when the frame_id changes, the stamp goes backwards or a parameter changes.
+    continuous: false
     # Topics ~/in/<name> to subscribe to and ~/out/<name> to publish on (read-only: restart to
     # change them).
-    inputs: [pose, quaternion, euler, rodrigues, rotation_vector, imu, odom, transform]
+    inputs: [pose, quaternion, euler, rodrigues, rotation_vector, imu, odom, transform, pose_cov]
     outputs: [quaternion, euler, rodrigues, rotation_vector, pose]
     # Per-topic QoS overrides (defaults: subscriptions best_effort, publishers reliable, depth
     # 10, volatile). The topic is the resolved name, including any namespace and remap, e.g.:

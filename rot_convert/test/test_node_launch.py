@@ -37,7 +37,7 @@ def test_launch_file_offers_a_remap_argument_per_topic():
     assert [(t.launch_argument, t.relative) for t in TOPICS] == [
         (f'{d}_{n}', f'~/{d}/{n}') for d, names in (
             ('in', ('pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-                    'transform')),
+                    'transform', 'pose_cov')),
             ('out', ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')))
         for n in names]
 
@@ -45,9 +45,9 @@ def test_launch_file_offers_a_remap_argument_per_topic():
 def test_params_file_holds_the_documented_defaults():
     params = yaml.safe_load(CONFIG.read_text())['/**']['ros__parameters']
     assert params == {
-        'euler_convention': 'sxyz', 'degrees': False,
+        'euler_convention': 'sxyz', 'degrees': False, 'continuous': False,
         'inputs': ['pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-                   'transform'],
+                   'transform', 'pose_cov'],
         'outputs': ['quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']}
 
 

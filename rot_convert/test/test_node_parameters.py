@@ -102,7 +102,7 @@ def test_descriptors_describe_every_parameter_and_mark_inputs_outputs_read_only(
     assert params.describe('outputs').type == ParameterType.PARAMETER_STRING_ARRAY
     assert list(params.get('inputs').string_array_value) == [
         'pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-        'transform']
+        'transform', 'pose_cov']
     assert list(params.get('outputs').string_array_value) == [
         'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']
 

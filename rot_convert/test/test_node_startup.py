@@ -89,7 +89,7 @@ def test_shipped_params_file_starts_the_node_with_its_values(ros, start_node):
     assert response.values[1].bool_value is False
     assert list(response.values[2].string_array_value) == [
         'pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-        'transform']
+        'transform', 'pose_cov']
     assert list(response.values[3].string_array_value) == [
         'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']
     assert convert_one(ros, '/rot_convert/in/quaternion', '/rot_convert/out/euler'), node.output()

@@ -9,6 +9,7 @@ import math
 
 from geometry_msgs.msg import (
     PoseStamped,
+    PoseWithCovarianceStamped,
     Quaternion,
     QuaternionStamped,
     TransformStamped,
@@ -18,8 +19,10 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 from rot_convert import REPRESENTATIONS
+from rot_convert.orientations import quaternion_paths, rclpy_fields_of, read_quaternions
 from rot_convert.ros.messages import (
     fill_quaternion,
+    found_quaternion_input,
     MessageError,
     QUATERNION_NORM_TOLERANCE,
     write_pose,
@@ -55,6 +58,14 @@ def _odom(q=Q, p=P):
     return msg
 
 
+def _pose_cov(q=Q, p=P):
+    msg = PoseWithCovarianceStamped()
+    _set_q(msg.pose.pose.orientation, q)
+    _set_p(msg.pose.pose.position, p)
+    msg.pose.covariance = [float(i) for i in range(36)]  # ignored by the node
+    return msg
+
+
 def _transform(q=Q, p=P):
     msg = TransformStamped()
     _set_q(msg.transform.rotation, q)
@@ -81,17 +92,18 @@ def _vector(v=P):
 
 
 BUILDERS = {'pose': _pose, 'odom': _odom, 'transform': _transform, 'quaternion': _quaternion,
-            'imu': _imu}
-POSED = ('pose', 'odom', 'transform')
+            'imu': _imu, 'pose_cov': _pose_cov}
+POSED = ('pose', 'odom', 'transform', 'pose_cov')
 
 
 def test_the_table_holds_the_documented_topics_once_each():
     assert INPUT_NAMES == ('pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu',
-                           'odom', 'transform')
+                           'odom', 'transform', 'pose_cov')
     assert OUTPUT_NAMES == ('quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose')
-    assert len({t.relative for t in TOPICS}) == len(TOPICS) == 13
+    assert len({t.relative for t in TOPICS}) == len(TOPICS) == 14
     assert {t.type_name for t in TOPICS} == {
-        'geometry_msgs/msg/PoseStamped', 'geometry_msgs/msg/QuaternionStamped',
+        'geometry_msgs/msg/PoseStamped', 'geometry_msgs/msg/PoseWithCovarianceStamped',
+        'geometry_msgs/msg/QuaternionStamped',
         'geometry_msgs/msg/Vector3Stamped', 'sensor_msgs/msg/Imu', 'nav_msgs/msg/Odometry',
         'geometry_msgs/msg/TransformStamped'}
     assert INPUT['imu'].relative == '~/in/imu' and INPUT['imu'].launch_argument == 'in_imu'
@@ -107,6 +119,31 @@ def test_quaternion_inputs_give_xyzw_and_their_position(name):
     assert position == (P if name in POSED else None)
     assert norm is None
     assert all(type(v) is float for v in values)
+
+
+@pytest.mark.parametrize('name', list(BUILDERS))
+def test_quaternion_inputs_read_the_field_the_shared_finder_finds(name):
+    # The table's paths and the orientation finder of rot-convert echo agree, input by input:
+    # set a distinct quaternion at the finder's one path, and the extractor reads exactly it.
+    (path,) = quaternion_paths(INPUT[name].type_name, rclpy_fields_of)
+    msg = BUILDERS[name]()
+    ((label, _),) = read_quaternions(msg, path)
+    target = msg
+    for step in label.split('.'):
+        target = getattr(target, step)
+    _set_q(target, (0.5, -0.5, 0.5, 0.5))
+    assert INPUT[name].adapter(msg)[0] == (0.5, -0.5, 0.5, 0.5)
+    assert INPUT[name].representation == 'quaternion'
+
+
+def test_the_finder_built_extractor_refuses_types_without_one_plain_orientation():
+    assert found_quaternion_input('geometry_msgs/msg/PoseWithCovarianceStamped')(
+        _pose_cov()) == (Q, None, None)
+    with pytest.raises(ValueError,
+                       match=r"PoseArray has orientations at \['poses\[\]\.orientation'\]"):
+        found_quaternion_input('geometry_msgs/msg/PoseArray')
+    with pytest.raises(ValueError, match=r'String has orientations at \[\]'):
+        found_quaternion_input('std_msgs/msg/String')
 
 
 @pytest.mark.parametrize('name', ['euler', 'rodrigues', 'rotation_vector'])

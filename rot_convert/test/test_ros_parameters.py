@@ -19,16 +19,21 @@ from rot_convert.ros.plan import Plan
 from scipy.spatial.transform import Rotation
 
 ALL_IN = ['pose', 'quaternion', 'euler', 'rodrigues', 'rotation_vector', 'imu', 'odom',
-          'transform']
+          'transform', 'pose_cov']
 ALL_OUT = ['quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']
 
 
 def test_the_records_hold_the_documented_parameters():
-    assert [p.name for p in PARAMETERS] == ['euler_convention', 'degrees', 'inputs', 'outputs']
-    assert DEFAULTS == {'euler_convention': 'sxyz', 'degrees': False, 'inputs': ALL_IN,
-                        'outputs': ALL_OUT}
+    assert [p.name for p in PARAMETERS] == ['euler_convention', 'degrees', 'continuous',
+                                            'inputs', 'outputs']
+    assert DEFAULTS == {'euler_convention': 'sxyz', 'degrees': False, 'continuous': False,
+                        'inputs': ALL_IN, 'outputs': ALL_OUT}
     assert READ_ONLY == ('inputs', 'outputs')
-    assert [p.type_name for p in PARAMETERS] == ['string', 'bool', 'string[]', 'string[]']
+    assert [p.type_name for p in PARAMETERS] == ['string', 'bool', 'bool', 'string[]',
+                                                 'string[]']
+    d = PARAMETER['continuous'].descriptor()
+    assert d.type == ParameterType.PARAMETER_BOOL and not d.read_only
+    assert 'principal ranges' in d.description and d.additional_constraints == 'true or false'
     d = PARAMETER['inputs'].descriptor()
     assert d.type == ParameterType.PARAMETER_STRING_ARRAY and d.read_only
     assert 'restart' in d.description and d.additional_constraints.endswith(', '.join(ALL_IN))
@@ -52,6 +57,7 @@ def test_settings_canonicalise_and_keep_order():
     ('euler_convention', 3, r'expected a non-empty string, got 3'),
     ('degrees', 'false', r"parameter 'degrees': expected true or false, got 'false'"),
     ('degrees', 1, r'expected true or false, got 1'),
+    ('continuous', 'true', r"parameter 'continuous': expected true or false, got 'true'"),
     ('inputs', ['gyro'], r"unknown name\(s\) 'gyro'; accepted: pose, quaternion"),
     ('inputs', 'imu', r"expected a list of strings, got 'imu'"),
     ('outputs', ['euler', 'matrix'], r"unknown name\(s\) 'matrix'; accepted: quaternion, "),
@@ -70,6 +76,9 @@ def test_run_time_changes_are_checked_like_start_up_values():
         check_change('inputs', ['pose'])
     with pytest.raises(SettingsError, match='expected true or false'):
         check_change('degrees', 'yes')
+    check_change('continuous', True)
+    with pytest.raises(SettingsError, match="'continuous': expected true or false, got 1"):
+        check_change('continuous', 1)
 
 
 def test_start_up_reason_names_the_parameter_and_what_it_accepts():

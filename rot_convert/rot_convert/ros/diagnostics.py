@@ -53,7 +53,7 @@ class Reporter:
     says how many and the latest reason), OK otherwise. Keys: ``in/<name> received``,
     ``converted``, ``rejected`` and ``last rejection``; ``out/<name> published``, ``skipped``
     and ``last skip`` (totals since start, reasons the latest); ``euler_convention``,
-    ``degrees``.
+    ``degrees``, ``continuous``.
 
     """
 
@@ -95,7 +95,8 @@ class Reporter:
                 new_skipped += new
                 latest.append(f'{s.topic}: {_reason(s.last_skip)}')
         values += [KeyValue(key='euler_convention', value=settings.euler_convention),
-                   KeyValue(key='degrees', value=str(settings.degrees).lower())]
+                   KeyValue(key='degrees', value=str(settings.degrees).lower()),
+                   KeyValue(key='continuous', value=str(settings.continuous).lower())]
         if latest:
             level = DiagnosticStatus.WARN
             message = (f'{new_rejected} message(s) rejected, {new_skipped} output(s) skipped '

@@ -19,12 +19,16 @@ cast to a plain ``float`` first, since a numpy scalar in a message field can abo
 the generated C code. Headers are copied by the node (``out.header = msg.header``), exactly.
 
 Extractors are built from attribute paths (:func:`quaternion_input`, :func:`vector_input`), so a
-new input type is one line of :mod:`rot_convert.ros.topics`.
+new input type is one line of :mod:`rot_convert.ros.topics`; :func:`found_quaternion_input` takes
+the path from the orientation finder that ``rot-convert echo`` uses
+(:mod:`rot_convert.orientations`).
 
 """
 
 import math
 from operator import attrgetter
+
+from rot_convert.orientations import quaternion_paths, rclpy_fields_of
 
 #: A quaternion input whose norm is off 1 by more than this gets a warning (tf2 does the same).
 QUATERNION_NORM_TOLERANCE = 1e-3
@@ -80,6 +84,23 @@ def quaternion_input(orientation, position=None, check=None):
         return values, get_position(msg), off
 
     return extract if get_position is None else extract_posed
+
+
+def found_quaternion_input(type_name, position=None, check=None):
+    """
+    Return :func:`quaternion_input` at the one orientation the shared finder finds in a type.
+
+    `type_name` is ``package/msg/Type``; the path comes from
+    :func:`rot_convert.orientations.quaternion_paths` (e.g. ``pose.pose.orientation`` for
+    geometry_msgs/msg/PoseWithCovarianceStamped). A type with no orientation, several, or one
+    inside a sequence is a ValueError: it needs a rule of its own, not a guess.
+
+    """
+    paths = quaternion_paths(type_name, rclpy_fields_of)
+    if len(paths) != 1 or any(sequence for _, sequence in paths[0].steps):
+        raise ValueError(f'{type_name} has orientations at {[str(p) for p in paths]}, not one '
+                         'plain field')
+    return quaternion_input(str(paths[0]), position=position, check=check)
 
 
 def vector_input(path):

@@ -114,7 +114,8 @@ class ConverterNode(Node):
         logger.info(
             f'converting {", ".join(settings.inputs) or "no inputs"} -> '
             f'{", ".join(settings.outputs) or "no outputs"} '
-            f'(euler_convention {settings.euler_convention}, degrees {settings.degrees}); '
+            f'(euler_convention {settings.euler_convention}, degrees {settings.degrees}, '
+            f'continuous {settings.continuous}); '
             f'service {self.resolve_service_name(SERVICE)}')
 
     def _create(self, kind, topic, callback=None):
@@ -186,7 +187,8 @@ class ConverterNode(Node):
                 norm_warn.warning('%s: quaternion norm %.6g is not 1 (tolerance %g); normalised',
                                   topic, norm, QUATERNION_NORM_TOLERANCE)
             header = msg.header
-            for from_q, write, out, publisher, output in plan.loop:  # OutputRow fields
+            loop = plan.streams[name].follow(header) if plan.continuous else plan.loop
+            for from_q, write, out, publisher, output in loop:  # OutputRow fields
                 try:
                     write(out, from_q(q), position)
                     out.header = header
@@ -227,7 +229,7 @@ class ConverterNode(Node):
             return
         self._plan = Plan.build(settings, self._outputs)
         self.get_logger().info(f'euler_convention {settings.euler_convention}, '
-                               f'degrees {settings.degrees}')
+                               f'degrees {settings.degrees}, continuous {settings.continuous}')
 
     @property
     def settings(self):

@@ -86,6 +86,14 @@ PARAMETERS = (
         'degrees instead of radians.',
         'true or false'),
     Parameter(
+        'continuous', ParameterType.PARAMETER_BOOL, False, False,
+        'Make ~/out/quaternion, ~/out/euler and ~/out/rotation_vector of each input topic '
+        'continuous with the previous output of the same input topic (no sign flips, no jumps '
+        'at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts '
+        'per input topic when the frame_id changes or the stamp goes backwards, and on any '
+        'change of euler_convention, degrees or continuous.',
+        'true or false'),
+    Parameter(
         'inputs', ParameterType.PARAMETER_STRING_ARRAY, list(INPUT_NAMES), True,
         'Input topics ~/in/<name> to subscribe to.',
         f'a list of names from: {", ".join(INPUT_NAMES)}'),
@@ -134,11 +142,11 @@ def check_convention(value):
         raise SettingsError('euler_convention', str(exc)) from None
 
 
-def check_degrees(value):
-    """Return a degrees value as a plain bool; SettingsError if it is not a bool."""
+def check_bool(name, value):
+    """Return the value of bool parameter `name` as a plain bool; SettingsError if not a bool."""
     if value is True or value is False:
         return value
-    raise SettingsError('degrees', f'expected true or false, got {value!r}')
+    raise SettingsError(name, f'expected true or false, got {value!r}')
 
 
 def check_names(parameter, value, accepted):
@@ -163,8 +171,8 @@ def check_change(name, value):
     """
     if name == 'euler_convention':
         check_convention(value)
-    elif name == 'degrees':
-        check_degrees(value)
+    elif name in ('degrees', 'continuous'):
+        check_bool(name, value)
     elif name in READ_ONLY:
         raise SettingsError(name, 'read-only: restart the node to change it')
 
@@ -190,6 +198,9 @@ class Settings:
         Euler angles and rotation-vector magnitudes in degrees (topics and service default).
     inputs, outputs : tuple of str
         Enabled topic names.
+    continuous : bool
+        Quaternion, Euler and rotation-vector outputs continuous per input topic
+        (:class:`rot_convert.ros.plan.Stream`).
 
     """
 
@@ -197,18 +208,21 @@ class Settings:
     degrees: bool
     inputs: tuple
     outputs: tuple
+    continuous: bool = False
 
     @classmethod
     def from_values(cls, values):
-        """Build settings from a mapping of parameter name -> value; SettingsError if bad."""
+        """Build settings from a mapping of parameter name -> value (``continuous`` optional)."""
         return cls(
             euler_convention=check_convention(values['euler_convention']),
-            degrees=check_degrees(values['degrees']),
+            degrees=check_bool('degrees', values['degrees']),
             inputs=check_names('inputs', values['inputs'], INPUT_NAMES),
             outputs=check_names('outputs', values['outputs'], OUTPUT_NAMES),
+            continuous=check_bool('continuous', values.get('continuous', False)),
         )
 
     def values(self):
         """Return the settings as a parameter name -> value dict."""
         return {'euler_convention': self.euler_convention, 'degrees': self.degrees,
-                'inputs': list(self.inputs), 'outputs': list(self.outputs)}
+                'continuous': self.continuous, 'inputs': list(self.inputs),
+                'outputs': list(self.outputs)}

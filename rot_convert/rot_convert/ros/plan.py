@@ -5,13 +5,20 @@ A plan is immutable and replaced as a whole when a parameter changes; a message 
 it once, so every message is converted with one consistent parameter set. All callables close
 over the settings, so nothing is parsed per message.
 
+With ``continuous`` set, each input topic has its own :class:`Stream`: its own output rows, in
+which the quaternion, Euler and rotation-vector conversions go through one
+:class:`rot_convert.ContinuityState` each. A new plan (any change of ``euler_convention``,
+``degrees`` or ``continuous``) starts every stream afresh. ``~/out/rodrigues`` is unique for a
+rotation, and ``~/out/pose`` keeps the canonical orientation (w >= 0): a pose is compared,
+displayed and composed by its consumers, for which q and -q are the same pose.
+
 """
 
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import NamedTuple
 
-from rot_convert import from_quaternion, to_quaternion
+from rot_convert import ContinuityState, ConversionError, from_quaternion, to_quaternion
 from rot_convert.ros.topics import INPUT, OUTPUT
 
 
@@ -62,6 +69,79 @@ def from_q(representation, convention, degrees):
     return lambda q: from_quaternion(q, representation)
 
 
+#: Output names that ``continuous`` makes continuous.
+CONTINUOUS_OUTPUTS = ('quaternion', 'euler', 'rotation_vector')
+
+
+def continued(convert, state):
+    """
+    Return ``q -> values``: ``convert(q)`` made continuous by `state`, as a list of floats.
+
+    A row the state cannot continue (ConversionError: values beyond 2^40) resets it, so the
+    output is skipped for that message and the next one starts afresh.
+
+    """
+    step = state.step
+    reset = state.reset
+
+    def convert_continued(q):
+        try:
+            return step(convert(q)).tolist()  # a 1-D row: the state's pure-math path
+        except ConversionError:
+            reset()
+            raise
+
+    return convert_continued
+
+
+class Stream:
+    """
+    The continuous outputs of one input topic: their states and its own output rows.
+
+    The states restart when a message's ``header.frame_id`` differs from the previous
+    converted message's, or its stamp is earlier (a bag restarted, a sensor re-initialised).
+
+    """
+
+    __slots__ = ('states', 'loop', '_frame_id', '_stamp')
+
+    def __init__(self, rows, settings):
+        """Build the states and plain-tuple rows of `rows` (OutputRow) under `settings`."""
+        conv, deg = settings.euler_convention, settings.degrees
+        self.states = {}
+        loop = []
+        for row in rows:
+            name = row.output.name
+            if name in CONTINUOUS_OUTPUTS:
+                representation = OUTPUT[name].representation
+                state = ContinuityState(
+                    representation, convention=conv if representation == 'euler' else None,
+                    degrees=deg and representation != 'quaternion')
+                self.states[name] = state
+                row = row._replace(from_q=continued(row.from_q, state))
+            loop.append(tuple(row))
+        self.loop = tuple(loop)
+        self._frame_id = None
+        self._stamp = None
+
+    def follow(self, header):
+        """Start the states afresh if `header` begins a new stream; return the output rows."""
+        stamp = header.stamp
+        key = (stamp.sec, stamp.nanosec)
+        frame_id = header.frame_id
+        if frame_id != self._frame_id or key < self._stamp:
+            if self._frame_id is not None:
+                self.reset()
+            self._frame_id = frame_id
+        self._stamp = key
+        return self.loop
+
+    def reset(self):
+        """Forget every previous output: the next message gives canonical values."""
+        for state in self.states.values():
+            state.reset()
+
+
 @dataclass(frozen=True, slots=True)
 class Plan:
     """
@@ -72,12 +152,17 @@ class Plan:
     same rows as plain tuples for the message callback: CPython unpacks only exact tuples on its
     fast path, and a NamedTuple row costs about 0.1 us more per output and message.
 
+    ``continuous`` is the setting; when it is true, ``streams[input name]`` is that input's
+    :class:`Stream`, whose rows the callback uses instead of ``loop`` (empty otherwise).
+
     """
 
     settings: object
     to_q: MappingProxyType
     outputs: tuple
     loop: tuple
+    continuous: bool
+    streams: MappingProxyType
 
     @classmethod
     def build(cls, settings, outputs=()):
@@ -88,4 +173,6 @@ class Plan:
             OutputRow(from_q(OUTPUT[o.name].representation, conv, deg), o.write, o.message,
                       o.publisher, o)
             for o in outputs)
-        return cls(settings, MappingProxyType(inputs), rows, tuple(map(tuple, rows)))
+        streams = {name: Stream(rows, settings) for name in inputs} if settings.continuous else {}
+        return cls(settings, MappingProxyType(inputs), rows, tuple(map(tuple, rows)),
+                   settings.continuous, MappingProxyType(streams))

@@ -11,10 +11,17 @@ new input is one more :class:`Topic` in :data:`INPUTS` (with an extractor from
 
 from dataclasses import dataclass
 
-from geometry_msgs.msg import PoseStamped, QuaternionStamped, TransformStamped, Vector3Stamped
+from geometry_msgs.msg import (
+    PoseStamped,
+    PoseWithCovarianceStamped,
+    QuaternionStamped,
+    TransformStamped,
+    Vector3Stamped,
+)
 from nav_msgs.msg import Odometry
 from rot_convert.ros.messages import (
     check_imu_orientation,
+    found_quaternion_input,
     quaternion_input,
     vector_input,
     write_pose,
@@ -104,20 +111,26 @@ INPUTS = (
     _in('transform', TransformStamped, 'quaternion',
         quaternion_input('transform.rotation', position='transform.translation'), True,
         '`transform.rotation` (translation kept)'),
+    _in('pose_cov', PoseWithCovarianceStamped, 'quaternion',
+        found_quaternion_input('geometry_msgs/msg/PoseWithCovarianceStamped',
+                               position='pose.pose.position'), True,
+        '`pose.pose.orientation` (position kept; the covariance is ignored)'),
 )
 
 #: Output topics, in the order of the docs table (and of the ``outputs`` default).
 OUTPUTS = (
     _out('quaternion', QuaternionStamped, 'quaternion', write_quaternion, False,
-         'canonical unit quaternion (w >= 0)'),
+         'canonical unit quaternion (w >= 0); with `continuous`: the sign nearest the previous '
+         'output'),
     _out('euler', Vector3Stamped, 'euler', write_vector, False,
-         'the three angles of `euler_convention`, in its order'),
+         'the three angles of `euler_convention`, in its order; with `continuous`: nearest the '
+         'previous output, may leave the principal ranges'),
     _out('rodrigues', Vector3Stamped, 'rodrigues', write_vector, False, 'Gibbs vector'),
     _out('rotation_vector', Vector3Stamped, 'rotation_vector', write_vector, False,
-         'axis * angle'),
+         'axis * angle; with `continuous`: the angle goes on past 180 degrees'),
     _out('pose', PoseStamped, 'quaternion', write_pose, True,
-         "position of a pose-like input (pose, odom, transform's translation; zero for angle "
-         'inputs), canonical orientation'),
+         "position of a pose-like input (pose, pose_cov, odom, transform's translation; zero "
+         'for angle inputs), canonical orientation (also with `continuous`)'),
 )
 
 #: Every topic, inputs first.
