@@ -8,7 +8,7 @@ Arguments: ``namespace`` (default none), ``node_name`` (default rot_convert), ``
 (default the installed config/converter.yaml), ``log_level`` (default info), and one remap
 argument per topic of the node's topic table (rot_convert.ros.topics), ``in_<name>`` /
 ``out_<name>`` (default empty: no remap), e.g. ``in_imu:=/imu/data`` subscribes ``~/in/imu`` to
-``/imu/data``.
+``/imu/data``, ``in_pose_cov:=/amcl_pose`` ``~/in/pose_cov`` to AMCL's pose.
 """
 
 import os

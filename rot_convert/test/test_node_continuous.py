@@ -26,7 +26,7 @@ TIMEOUT = 20.0
 
 @pytest.fixture(scope='module')
 def wire(start_module_node, module_ros):
-    """The node process and the test side's publishers and collectors."""
+    """Start the node process; return it with the test side's publishers and collectors."""
     process = start_module_node('-r', f'__ns:={NS}', '-p', 'continuous:=true',
                                 '-p', 'degrees:=true')
     ros = module_ros
@@ -84,7 +84,7 @@ def quat(q):
 
 
 def check_rotation(outs, rotation):
-    """Every output row is the input's rotation to 1e-12 (scipy reads the rows)."""
+    """Check that every output row is the input's rotation to 1e-12 (scipy reads the rows)."""
     got = {'euler': Rotation.from_euler('xyz', vec(outs['euler']), degrees=True),
            'rotation_vector': Rotation.from_rotvec(vec(outs['rotation_vector']), degrees=True),
            'quaternion': Rotation.from_quat(quat(outs['quaternion'].quaternion)),

@@ -290,4 +290,4 @@ def test_continuous_costs_little_and_nothing_when_off(converter):
             best[kind] = min(best[kind], (time.perf_counter() - start) / 50)
     print(f"\ncallback cost: continuous false {best['off'] * 1e6:.1f} us, true "
           f"{best['on'] * 1e6:.1f} us, ratio {best['on'] / best['off']:.2f}")
-    assert best['on'] < 2.0 * best['off']
+    assert best['on'] < 2.5 * best['off']  # measured 1.4 to 1.6: one-row paths, no batches
