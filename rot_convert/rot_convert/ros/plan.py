@@ -153,7 +153,8 @@ class Plan:
     fast path, and a NamedTuple row costs about 0.1 us more per output and message.
 
     ``continuous`` is the setting; when it is true, ``streams[input name]`` is that input's
-    :class:`Stream`, whose rows the callback uses instead of ``loop`` (empty otherwise).
+    :class:`Stream`, whose rows the callback uses instead of ``loop`` (empty otherwise). The
+    streams' states are the one part of a plan that changes while it is in use.
 
     """
 
