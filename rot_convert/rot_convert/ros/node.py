@@ -3,11 +3,13 @@ The rot_convert converter node: rotation topics in, every other representation o
 
 Data flows one way: message -> tuple (:mod:`~rot_convert.ros.messages`, with the field checks)
 -> core (``to_quaternion`` once per message, ``from_quaternion`` once per enabled output) ->
-tuple -> message. The node does no rotation math of its own. The other concerns live in their
-modules: the topic table (:mod:`~rot_convert.ros.topics`), QoS (:mod:`~rot_convert.ros.qos`),
-parameters and their validation (:mod:`~rot_convert.ros.parameters`), the conversion plan
-(:mod:`~rot_convert.ros.plan`), ``/diagnostics`` (:mod:`~rot_convert.ros.diagnostics`), the
-service (:mod:`~rot_convert.ros.service`), executors (:mod:`~rot_convert.ros.executors`) and the
+tuple -> message; with the ``continuous`` parameter, the outputs of each input topic go through
+its own :class:`~rot_convert.ros.plan.Stream`. The node does no rotation math of its own. The
+other concerns live in their modules: the topic table (:mod:`~rot_convert.ros.topics`), QoS
+(:mod:`~rot_convert.ros.qos`), parameters and their validation
+(:mod:`~rot_convert.ros.parameters`), the conversion plan (:mod:`~rot_convert.ros.plan`),
+``/diagnostics`` (:mod:`~rot_convert.ros.diagnostics`), the service
+(:mod:`~rot_convert.ros.service`), executors (:mod:`~rot_convert.ros.executors`) and the
 process's start and clean stop (:mod:`~rot_convert.ros.lifecycle`).
 
 Nothing a message contains raises out of a callback: a bad message is counted, its reason kept
@@ -114,7 +116,8 @@ class ConverterNode(Node):
         logger.info(
             f'converting {", ".join(settings.inputs) or "no inputs"} -> '
             f'{", ".join(settings.outputs) or "no outputs"} '
-            f'(euler_convention {settings.euler_convention}, degrees {settings.degrees}); '
+            f'(euler_convention {settings.euler_convention}, degrees {settings.degrees}, '
+            f'continuous {settings.continuous}); '
             f'service {self.resolve_service_name(SERVICE)}')
 
     def _create(self, kind, topic, callback=None):
@@ -186,7 +189,8 @@ class ConverterNode(Node):
                 norm_warn.warning('%s: quaternion norm %.6g is not 1 (tolerance %g); normalised',
                                   topic, norm, QUATERNION_NORM_TOLERANCE)
             header = msg.header
-            for from_q, write, out, publisher, output in plan.loop:  # OutputRow fields
+            loop = plan.streams[name].follow(header) if plan.continuous else plan.loop
+            for from_q, write, out, publisher, output in loop:  # OutputRow fields
                 try:
                     write(out, from_q(q), position)
                     out.header = header
@@ -227,7 +231,7 @@ class ConverterNode(Node):
             return
         self._plan = Plan.build(settings, self._outputs)
         self.get_logger().info(f'euler_convention {settings.euler_convention}, '
-                               f'degrees {settings.degrees}')
+                               f'degrees {settings.degrees}, continuous {settings.continuous}')
 
     @property
     def settings(self):
