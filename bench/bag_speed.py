@@ -6,10 +6,7 @@ Speed and memory of ``rot-convert bag`` on an Imu MCAP bag, against rosbags' own
 For each size, an Imu bag (MCAP, random orientations) is generated once in ``--dir`` and kept
 for later runs. Then, alternating side by side in fresh processes:
 
-- floor: rosbags opens the bag, reads every message and deserialises it (nothing else), in one
-  ``messages()`` call as its documentation shows; ``floor-w``: the same in the time windows the
-  tool reads in (rosbags' MCAP reader opens every chunk a call overlaps at once, so the plain
-  floor's memory grows with the bag);
+- floor: rosbags opens the bag, reads every message and deserialises it (nothing else);
 - tool:  ``rot-convert bag BAG --csv FILE`` end to end (reading, deserialising, extracting,
   converting in blocks, writing CSV at full precision), the same with ``--precision 6``
   (``csv-p6``), and with ``--json FILE``.
@@ -30,8 +27,6 @@ import time
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / 'rot_convert'))
-from rot_convert.bag.source import WINDOW_MESSAGES  # noqa: E402
 
 FLOOR = """
 import sys
@@ -41,17 +36,9 @@ store = get_typestore(Stores.ROS2_JAZZY)
 count = 0
 with Reader(sys.argv[1]) as reader:
     deserialise = store.deserialize_cdr
-    if sys.argv[2] == 'whole':
-        windows = [reader.messages(reader.connections)]
-    else:  # the same time windows as rot_convert.bag.source.Bag.messages
-        start, end, step = reader.start_time, reader.end_time, int(sys.argv[2])
-        step = max(1, (end - start) * step // reader.message_count)
-        windows = [reader.messages(reader.connections, start=t, stop=min(t + step, end))
-                   for t in range(start, end, step)]
-    for messages in windows:
-        for connection, _, raw in messages:
-            deserialise(raw, connection.msgtype)
-            count += 1
+    for connection, _, raw in reader.messages(reader.connections):
+        deserialise(raw, connection.msgtype)
+        count += 1
 print(count)
 """
 
@@ -123,8 +110,7 @@ def main():
         make_bag(bag, count)
         out = args.dir / f'rot_convert_bench_imu_{count}.out'
         runs = {
-            'floor': [python, '-c', FLOOR, str(bag), 'whole'],
-            'floor-w': [python, '-c', FLOOR, str(bag), str(WINDOW_MESSAGES)],
+            'floor': [python, '-c', FLOOR, str(bag)],
             'csv': [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--csv', str(out)],
             'csv-p6': [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--csv', str(out),
                        '--precision', '6'],

@@ -778,14 +778,3 @@ def test_written_mcap_passes_the_mcap_projects_reader(tmp_path, builder, samples
     by_topic = {t['topic_metadata']['name']: t['message_count']
                 for t in info['topics_with_message_count']}
     assert by_topic['/imu/data/euler'] == 20 and by_topic['/chatter'] == 3
-
-
-@pytest.mark.parametrize('storage', sorted(STORAGES))
-def test_windowed_reading_gives_every_message_once_in_order(tmp_path, builder, storage):
-    from rot_convert.bag.source import Bag
-
-    bag_path = _long_imu_bag(tmp_path / 'windows', storage, builder, 1000)
-    with Bag(bag_path) as bag:
-        whole = [(c.topic, t) for c, t, _ in bag.reader.messages(bag.connections)]
-        for window in (1, 7, 333, 999, 1000, 5000):
-            assert [(c.topic, t) for c, t, _ in bag.messages(bag.connections, window)] == whole

@@ -14,7 +14,6 @@ field path with indices (``poses[2].orientation``) and (x, y, z, w).
 """
 
 from dataclasses import dataclass, field
-import itertools
 from operator import attrgetter
 from pathlib import Path
 import struct
@@ -38,8 +37,6 @@ from rot_convert.orientations import (
     quaternion_paths,
 )
 
-#: Messages per time window read at once (bounds memory; see :meth:`Bag.messages`).
-WINDOW_MESSAGES = 50_000
 #: Why a quaternion is no orientation under REP 145 (sensor_msgs/Imu without orientation).
 NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
 
@@ -330,22 +327,11 @@ class Bag:
             result.append(Topic(name, msgtype, connections, readers))
         return result
 
-    def messages(self, connections=(), window=WINDOW_MESSAGES):
+    def messages(self, connections=()):
         """
         Return an iterator of ``(connection, receive time ns, raw CDR bytes)`` in time order.
 
-        The bag is read in consecutive time windows of about ``window`` messages each (by the
-        average rate): rosbags' MCAP reader opens every chunk a read overlaps at once, so one
-        read of the whole bag would hold all of it in memory. rosbags raises on a damaged file
-        while iterating; the caller turns that into :class:`CorruptBagError` (the bag tool's read
-        loop does, without a wrapper per message).
+        rosbags raises on a damaged file while iterating; the caller turns that into
+        :class:`CorruptBagError` (the bag tool's read loop does, without a wrapper per message).
         """
-        connections = list(connections)
-        reader = self.reader
-        start, end, count = reader.start_time, reader.end_time, self.message_count
-        if count <= window or end <= start:
-            return reader.messages(connections=connections)
-        step = max(1, (end - start) * window // count)
-        return itertools.chain.from_iterable(
-            reader.messages(connections=connections, start=t, stop=min(t + step, end))
-            for t in range(start, end, step))
+        return self.reader.messages(connections=list(connections))
