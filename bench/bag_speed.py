@@ -99,7 +99,12 @@ def main():
     parser.add_argument('--messages', type=int, nargs='+', default=[100_000, 1_000_000])
     parser.add_argument('--repeats', type=int, default=3)
     parser.add_argument('--dir', type=Path, default=Path('/tmp'))
+    parser.add_argument('--generate', nargs=2, metavar=('BAG', 'COUNT'),
+                        help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.generate:
+        make_bag(Path(args.generate[0]), int(args.generate[1]))
+        return
     python = sys.executable
     print(f'# python {sys.version.split()[0]}, {os.cpu_count()} cpus, load '
           f'{os.getloadavg()[0]:.1f}; best of {args.repeats}, fresh process each')
@@ -107,7 +112,10 @@ def main():
           f'{"CPU s":>8} {"x floor":>8} {"peak MiB":>9}')
     for count in args.messages:
         bag = args.dir / f'rot_convert_bench_imu_{count}'
-        make_bag(bag, count)
+        if not (bag / 'metadata.yaml').exists():
+            # In a child: a child forked from a parent that grew while generating would report
+            # the parent's size as its own peak RSS.
+            subprocess.run([python, __file__, '--generate', str(bag), str(count)], check=True)
         out = args.dir / f'rot_convert_bench_imu_{count}.out'
         runs = {
             'floor': [python, '-c', FLOOR, str(bag)],
