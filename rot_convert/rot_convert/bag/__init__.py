@@ -8,8 +8,9 @@ core's array path and writes CSV or JSON Lines (:mod:`.table`), a new bag with t
 added (:mod:`.outbag`) and a plot (:mod:`.plot`, matplotlib imported only when asked for).
 
 Modules: :mod:`.source` (opening the bag, choosing topics, reading orientations), :mod:`.blocks`
-(the conversion of one block), :mod:`.table`, :mod:`.outbag`, :mod:`.plot` and :mod:`.command`
-(the command line, ``rot-convert bag`` and ``ros2 run rot_convert bag``).
+(the conversion of one block, continuity), :mod:`.table`, :mod:`.outbag`, :mod:`.plot`,
+:mod:`.command` (the command line, ``rot-convert bag`` and ``ros2 run rot_convert bag``) and
+:mod:`.demo` (a demo recording to try it on).
 
 This package imports no rclpy.
 """
