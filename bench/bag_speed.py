@@ -6,10 +6,7 @@ Speed and memory of ``rot-convert bag`` on an Imu MCAP bag, against rosbags' own
 For each size, an Imu bag (MCAP, random orientations) is generated once in ``--dir`` and kept
 for later runs. Then, alternating side by side in fresh processes:
 
-- floor: rosbags opens the bag, reads every message and deserialises it (nothing else), in one
-  ``messages()`` call as its documentation shows; ``floor-w``: the same in the time windows the
-  tool reads in (rosbags' MCAP reader opens every chunk a call overlaps at once, so the plain
-  floor's memory grows with the bag);
+- floor: rosbags opens the bag, reads every message and deserialises it (nothing else);
 - tool:  ``rot-convert bag BAG --csv FILE`` end to end (reading, deserialising, extracting,
   converting in blocks, writing CSV at full precision), the same with ``--precision 6``
   (``csv-p6``), and with ``--json FILE``.
@@ -30,8 +27,6 @@ import time
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / 'rot_convert'))
-from rot_convert.bag.source import WINDOW_MESSAGES  # noqa: E402
 
 FLOOR = """
 import sys
@@ -41,17 +36,9 @@ store = get_typestore(Stores.ROS2_JAZZY)
 count = 0
 with Reader(sys.argv[1]) as reader:
     deserialise = store.deserialize_cdr
-    if sys.argv[2] == 'whole':
-        windows = [reader.messages(reader.connections)]
-    else:  # the same time windows as rot_convert.bag.source.Bag.messages
-        start, end, step = reader.start_time, reader.end_time, int(sys.argv[2])
-        step = max(1, (end - start) * step // reader.message_count)
-        windows = [reader.messages(reader.connections, start=t, stop=min(t + step, end))
-                   for t in range(start, end, step)]
-    for messages in windows:
-        for connection, _, raw in messages:
-            deserialise(raw, connection.msgtype)
-            count += 1
+    for connection, _, raw in reader.messages(reader.connections):
+        deserialise(raw, connection.msgtype)
+        count += 1
 print(count)
 """
 
@@ -112,7 +99,12 @@ def main():
     parser.add_argument('--messages', type=int, nargs='+', default=[100_000, 1_000_000])
     parser.add_argument('--repeats', type=int, default=3)
     parser.add_argument('--dir', type=Path, default=Path('/tmp'))
+    parser.add_argument('--generate', nargs=2, metavar=('BAG', 'COUNT'),
+                        help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.generate:
+        make_bag(Path(args.generate[0]), int(args.generate[1]))
+        return
     python = sys.executable
     print(f'# python {sys.version.split()[0]}, {os.cpu_count()} cpus, load '
           f'{os.getloadavg()[0]:.1f}; best of {args.repeats}, fresh process each')
@@ -120,11 +112,13 @@ def main():
           f'{"CPU s":>8} {"x floor":>8} {"peak MiB":>9}')
     for count in args.messages:
         bag = args.dir / f'rot_convert_bench_imu_{count}'
-        make_bag(bag, count)
+        if not (bag / 'metadata.yaml').exists():
+            # In a child: a child forked from a parent that grew while generating would report
+            # the parent's size as its own peak RSS.
+            subprocess.run([python, __file__, '--generate', str(bag), str(count)], check=True)
         out = args.dir / f'rot_convert_bench_imu_{count}.out'
         runs = {
-            'floor': [python, '-c', FLOOR, str(bag), 'whole'],
-            'floor-w': [python, '-c', FLOOR, str(bag), str(WINDOW_MESSAGES)],
+            'floor': [python, '-c', FLOOR, str(bag)],
             'csv': [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--csv', str(out)],
             'csv-p6': [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--csv', str(out),
                        '--precision', '6'],
