@@ -69,6 +69,12 @@ def make_input(name, rotation, position=(0.0, 0.0, 0.0), quaternion=None):
     elif name == 'transform':
         set_quaternion(msg.transform.rotation, q)
         set_vector(msg.transform.translation, position)
+    elif name == 'pose_cov':
+        set_quaternion(msg.pose.pose.orientation, q)
+        set_vector(msg.pose.pose.position, position)
+        msg.pose.covariance = [float(i) for i in range(36)]  # ignored by the node
+    else:
+        raise AssertionError(f'make_input does not know input {name!r}')
     return msg
 
 
@@ -137,7 +143,8 @@ def check_outputs(got, rotation, position=(0.0, 0.0, 0.0)):
     np.testing.assert_allclose([pose.position.x, pose.position.y, pose.position.z], position)
 
 
-POSITIONS = {'pose': (1.0, 2.0, 3.0), 'odom': (4.0, -5.0, 6.5), 'transform': (-7.0, 8.0, 0.25)}
+POSITIONS = {'pose': (1.0, 2.0, 3.0), 'odom': (4.0, -5.0, 6.5), 'transform': (-7.0, 8.0, 0.25),
+             'pose_cov': (0.5, 1.5, -2.5)}
 
 
 @pytest.mark.parametrize('name', list(INPUT_TYPES))

@@ -150,12 +150,14 @@ def output_class(name):
 def _orientation_field(name, msg):
     return {'pose': lambda: msg.pose.orientation, 'quaternion': lambda: msg.quaternion,
             'imu': lambda: msg.orientation, 'odom': lambda: msg.pose.pose.orientation,
-            'transform': lambda: msg.transform.rotation}[name]()
+            'transform': lambda: msg.transform.rotation,
+            'pose_cov': lambda: msg.pose.pose.orientation}[name]()
 
 
 def _position_field(name, msg):
     return {'pose': lambda: msg.pose.position, 'odom': lambda: msg.pose.pose.position,
-            'transform': lambda: msg.transform.translation}[name]()
+            'transform': lambda: msg.transform.translation,
+            'pose_cov': lambda: msg.pose.pose.position}[name]()
 
 
 def build_message(name, i, prefix, kind=None):
