@@ -152,7 +152,7 @@ SINGLE_CASES = [
                           'rotvec')}),
     ('quaternion -> rodrigues',
      ("convert(x, 'quaternion', 'rodrigues')", 'quat'),
-     {# no Gibbs vector in scipy: normalise through Rotation, then xyz / w
+     {  # no Gibbs vector in scipy: normalise through Rotation, then xyz / w
       'scipy': ('q = R.from_quat(x).as_quat(); q[:3] / q[3]', 'quat'),
       'transforms3d': None,
       'transformations': None}),
@@ -244,7 +244,7 @@ def bench_arrays(quick):
         for name, rc_stmt, rc_key, sp_stmt, sp_key in ARRAY_CASES:
             timers = {
                 'rot_convert': (timeit.Timer(rc_stmt, globals={'convert': convert,
-                                                              'A': data[rc_key]}), size),
+                                                               'A': data[rc_key]}), size),
                 'scipy': (timeit.Timer(sp_stmt, globals={'R': Rotation, 'A': data[sp_key]}),
                           size),
             }

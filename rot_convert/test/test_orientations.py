@@ -8,12 +8,12 @@ import pytest
 
 from rot_convert import orientations
 from rot_convert.orientations import (
-    QUATERNION_TYPE,
     Field,
     FieldPath,
     header_of,
     orientation_problem,
     quaternion_paths,
+    QUATERNION_TYPE,
     read_quaternions,
 )
 
