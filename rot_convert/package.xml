@@ -27,11 +27,14 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
-  <!-- rot-convert bag (offline tool, never the node): its plot needs matplotlib, and it reads
-       and writes bags with rosbags (PyPI, pinned in requirements/tools.txt). rosdep has no key
-       for rosbags, so it cannot be an exec_depend here: a ROS-native user runs
-       `pip install rosbags` (on Ubuntu 24.04 in a venv made with the system-site-packages option,
-       which still sees the apt-installed ROS packages). -->
+  <!-- rot-convert bag (offline tool, never the node): it reads and writes bags with rosbags
+       (PyPI, pinned in requirements/tools.txt; its sqlite3 back-end apsw comes with it), and its
+       plot needs matplotlib. rosdistro's key for rosbags is a pip key, python3-rosbags-pip:
+       `rosdep install` runs pip for it, which Ubuntu 24.04 (PEP 668) refuses system-wide until
+       pip is allowed to (PIP_BREAK_SYSTEM_PACKAGES=1 or pip's config; rosdep says so when it
+       stops), or `pip install rosbags` by hand in a venv made with the system-site-packages
+       option (one that still sees the apt-installed ROS packages). -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
   <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
@@ -40,11 +43,15 @@
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-transforms3d</test_depend>
-  <!-- Gohlke's `transformations` (an oracle and a benchmark reference) has no rosdep key:
-       `pip install transformations`. Its tests skip, naming it, only when it is absent. -->
+  <!-- No rosdep key, so not declared (test_dependencies.py lists them): Gohlke's
+       `transformations` (an oracle and a benchmark reference; `pip install transformations`)
+       and `mcap` (the MCAP project's reader, one bag test; `pip install mcap`). Their tests
+       skip, naming the module, only when it is absent; CI has both and nothing skips there. -->
   <test_depend>python3-psutil</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-catkin-pkg-modules</test_depend>
+  <!-- test_echo.py publishes a std_msgs type that carries no orientation. -->
+  <test_depend>std_msgs</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
 

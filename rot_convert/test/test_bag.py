@@ -751,7 +751,7 @@ def test_imports_neither_rclpy_nor_matplotlib_without_plot(mixed_bag, tmp_path):
 
 def test_written_mcap_passes_the_mcap_projects_reader(tmp_path, builder, samples, capsys):
     """The MCAP library rosbag2 uses (here its Python twin) reads --write's file, CRCs checked."""
-    from mcap.reader import make_reader
+    make_reader = pytest.importorskip('mcap.reader').make_reader  # no rosdep key: skips if absent
     import yaml
 
     path = write_bag(tmp_path / 'in', 'mcap', _mixed_topics(builder, samples))

@@ -12,6 +12,7 @@ dependency for tests, benchmarks and scripts/*.py.
 """
 
 import ast
+import importlib.util
 import pathlib
 import sys
 
@@ -55,6 +56,9 @@ ROSDEP = {
     'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
 }
 
+# Calls that import the module named by their first argument, seen by the scan as imports.
+DYNAMIC_IMPORTS = ('importorskip', 'import_module')
+
 # Declared although no module imports them: pytest plugins, loaded by pytest itself.
 DECLARED_WITHOUT_IMPORT = {'python3-pytest-timeout'}
 
@@ -70,8 +74,22 @@ def _sources():
             yield path, 'test' if in_testing else 'exec'
 
 
+def _dynamic_import(node):
+    """Return the module named by `pytest.importorskip('m')` or `importlib.import_module('m')`."""
+    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and node.func.attr in DYNAMIC_IMPORTS and node.args
+            and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
+        return node.args[0].value
+    return None
+
+
 def _imported_modules(path):
-    """Return the top-level names of the absolute imports in the file at `path`."""
+    """
+    Return the top-level names of the absolute imports in the file at `path`.
+
+    Calls of importorskip and import_module with a literal name count too, where that module is
+    installed here (a test of the skip itself may name a module that exists nowhere).
+    """
     tree = ast.parse(path.read_text(), filename=str(path))
     names = set()
     for node in ast.walk(tree):
@@ -79,6 +97,11 @@ def _imported_modules(path):
             names.update(alias.name.split('.')[0] for alias in node.names)
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             names.add(node.module.split('.')[0])
+        else:
+            module = _dynamic_import(node)
+            name = module.split('.')[0] if module else ''
+            if name and importlib.util.find_spec(name) is not None:
+                names.add(name)
     return names
 
 
@@ -133,3 +156,7 @@ def test_the_scan_sees_the_imports_it_must_see():
     found = {name for name, _ in _third_party_imports()}
     assert {'rclpy', 'numpy', 'pytest', 'launch', 'launch_ros', 'ament_index_python'} <= found
     assert 'os' not in found and 'rot_convert' not in found and 'rot_convert_interfaces' in found
+    calls = ("pytest.importorskip('mcap.reader')", "importlib.import_module('transformations')",
+             "importlib.import_module('a.' + b)", 'importorskip(name)')
+    assert [_dynamic_import(ast.parse(c).body[0].value) for c in calls] == [
+        'mcap.reader', 'transformations', None, None]
