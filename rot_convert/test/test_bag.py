@@ -458,6 +458,8 @@ def test_plot_png_and_svg(mixed_bag, tmp_path, capsys):
     assert (root.get('width'), root.get('height')) == ('720pt', '792pt')  # 4 subplots
     code, _, err = run([path, '--plot', tmp_path / 'angles.jpg'], capsys)
     assert code == 2 and '.png or .svg' in err
+    code, _, err = run([path, '--plot', tmp_path / 'missing' / 'angles.png'], capsys)
+    assert code == 2 and 'no such folder' in err and 'Traceback' not in err
 
 
 def test_bare_mcap_file(tmp_path, builder, samples, capsys):

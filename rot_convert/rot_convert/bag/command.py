@@ -206,6 +206,9 @@ class _Run:
             from rot_convert.bag.plot import PlotData, SUFFIXES
             if os.path.splitext(args.plot)[1].lower() not in SUFFIXES:
                 raise BagError(f'--plot {args.plot}: the file name must end in .png or .svg')
+            folder = os.path.dirname(os.path.abspath(args.plot))
+            if not os.path.isdir(folder):
+                raise BagError(f'--plot {args.plot}: no such folder {folder}')
             self.plot = PlotData(self.names)
         if args.write is not None:
             from rot_convert.bag.outbag import OUTPUTS, OutBag
