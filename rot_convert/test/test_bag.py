@@ -24,7 +24,8 @@ from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from rot_convert import is_gimbal_lock
 from rot_convert.bag import command
 from rot_convert.bag.blocks import gimbal_lock_mask
-from scipy.spatial.transform import Rotation
+from rot_convert.testing import asserts, oracles
+from rot_convert.testing.samples import random_quaternions, rng_of
 
 REPO = Path(__file__).resolve().parents[2]
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -45,11 +46,10 @@ def _store():
 
 
 def _random_quaternions(count, seed):
-    """Return (count, 4) random unit quaternions (x, y, z, w), scaled off unit length a bit."""
-    rng = np.random.default_rng(seed)
-    q = rng.normal(size=(count, 4))
-    q /= np.linalg.norm(q, axis=1)[:, None]
-    return q * rng.uniform(0.999, 1.001, size=(count, 1))
+    """Return (count, 4) random quaternions (x, y, z, w), both signs, off unit length a bit."""
+    rng = rng_of(seed)
+    q = random_quaternions(count, rng)
+    return q * rng.choice([-1.0, 1.0], size=(count, 1)) * rng.uniform(0.999, 1.001, (count, 1))
 
 
 class _Builder:
@@ -151,15 +151,15 @@ def read_csv(text):
 
 
 def oracle_euler(quaternions, seq='xyz'):
-    """Return scipy's Euler angles in degrees (``xyz`` extrinsic = sxyz, ``ZYX`` = rzyx)."""
-    return Rotation.from_quat(np.asarray(quaternions)).as_euler(seq, degrees=True)
+    """Return the oracle's Euler angles in degrees (``xyz`` extrinsic = sxyz, ``ZYX`` = rzyx)."""
+    return oracles.values_of('euler', oracles.rotation_of('quaternion', quaternions), seq,
+                             degrees=True)
 
 
 def same_rotation_euler(a, b, seq, tol=1e-9):
     """Assert two Euler triples (degrees) describe one rotation (compares matrices)."""
-    ma = Rotation.from_euler(seq, a, degrees=True).as_matrix()
-    mb = Rotation.from_euler(seq, b, degrees=True).as_matrix()
-    assert np.allclose(ma, mb, atol=tol), (a, b)
+    asserts.assert_same_rotation('euler', a, oracles.matrix_of('euler', b, seq, degrees=True),
+                                 seq, degrees=True, tol=tol)
 
 
 @pytest.fixture(scope='module')
@@ -398,8 +398,9 @@ def test_write_round_trip(mixed_bag, samples, tmp_path, capsys):
     want *= np.where(want[:, 3:] < 0, -1.0, 1.0)
     assert np.allclose(q, want, atol=1e-12)
     v = np.array([[m.vector.x, m.vector.y, m.vector.z] for m in rotvec])
-    assert np.allclose(v, Rotation.from_quat(samples[50:55]).as_rotvec(degrees=True),
-                       atol=1e-9)
+    want = oracles.values_of('rotation_vector', oracles.rotation_of('quaternion', samples[50:55]),
+                             degrees=True)
+    assert np.allclose(v, want, atol=1e-9)
     # The written bag is itself a bag the tool reads: its quaternions give the same angles.
     code, out, _ = run([out_bag, '--topic', '/imu/data/quaternion', '--degrees'], capsys)
     assert code == 0
@@ -712,9 +713,8 @@ def test_demo_recording(tmp_path, capsys):
     times = np.arange(len(rows)) / 100.0  # 100 Hz, as the stamps say
     got = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')] for r in rows])
     want = demo.imu_angles(times)
-    oracle = Rotation.from_euler('xyz', want, degrees=True).as_matrix()
-    assert np.allclose(Rotation.from_euler('xyz', got, degrees=True).as_matrix(), oracle,
-                       atol=1e-9)
+    oracle = oracles.matrix_of('euler', want, 'sxyz', degrees=True)
+    assert np.allclose(oracles.matrix_of('euler', got, 'sxyz', degrees=True), oracle, atol=1e-9)
     locked = [r['gimbal_lock'] == 'true' for r in rows]
     assert [round(t, 2) for t, lock in zip(times, locked, strict=True) if lock] == [10.0, 30.0]
     away = ~np.isin(np.round(times, 2), [10.0, 30.0])

@@ -2,9 +2,10 @@
 `rot-convert echo TOPIC` against real publisher processes (issue #14).
 
 Each test starts one publisher process (this file run as a script: ``python test_echo.py SPEC``)
-that publishes on arbitrary topic names, then runs several echo processes side by side. Values
-are checked against scipy's Rotation, computed here from the quaternions the publisher was told
-to send. Every wait is bounded.
+that publishes on arbitrary topic names, then runs several echo processes side by side, with the
+shared process harness (rot_convert.testing.processes). Values are checked against scipy's
+Rotation (rot_convert.testing.oracles), computed here from the quaternions the publisher was
+told to send. Every wait is bounded.
 """
 
 import itertools
@@ -17,9 +18,9 @@ import time
 
 import numpy as np
 import pytest
-import reliability_util as ru
+
 from rot_convert.ros import echo
-from scipy.spatial.transform import Rotation
+from rot_convert.testing import oracles, processes, samples
 
 pytestmark = pytest.mark.ros
 
@@ -33,20 +34,18 @@ _RNG = np.random.default_rng(14)
 
 
 def _random_quaternions(n):
-    """Return n random unit quaternions (x, y, z, w), both signs of w, away from gimbal lock."""
+    """Return n seeded random unit quaternions (x, y, z, w), both signs of w, away from lock."""
     found = []
     while len(found) < n:
-        q = _RNG.normal(size=4)
-        q /= np.linalg.norm(q)
-        pitch = Rotation.from_quat(q).as_euler('xyz')[1]
-        if abs(abs(pitch) - math.pi / 2) > 0.1:
+        q = samples.random_quaternions(1, _RNG)[0] * _RNG.choice([-1.0, 1.0])
+        if abs(abs(oracle_euler_degrees(q)[1]) - 90.0) > 5.0:
             found.append([float(v) for v in q])
     return found
 
 
 def echo_command(*args):
     """Argv of ``rot-convert echo ARGS...`` from the source tree."""
-    return [sys.executable, '-m', 'rot_convert.cli', 'echo', *args]
+    return processes.module_command('rot_convert.cli', 'echo', *args)
 
 
 def publisher_command(topics, rate=20.0):
@@ -58,7 +57,7 @@ def publisher_command(topics, rate=20.0):
 def start_publisher(start_process, topics, rate=20.0):
     """Start a publisher process and wait until its publishers exist (and latched ones sent)."""
     child = start_process(publisher_command(topics, rate))
-    assert ru.wait_output(child, 'READY', RUN_TIMEOUT), child.output()
+    assert child.wait_output('READY', RUN_TIMEOUT), child.output()
     return child
 
 
@@ -75,7 +74,7 @@ def finish(child, timeout=RUN_TIMEOUT):
 
 def oracle_euler_degrees(q):
     """Return sxyz (roll, pitch, yaw) in degrees of quaternion (x, y, z, w), by scipy."""
-    return Rotation.from_quat(q).as_euler('xyz', degrees=True)
+    return oracles.values_of('euler', oracles.rotation_of('quaternion', q), 'sxyz', degrees=True)
 
 
 def stamp_text(index):
@@ -227,17 +226,19 @@ def test_text_lines_reasons_and_errors(start_process, tmp_path):
 
     code, lines, _ = results['odom_q']
     assert code == 0 and len(lines) == 1, results['odom_q']
-    expected = Rotation.from_quat(ODOM_Q).as_quat(canonical=True)
+    expected = oracles.rotation_of('quaternion', ODOM_Q).as_quat(canonical=True)
     np.testing.assert_allclose([float(v) for v in lines[0].split()[3:]], expected, atol=2e-9)
 
     code, lines, _ = results['odom_rzyx']
     assert code == 0
-    expected = Rotation.from_quat(ODOM_Q).as_euler('ZYX')  # scipy upper case: intrinsic
+    expected = oracles.values_of('euler', oracles.rotation_of('quaternion', ODOM_Q), 'rzyx')
     np.testing.assert_allclose([float(v) for v in lines[0].split()[3:]], expected, atol=2e-6)
 
     code, lines, _ = results['vector']
     assert code == 0 and lines[0].startswith(f'{stamp_text(4)} frame_4 vector ')
-    expected = Rotation.from_euler('xyz', VECTOR_DEG, degrees=True).as_rotvec(degrees=True)
+    expected = oracles.values_of(
+        'rotation_vector', oracles.rotation_of('euler', VECTOR_DEG, 'sxyz', degrees=True),
+        degrees=True)
     np.testing.assert_allclose([float(v) for v in lines[0].split()[3:]], expected, atol=2e-6)
 
     code, _, notes = results['vector_no_from']
@@ -288,7 +289,7 @@ def test_signals_stop_with_exit_0(start_process):
     children = {name: start_process(echo_command('/sig/pose')) for name in plans}
     waiting = start_process(echo_command('/sig/absent', '--timeout', '60'))  # still waiting
     for name, child in children.items():
-        assert ru.wait_output(child, 'pose.orientation', RUN_TIMEOUT), (name, child.output())
+        assert child.wait_output('pose.orientation', RUN_TIMEOUT), (name, child.output())
     time.sleep(1.0)  # rclpy imported and waiting on the graph
     for name, child in [*children.items(), ('while_waiting', waiting)]:
         sigs = plans.get(name, [signal.SIGINT])
@@ -344,15 +345,16 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
         assert record['continuous'] is True
         i = round(record['stamp']) - STAMP_SEC  # the publisher's message number
         values = np.array(record['orientations'][0]['values'])
-        oracle = Rotation.from_euler('xyz', [10.0, 20.0, YAW_STEP * i], degrees=True)
+        oracle = oracles.rotation_of('euler', [10.0, 20.0, YAW_STEP * i], 'sxyz', degrees=True)
         # The same rotation as the oracle's, compared as matrices (angles may leave +-180).
         np.testing.assert_allclose(
-            Rotation.from_euler('xyz', values, degrees=True).as_matrix(), oracle.as_matrix(),
+            oracles.matrix_of('euler', values, 'sxyz', degrees=True), oracle.as_matrix(),
             atol=1e-12)
         if previous is None or record['frame_id'] != previous[0]:
             resets += previous is not None
             # Fresh state: the principal values.
-            np.testing.assert_allclose(values, oracle.as_euler('xyz', degrees=True), atol=1e-9)
+            np.testing.assert_allclose(
+                values, oracles.values_of('euler', oracle, 'sxyz', degrees=True), atol=1e-9)
         else:
             _, j, before = previous
             assert 0 < i - j < 180 / YAW_STEP, (i, j)  # nothing lost that makes it ambiguous
@@ -508,7 +510,8 @@ def publish(spec):
                 msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 10**9)
             if 'spin' in topic:
                 roll, pitch, step = topic['spin']
-                q = Rotation.from_euler('xyz', [roll, pitch, step * i], degrees=True).as_quat()
+                q = oracles.values_of('quaternion', oracles.rotation_of(
+                    'euler', [roll, pitch, step * i], 'sxyz', degrees=True))
                 _set(msg.pose.orientation, q)
                 msg.header.stamp.sec = STAMP_SEC + i
                 msg.header.frame_id = ('spin_a', 'spin_b')[(i // topic['frame_every']) % 2]
