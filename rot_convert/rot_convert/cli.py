@@ -38,8 +38,7 @@ import os
 import re
 import sys
 
-import rot_convert
-from rot_convert import CONVENTIONS, REPRESENTATIONS, ConversionError, convert, parse_convention
+import rot_convert  # the core (numpy) loads on first use, inside main()
 
 #: Exit code for bad input or usage, as argparse uses for usage errors.
 EXIT_BAD_INPUT = 2
@@ -164,7 +163,7 @@ def _parse_numbers(tokens):
         return [float(part) for part in parts]
     except ValueError:
         bad = next(part for part in parts if not _is_number(part))
-        raise ConversionError('%r is not a number' % bad) from None
+        raise rot_convert.ConversionError('%r is not a number' % bad) from None
 
 
 _NEGATIVE_ZERO = re.compile(r'(?<![\w.])-(?=0(?:\.0*)?(?![\w.]))')
@@ -196,10 +195,10 @@ class _Converter:
         self.failed = False
         self.to_convention = None
         if args.to_repr == 'euler':
-            self.to_convention = parse_convention(args.to_convention).name
+            self.to_convention = rot_convert.parse_convention(args.to_convention).name
         self.from_convention = None
         if args.from_repr == 'euler':
-            self.from_convention = parse_convention(args.from_convention).name
+            self.from_convention = rot_convert.parse_convention(args.from_convention).name
         self.continuity = None
         if args.continuous:
             self.continuity = rot_convert.ContinuityState(
@@ -217,8 +216,9 @@ class _Converter:
 
     def _one(self, values):
         a = self.args
-        return convert(values, a.from_repr, a.to_repr, from_convention=a.from_convention,
-                       to_convention=a.to_convention, degrees=a.degrees)
+        return rot_convert.convert(values, a.from_repr, a.to_repr,
+                                   from_convention=a.from_convention,
+                                   to_convention=a.to_convention, degrees=a.degrees)
 
     def write(self, values, result, line=None):
         if self.args.json:
@@ -255,18 +255,18 @@ class _Converter:
 def _check_names(args):
     """Validate names and conventions once, before any input is read."""
     for name in (args.from_repr, args.to_repr):
-        if name not in REPRESENTATIONS:
+        if name not in rot_convert.REPRESENTATIONS:
             raise _UsageError('unknown representation %r; accepted: %s'
-                         % (name, ', '.join(REPRESENTATIONS)))
+                              % (name, ', '.join(rot_convert.REPRESENTATIONS)))
     for option, repr_name, value in (('--from-convention', args.from_repr, args.from_convention),
                                      ('--to-convention', args.to_repr, args.to_convention)):
         if value is None:
             continue
-        parse_convention(value)  # raises ConversionError with the accepted spellings
+        rot_convert.parse_convention(value)  # raises ConversionError with the accepted spellings
         if repr_name != 'euler':
             raise _UsageError('%s applies only when the %s representation is euler, not %s'
-                         % (option, 'input' if option.startswith('--from') else 'output',
-                            repr_name))
+                              % (option, 'input' if option.startswith('--from') else 'output',
+                                 repr_name))
 
 
 def _read_lines(stream):
@@ -277,7 +277,7 @@ def _read_lines(stream):
             continue
         try:
             yield number, _parse_numbers([text])
-        except ConversionError as exc:
+        except rot_convert.ConversionError as exc:
             yield number, exc
 
 
@@ -294,21 +294,21 @@ def _blocks(stream, size):
 
 def _run_block(conv, block):
     """Convert one block of lines; return False when processing must stop (bad line, no -k)."""
-    good = [(n, v) for n, v in block if not isinstance(v, ConversionError)]
+    good = [(n, v) for n, v in block if not isinstance(v, rot_convert.ConversionError)]
     if len(good) == len(block) and len({len(v) for _, v in block}) == 1:
         try:
             results = conv.convert([v for _, v in block])
-        except ConversionError:
+        except rot_convert.ConversionError:
             pass  # some row is bad: redo the block line by line to find it
         else:
             for (n, v), r in zip(block, results, strict=True):
                 conv.write(v, r, line=n)
             return True
     for n, v in block:
-        if not isinstance(v, ConversionError):
+        if not isinstance(v, rot_convert.ConversionError):
             try:
                 r = conv.convert([v])[0]
-            except ConversionError as exc:
+            except rot_convert.ConversionError as exc:
                 v = exc
             else:
                 conv.write(v, r, line=n)
@@ -321,16 +321,17 @@ def _run_block(conv, block):
 
 def _list(out, as_json):
     groups = {}
-    for spelling in CONVENTIONS:
-        groups.setdefault(parse_convention(spelling).name, []).append(spelling)
+    for spelling in rot_convert.CONVENTIONS:
+        groups.setdefault(rot_convert.parse_convention(spelling).name, []).append(spelling)
     if as_json:
         out.write(json.dumps({
-            'representations': {name: LAYOUTS.get(name, '') for name in REPRESENTATIONS},
+            'representations': {name: LAYOUTS.get(name, '')
+                                for name in rot_convert.REPRESENTATIONS},
             'conventions': groups}, indent=2) + '\n')
         return
     out.write('Representations (values in this order):\n')
-    width = max(len(name) for name in REPRESENTATIONS)
-    for name in REPRESENTATIONS:
+    width = max(len(name) for name in rot_convert.REPRESENTATIONS)
+    for name in rot_convert.REPRESENTATIONS:
         out.write('  %-*s  %s\n' % (width, name, LAYOUTS.get(name, '')))
     out.write('\nEuler conventions (s = static/extrinsic axes, r = rotating/intrinsic axes;\n'
               'each row lists equivalent spellings; default sxyz = ROS roll, pitch, yaw):\n')
@@ -365,7 +366,7 @@ def main(argv=None):
             try:
                 values = _parse_numbers(args.values)
                 conv.write(values, conv.convert([values])[0])
-            except ConversionError as exc:
+            except rot_convert.ConversionError as exc:
                 conv.report(exc)
         else:
             size = 1 if sys.stdin.isatty() else BLOCK_LINES
@@ -375,7 +376,7 @@ def main(argv=None):
                 conv.flush()
         conv.flush()
         return EXIT_BAD_INPUT if conv.failed else 0
-    except ConversionError as exc:
+    except rot_convert.ConversionError as exc:
         err.write('rot-convert: %s\n' % exc)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
@@ -388,4 +389,3 @@ def main(argv=None):
 
 if __name__ == '__main__':
     sys.exit(main())
-

@@ -46,14 +46,7 @@ import signal
 import sys
 import time
 
-import rot_convert
-from rot_convert import (
-    ContinuityState,
-    ConversionError,
-    convert,
-    is_gimbal_lock,
-    parse_convention,
-)
+import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -196,11 +189,12 @@ def _precision(text):
 def _check_options(args):
     """Validate conventions against representations before anything touches ROS."""
     if args.to_convention is not None:
-        parse_convention(args.to_convention)  # ConversionError lists the accepted spellings
+        # ConversionError lists the accepted spellings.
+        rot_convert.parse_convention(args.to_convention)
         if args.to != 'euler':
             raise EchoError(f'--to-convention applies only with --to euler, not --to {args.to}')
     if args.from_convention is not None:
-        parse_convention(args.from_convention)
+        rot_convert.parse_convention(args.from_convention)
         if args.from_repr != 'euler':
             raise EchoError('--from-convention applies only with --from euler')
 
@@ -209,7 +203,7 @@ def output_description(args):
     """Return what the values are, for the summary on stderr (e.g. 'euler sxyz ... degrees')."""
     unit = 'degrees' if args.degrees else 'radians'
     if args.to == 'euler':
-        conv = parse_convention(args.to_convention)
+        conv = rot_convert.parse_convention(args.to_convention)
         axes = conv.name[1:]
         if conv.name == 'sxyz':
             angles = 'roll pitch yaw'
@@ -316,7 +310,7 @@ class Continuity:
         """Return ``values`` of field ``label`` continuous with that field's previous output."""
         state = self.states.get(label)
         if state is None:
-            state = self.states[label] = ContinuityState(
+            state = self.states[label] = rot_convert.ContinuityState(
                 self.representation, convention=self.convention, degrees=self.degrees)
         return state.step(list(values)).tolist()
 
@@ -336,8 +330,8 @@ class Formatter:
     def __init__(self, args, topic):
         self.args = args
         self.topic = topic
-        self.to_convention = parse_convention(args.to_convention).name if args.to == 'euler' \
-            else None
+        self.to_convention = (rot_convert.parse_convention(args.to_convention).name
+                              if args.to == 'euler' else None)
         self.from_convention = args.from_convention
         self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
         self.continuity = Continuity(args.to, self.to_convention, args.degrees) \
@@ -358,16 +352,18 @@ class Formatter:
             result = lock = None
             if problem is None:
                 try:
-                    result = convert(list(values), from_repr, args.to,
-                                     from_convention=self.from_convention,
-                                     to_convention=self.to_convention, degrees=args.degrees)
-                except ConversionError as error:
+                    result = rot_convert.convert(list(values), from_repr, args.to,
+                                                 from_convention=self.from_convention,
+                                                 to_convention=self.to_convention,
+                                                 degrees=args.degrees)
+                except rot_convert.ConversionError as error:
                     problem = str(error)
                 else:
                     if continuity is not None:
                         result = continuity.step(label, result)
                     if self.to_convention is not None:
-                        lock = is_gimbal_lock(result, self.to_convention, degrees=args.degrees)
+                        lock = rot_convert.is_gimbal_lock(result, self.to_convention,
+                                                          degrees=args.degrees)
             rows.append((label, result, problem, lock))
         return rows
 
@@ -690,7 +686,7 @@ def main(argv=None):
         try:
             _check_options(args)
             return _run(args, [PROG, *ros_args], stop, out, err)
-        except (EchoError, ConversionError) as error:
+        except (EchoError, rot_convert.ConversionError) as error:
             err.write(f'{PROG}: {error}\n')
             return EXIT_ERROR
         except BrokenPipeError:
