@@ -32,8 +32,10 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
 Exit codes: 0 on SIGINT/SIGTERM (any number of them, at any moment) and after ``--once`` /
 ``--count``; 2 with a message on stderr for a bad option, a topic that does not appear within
 the timeout, a type without orientation, or a message package that cannot be imported; 141 when
-the reader of stdout goes away (``| head``). rclpy is imported only after the signal handlers
-are installed, so no Ctrl-C ends in a traceback.
+the reader of stdout goes away (``| head``). numpy (the core, through ``rot_convert.X`` on first
+use), rclpy and the message types are imported only after :func:`main` installed the signal
+handlers, so no Ctrl-C from then on ends in a traceback (docs/cli.md names the interpreter's own
+start-up, the window left before that).
 
 """
 
