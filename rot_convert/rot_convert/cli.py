@@ -36,6 +36,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import sys
 
 import rot_convert  # the core (numpy) loads on first use, inside main()
@@ -70,6 +71,34 @@ examples:
 exit codes: 0 all converted; 2 usage error or any rotation not converted (message on
 stderr, with the line number for standard input; --keep-going converts the other lines).
 """
+
+
+class StopFlag:
+    """
+    A SIGINT/SIGTERM handler that only records that a stop was asked for (safe at any moment).
+
+    ``rot-convert echo`` installs one before it imports anything slow; :meth:`install` returns
+    the handlers it replaced and :meth:`restore` puts them back (for callers in-process).
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.requested = False
+
+    def __call__(self, signum, frame):
+        """Record the stop; the command's main loop ends at its next check."""
+        self.requested = True
+
+    def install(self):
+        """Make this the handler of both stop signals; return {signal: previous handler}."""
+        return {signum: signal.signal(signum, self) for signum in self.SIGNALS}
+
+    @staticmethod
+    def restore(previous):
+        """Put back the handlers :meth:`install` returned."""
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 class _UsageError(Exception):
@@ -343,8 +372,14 @@ def main(argv=None):
     """Run rot-convert; return the process exit code (0 ok, 2 bad input or usage)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ['echo']:
-        from rot_convert.ros.echo import main as echo_main  # imports rclpy only when run
-        return echo_main(argv[1:])
+        # Ctrl-C is recorded from here on, while the echo module (and later rclpy) is imported.
+        stop = StopFlag()
+        previous = stop.install()
+        try:
+            from rot_convert.ros.echo import main as echo_main
+            return echo_main(argv[1:], stop=stop)
+        finally:
+            StopFlag.restore(previous)
     if argv[:1] == ['bag']:
         from rot_convert.bag.command import main as bag_main  # imports rosbags only when used
         return bag_main(argv[1:])

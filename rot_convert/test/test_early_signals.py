@@ -14,7 +14,9 @@ its handlers before importing the node. Real processes, SIGINT sent:
   still ends in Python's KeyboardInterrupt: that window comes before any function of
   rot_convert runs (docs/cli.md, docs/node.md). So a traceback is accepted only if all its
   frames are interpreter or module-level import frames; a frame inside a function of
-  rot_convert, or in numpy or rclpy, fails.
+  rot_convert, or in numpy or rclpy, fails. In that window CPython may also drop the
+  KeyboardInterrupt (raised in a weakref callback of importlib); then a second SIGINT must
+  stop the process with exit 0.
 """
 
 import re
@@ -31,6 +33,8 @@ pytestmark = pytest.mark.ros
 DELAYS = (0.0, 0.05, 0.1, 0.2, 0.4)
 #: Bound of every wait for an exit, in seconds.
 TIMEOUT = 30.0
+#: Seconds after which a child still running may have lost the signal (see lost_in_start_up).
+LOST_WAIT = 10.0
 #: A shared object that numpy maps at the start of its import (numpy 1.26 and 2.x).
 NUMPY_EXTENSION = '_multiarray_umath'
 #: A traceback's frame lines: file and function.
@@ -45,12 +49,18 @@ def _echo_command(index):
                                     '--timeout', '60')
 
 
+def _cli_echo_command(index):
+    # rot-convert echo: the cli module first, then echo (neither imports numpy at import time).
+    return processes.module_command('rot_convert.cli', 'echo', f'/early_signal/cli_{index}',
+                                    '--timeout', '60')
+
+
 def _node_command(index):
     return processes.node_command('-r', f'__node:=early_signal_{index}', '-p',
                                   'outputs:=[euler]')
 
 
-COMMANDS = {'echo': _echo_command, 'node': _node_command}
+COMMANDS = {'echo': _echo_command, 'cli_echo': _cli_echo_command, 'node': _node_command}
 
 
 def _maps(child):
@@ -84,17 +94,39 @@ def start_up_traceback(output):
     return True
 
 
+def lost_in_start_up(output):
+    """
+    Return whether CPython dropped the KeyboardInterrupt in its own start-up.
+
+    A KeyboardInterrupt raised inside a weakref callback of importlib's module locks is printed
+    as "Exception ignored in: <function _get_module_lock.<locals>.cb ...>" and discarded, so the
+    signal is lost and the process goes on.
+    """
+    return ('Exception ignored in: <function _get_module_lock' in output
+            and 'KeyboardInterrupt' in output and not any(p in output for p in _LATE))
+
+
 def _outcome(child):
     """Return (problem or None, how it ended) for a child sent SIGINT."""
-    code = child.wait(TIMEOUT)
+    code = child.wait(LOST_WAIT)
     output = child.output()
+    if code is None and lost_in_start_up(output):
+        # Seen about once in a hundred runs with the signal in that window: a second Ctrl-C,
+        # as a user would give, must then stop it cleanly.
+        child.proc.send_signal(signal.SIGINT)
+        code = child.wait(TIMEOUT)
+        if code == 0:
+            return None, "lost in the interpreter's start-up, the second SIGINT: exit 0"
+        return f'second SIGINT: exit {code}\n{child.output()[-2000:]}', None
+    if code is None:
+        code = child.wait(TIMEOUT)
     if code == 0 and 'Traceback' not in output:
         return None, 'exit 0'
     if code == -signal.SIGINT and not output:
         return None, 'killed before the interpreter installed a handler'
     if code in (1, -signal.SIGINT) and start_up_traceback(output):
         return None, "in the interpreter's start-up"
-    return f'exit {code}\n{output[-2000:]}', None
+    return f'exit {code}\n{child.output()[-2000:]}', None
 
 
 @pytest.mark.parametrize('target', sorted(COMMANDS))

@@ -44,11 +44,11 @@ import json
 import math
 import os
 import re
-import signal
 import sys
 import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
+from rot_convert.cli import StopFlag
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -91,17 +91,6 @@ _INDEX = re.compile(r'\[\d+\]')
 
 class EchoError(Exception):
     """A reason to stop with exit code 2; the text is printed as it is."""
-
-
-class StopFlag:
-    """A signal handler that only records that a stop was asked for (safe at any moment)."""
-
-    def __init__(self):
-        self.requested = False
-
-    def __call__(self, signum, frame):
-        """Record the stop; the main loop ends at its next check."""
-        self.requested = True
 
 
 def _parser():
@@ -675,10 +664,15 @@ def _run(args, ros_args, stop, out, err):
         rclpy.try_shutdown(context=context)
 
 
-def main(argv=None):
-    """Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed)."""
-    stop = StopFlag()
-    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+def main(argv=None, stop=None):
+    """
+    Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed).
+
+    ``stop``: a :class:`rot_convert.cli.StopFlag` a caller installed already (the
+    ``rot-convert`` command does, before importing this module), or None for a new one.
+    """
+    stop = StopFlag() if stop is None else stop
+    previous = stop.install()
     out, err = sys.stdout, sys.stderr
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
@@ -695,8 +689,7 @@ def main(argv=None):
             return EXIT_BROKEN_PIPE
     finally:
         _quiet_broken_stdout(out)
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        StopFlag.restore(previous)
 
 
 def _quiet_broken_stdout(out):
