@@ -50,8 +50,12 @@ __all__ = [
 
 
 def __getattr__(name):
-    """Load the core on first use of a public name; bind them all here, so this runs once."""
-    if name not in __all__:
+    """
+    Load the core on first use of a public name (or of ``core``) and return it.
+
+    All public names are bound here at once, so this runs only once.
+    """
+    if name not in __all__ and name != 'core':
         raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
     import importlib
 
@@ -59,6 +63,7 @@ def __getattr__(name):
     namespace = globals()
     for public in __all__:
         namespace[public] = getattr(core, public)
+    namespace['core'] = core
     return namespace[name]
 
 

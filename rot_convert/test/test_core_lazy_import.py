@@ -34,6 +34,12 @@ def test_first_use_loads_the_core_once_and_binds_every_name():
     assert out == 'True True True'
 
 
+def test_core_attribute_still_works_after_a_bare_import():
+    out = _run('import rot_convert; '
+               'print(rot_convert.core.__name__, callable(rot_convert.convert))')
+    assert out == 'rot_convert.core True'
+
+
 def test_public_names_are_the_cores():
     assert rot_convert.__all__ == rot_convert.core.__all__
     for name in rot_convert.__all__:
