@@ -32,8 +32,10 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
 Exit codes: 0 on SIGINT/SIGTERM (any number of them, at any moment) and after ``--once`` /
 ``--count``; 2 with a message on stderr for a bad option, a topic that does not appear within
 the timeout, a type without orientation, or a message package that cannot be imported; 141 when
-the reader of stdout goes away (``| head``). rclpy is imported only after the signal handlers
-are installed, so no Ctrl-C ends in a traceback.
+the reader of stdout goes away (``| head``). numpy (the core, through ``rot_convert.X`` on first
+use), rclpy and the message types are imported only after :func:`main` installed the signal
+handlers, so no Ctrl-C from then on ends in a traceback (docs/cli.md names the interpreter's own
+start-up, the window left before that).
 
 """
 
@@ -42,18 +44,11 @@ import json
 import math
 import os
 import re
-import signal
 import sys
 import time
 
-import rot_convert
-from rot_convert import (
-    ContinuityState,
-    ConversionError,
-    convert,
-    is_gimbal_lock,
-    parse_convention,
-)
+import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
+from rot_convert.cli import StopFlag
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -96,17 +91,6 @@ _INDEX = re.compile(r'\[\d+\]')
 
 class EchoError(Exception):
     """A reason to stop with exit code 2; the text is printed as it is."""
-
-
-class StopFlag:
-    """A signal handler that only records that a stop was asked for (safe at any moment)."""
-
-    def __init__(self):
-        self.requested = False
-
-    def __call__(self, signum, frame):
-        """Record the stop; the main loop ends at its next check."""
-        self.requested = True
 
 
 def _parser():
@@ -196,11 +180,12 @@ def _precision(text):
 def _check_options(args):
     """Validate conventions against representations before anything touches ROS."""
     if args.to_convention is not None:
-        parse_convention(args.to_convention)  # ConversionError lists the accepted spellings
+        # ConversionError lists the accepted spellings.
+        rot_convert.parse_convention(args.to_convention)
         if args.to != 'euler':
             raise EchoError(f'--to-convention applies only with --to euler, not --to {args.to}')
     if args.from_convention is not None:
-        parse_convention(args.from_convention)
+        rot_convert.parse_convention(args.from_convention)
         if args.from_repr != 'euler':
             raise EchoError('--from-convention applies only with --from euler')
 
@@ -209,7 +194,7 @@ def output_description(args):
     """Return what the values are, for the summary on stderr (e.g. 'euler sxyz ... degrees')."""
     unit = 'degrees' if args.degrees else 'radians'
     if args.to == 'euler':
-        conv = parse_convention(args.to_convention)
+        conv = rot_convert.parse_convention(args.to_convention)
         axes = conv.name[1:]
         if conv.name == 'sxyz':
             angles = 'roll pitch yaw'
@@ -316,7 +301,7 @@ class Continuity:
         """Return ``values`` of field ``label`` continuous with that field's previous output."""
         state = self.states.get(label)
         if state is None:
-            state = self.states[label] = ContinuityState(
+            state = self.states[label] = rot_convert.ContinuityState(
                 self.representation, convention=self.convention, degrees=self.degrees)
         return state.step(list(values)).tolist()
 
@@ -336,8 +321,8 @@ class Formatter:
     def __init__(self, args, topic):
         self.args = args
         self.topic = topic
-        self.to_convention = parse_convention(args.to_convention).name if args.to == 'euler' \
-            else None
+        self.to_convention = (rot_convert.parse_convention(args.to_convention).name
+                              if args.to == 'euler' else None)
         self.from_convention = args.from_convention
         self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
         self.continuity = Continuity(args.to, self.to_convention, args.degrees) \
@@ -358,16 +343,18 @@ class Formatter:
             result = lock = None
             if problem is None:
                 try:
-                    result = convert(list(values), from_repr, args.to,
-                                     from_convention=self.from_convention,
-                                     to_convention=self.to_convention, degrees=args.degrees)
-                except ConversionError as error:
+                    result = rot_convert.convert(list(values), from_repr, args.to,
+                                                 from_convention=self.from_convention,
+                                                 to_convention=self.to_convention,
+                                                 degrees=args.degrees)
+                except rot_convert.ConversionError as error:
                     problem = str(error)
                 else:
                     if continuity is not None:
                         result = continuity.step(label, result)
                     if self.to_convention is not None:
-                        lock = is_gimbal_lock(result, self.to_convention, degrees=args.degrees)
+                        lock = rot_convert.is_gimbal_lock(result, self.to_convention,
+                                                          degrees=args.degrees)
             rows.append((label, result, problem, lock))
         return rows
 
@@ -677,10 +664,15 @@ def _run(args, ros_args, stop, out, err):
         rclpy.try_shutdown(context=context)
 
 
-def main(argv=None):
-    """Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed)."""
-    stop = StopFlag()
-    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+def main(argv=None, stop=None):
+    """
+    Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed).
+
+    ``stop``: a :class:`rot_convert.cli.StopFlag` a caller installed already (the
+    ``rot-convert`` command does, before importing this module), or None for a new one.
+    """
+    stop = StopFlag() if stop is None else stop
+    previous = stop.install()
     out, err = sys.stdout, sys.stderr
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
@@ -690,15 +682,14 @@ def main(argv=None):
         try:
             _check_options(args)
             return _run(args, [PROG, *ros_args], stop, out, err)
-        except (EchoError, ConversionError) as error:
+        except (EchoError, rot_convert.ConversionError) as error:
             err.write(f'{PROG}: {error}\n')
             return EXIT_ERROR
         except BrokenPipeError:
             return EXIT_BROKEN_PIPE
     finally:
         _quiet_broken_stdout(out)
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        StopFlag.restore(previous)
 
 
 def _quiet_broken_stdout(out):
