@@ -12,12 +12,13 @@ import pytest
 
 import rot_convert
 import rot_convert.core
+from rot_convert.testing.processes import process_env
 
 
 def _run(code):
-    """Run `code` in a fresh interpreter; return its stdout, stripped."""
+    """Run `code` in a fresh interpreter (this copy of rot_convert first); return its stdout."""
     return subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                          check=True, timeout=60).stdout.strip()
+                          check=True, timeout=60, env=process_env()).stdout.strip()
 
 
 def test_import_loads_neither_numpy_nor_the_core():
