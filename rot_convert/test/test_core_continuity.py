@@ -215,7 +215,10 @@ def test_axis_angle_sign_and_angle_continuity(degrees):
     rows = convert(quats, 'quaternion', 'axis_angle', degrees=degrees)
     out = continuous(rows, 'axis_angle', degrees=degrees)
     assert_same_rotations(out, rows, 'axis_angle', degrees=degrees)
-    np.testing.assert_allclose(out[:, :3], np.tile(axis, (len(angle), 1)), rtol=0, atol=1e-12)
+    # Row 0 is the identity, returned as given (a stream cannot know the axis that follows).
+    np.testing.assert_array_equal(out[0], rows[0])
+    np.testing.assert_allclose(out[1:, :3], np.tile(axis, (len(angle) - 1, 1)), rtol=0,
+                               atol=1e-12)
     expected = angle if degrees else np.radians(angle)
     np.testing.assert_allclose(out[:, 3], expected, rtol=0, atol=1e-9)
 
@@ -224,7 +227,9 @@ def test_axis_angle_identity_rows_keep_the_axis():
     rows = [[0.0, 0.0, 1.0, 0.0], [0.0, 3.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0],
             [0.0, -1.0, 0.0, 0.5], [1.0, 0.0, 0.0, 360.0]]
     out = continuous(rows, 'axis_angle', degrees=True)
-    expected = [[0.0, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0],
+    # The first row keeps its own axis (without look-ahead, as a stream does); identity rows
+    # after it keep the previous output's.
+    expected = [[0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0],
                 [0.0, 1.0, 0.0, -0.5], [0.0, 1.0, 0.0, 0.0]]
     np.testing.assert_allclose(out, expected, rtol=0, atol=1e-15)
 
@@ -496,6 +501,24 @@ def test_one_row_step_errors_name_the_problem():
     with pytest.raises(ConversionError, match='not finite'):
         state.step([0.0, math.inf, 1.0])
     assert state.previous is None  # a bad row leaves the state as it was
+
+
+def test_half_turn_steps_go_forwards_on_both_paths():
+    # A step of exactly half a turn: +180 whether the input says +180 or -180 (ties by hand).
+    for last in (180.0, -180.0, 540.0):
+        rows = [[0.0, 0.0, 0.0], [0.0, 0.0, last]]
+        state = ContinuityState('euler', degrees=True)
+        one = np.array([state.step(row) for row in rows])
+        np.testing.assert_array_equal(continuous(rows, 'euler', degrees=True), one)
+        assert one[1].tolist() == [0.0, 0.0, 180.0]
+    # The hypothesis example that found the 2 pi difference: row 1 takes the second solution
+    # (-pi, pi - 1, 3 - pi), so row 2's first angle is exactly half a turn from it: 0, not -2 pi.
+    rows = [[-1.0, 0.0, 0.0], [0.0, 1.0, 3.0], [0.0, 2.0, 0.0]]
+    state = ContinuityState('euler')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_array_equal(continuous(rows, 'euler'), one)
+    np.testing.assert_allclose(one, [[-1.0, 0.0, 0.0], [-math.pi, math.pi - 1.0, 3.0 - math.pi],
+                                     [0.0, 2.0, 0.0]], rtol=0, atol=1e-15)
 
 
 @settings(max_examples=200)

@@ -22,7 +22,7 @@ Equivalent values per representation (turn = 2 pi, or 360 with ``degrees=True``)
 - ``mrp``: p or its shadow -p / |p|^2 (p = 0 has no shadow).
 - ``axis_angle``: (n, theta) or (-n, -theta), the angle plus any multiple of a turn. Output axes
   are unit vectors. An identity row (angle a multiple of a turn) keeps the previous output's
-  axis (leading identity rows take the first other row's axis).
+  axis; the first row keeps its own (no look-ahead, so that a stream and one array agree).
 - ``matrix`` and ``rodrigues`` are unique for a rotation: validated and returned as they are.
 
 For quaternions, Euler angles (away from exact locks) and axis-angles the equivalences are
@@ -45,9 +45,14 @@ previous choice leads to. That map {0, 1} -> {0, 1} is a constant, the identity 
 chosen index then follows from the last constant map before row i and the parity of swaps since
 (``cumsum`` and ``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of
 the wrapped steps, and each output is then written as its candidate plus an integer number of
-turns, so rounding does not accumulate. Quaternion signs are the cumulative product of
-sign(dot) of consecutive rows. Rotation vectors solve
-t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved
+turns, so rounding does not accumulate. That guess measures steps between raw candidates, while
+the definition measures from the previous *output* (candidate plus turns), whose rounding can
+differ at a near tie; so Euler and axis-angle outputs are then checked against the definition
+for all rows in one vectorised pass, with the one-row path's operations in the same order, and
+re-guessed from the first row that differs (one more pass per such row; smooth data needs only
+the check). The array path and :meth:`ContinuityState.step` of one row therefore choose the same
+candidates. Quaternion signs are the cumulative product of sign(dot) of consecutive rows.
+Rotation vectors solve t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved
 exactly as a linear recurrence when c_i = +-1 (a fixed axis); for turning axes the guess is
 checked row by row in one vectorised pass and re-solved from the first row it got wrong (one
 pass for smooth data; unrelated random rows need more, and after 64 a plain loop finishes).
@@ -67,7 +72,8 @@ previous row, yaw continues to 181 degrees and beyond, a rotation vector's norm 
 and an MRP of norm 1 takes p or -p, whichever is nearer. A step of exactly half a turn between
 two samples is ambiguous (both neighbours are equally near): equal distances keep the input's
 own candidate (its Euler solution, axis sign, p), and an angle step of exactly half a turn is
-rounded half to even.
+taken forwards, +half a turn (the number of turns is the nearest integer with halves rounded
+down, ceil(x - 1/2), which unlike round-half-to-even does not depend on the turns already made).
 
 """
 
@@ -77,6 +83,7 @@ import numpy as np
 
 # The public core API, looked up when called (this module is imported by the package itself).
 import rot_convert.core as core
+from rot_convert.core.quaternion import canonical
 
 #: Radians from an Euler lock within which a row is treated as exactly at the lock.
 EXACT_LOCK_TOLERANCE = 1e-14
@@ -95,9 +102,14 @@ def _count(representation):
     return len(core.convert(_IDENTITY, 'quaternion', representation))
 
 
+def _nearest(y):
+    """Return the integer nearest ``y`` (as floats), halves rounded down: ceil(y - 1/2)."""
+    return np.ceil(y - 0.5)
+
+
 def _wrap(x, turn):
-    """Return x minus the nearest multiple of ``turn``: in [-turn / 2, turn / 2]."""
-    return x - turn * np.round(x / turn)
+    """Return x minus the nearest multiple of ``turn``: in (-turn / 2, turn / 2]."""
+    return x - turn * _nearest(x / turn)
 
 
 def _distance(prev, cur, periodic, turn, weight):
@@ -110,7 +122,7 @@ def _distance(prev, cur, periodic, turn, weight):
     diff = cur - prev
     if periodic is not None:
         part = diff[:, periodic]  # a view: wrapped in place
-        part -= turn * np.round(part / turn)
+        part -= turn * _nearest(part / turn)
         if weight != 1.0:
             part *= weight
     return np.einsum('ij,ij->i', diff, diff)
@@ -189,6 +201,10 @@ def _pick(cand0, cand1, start, periodic=None, turn=1.0, weight=1.0, mirror=False
 
 
 def _quaternion(q, start):
+    if start is None:
+        # Canonical after normalisation, as the one-row path's quaternion is: the batch path
+        # chooses the sign before, which differs where w underflows to 0 (w = -5e-324).
+        q[0] = canonical(*q[0].tolist())
     dots = np.einsum('ij,ij->i', q[1:], q[:-1])
     signs = np.ones(len(q))
     signs[1:] = np.where(dots < 0.0, -1.0, 1.0)
@@ -205,13 +221,28 @@ def _euler(arr, conv, start, turn):
     second[:, 2] = arr[:, 2] + half
     b = arr[:, 1] * (2.0 * math.pi / turn)
     off = np.abs(np.sin(b)) if conv.proper else np.abs(np.cos(b))
-    locks = np.flatnonzero(off <= _LOCK_OFF)
+    lock = off <= _LOCK_OFF
+    sigma = np.sign(np.cos(b)) if conv.proper else conv.eps * np.sign(np.sin(b))
+
+    def guess(begin, start):
+        return _euler_guess(arr[begin:], second[begin:], np.flatnonzero(lock[begin:]),
+                            sigma[begin:], start, turn)
+
+    def after(begin, prev):
+        end = begin + len(prev)
+        return _euler_after(arr[begin:end], second[begin:end], prev, lock[begin:end],
+                            sigma[begin:end], turn)
+
+    return _settle(guess(0, start), start, guess, after)
+
+
+def _euler_guess(arr, second, locks, sigma, start, turn):
+    """Return the vectorised choice of the Euler candidates; exact-lock rows one at a time."""
     every = slice(0, 3)
     if not locks.size:
         return _pick(arr, second, start, every, turn, mirror=True)
     # Split at exact-lock rows: each one is projected onto its family, then the rows after it
     # continue from the projection.
-    sigma = np.sign(np.cos(b)) if conv.proper else conv.eps * np.sign(np.sin(b))
     out = np.empty_like(arr)
     begin = 0
     for row in locks.tolist():
@@ -219,7 +250,9 @@ def _euler(arr, conv, start, turn):
             out[begin:row] = _pick(arr[begin:row], second[begin:row], start, every, turn,
                                    mirror=True)
             start = out[row - 1]
-        out[row] = arr[row] if start is None else _lock_row(arr[row], sigma[row], start, turn)
+        out[row] = arr[row] if start is None else _euler_after(
+            arr[row:row + 1], second[row:row + 1], start[None, :], np.array([True]),
+            sigma[row:row + 1], turn)[0]
         start = out[row]
         begin = row + 1
     if begin < len(arr):
@@ -227,12 +260,29 @@ def _euler(arr, conv, start, turn):
     return out
 
 
-def _lock_row(row, sigma, prev, turn):
-    """Return the point nearest ``prev`` on the lock family a + sigma c = const (mod turn)."""
-    a, b, c = row.tolist()
-    pa, pb, pc = prev.tolist()
-    delta = float(_wrap(pa + sigma * pc - (a + sigma * c), turn))
-    return np.array([pa - 0.5 * delta, pb + float(_wrap(b - pb, turn)), pc - 0.5 * sigma * delta])
+def _euler_after(arr, second, prev, lock, sigma, turn):
+    """
+    Return each row's output after the output ``prev`` of the row before, by the definition.
+
+    The nearest of both solutions and their whole turns, or at an exact lock (``lock``) the
+    point nearest ``prev`` on the family a + sigma c = const (mod turn). The operations and
+    their order are those of :func:`_row_euler`, so both give the same bits.
+    """
+    k_own = _nearest((arr - prev) / turn)
+    k_other = _nearest((second - prev) / turn)
+    own = arr - prev - turn * k_own
+    other = second - prev - turn * k_other
+    d_own = own[:, 0] * own[:, 0] + own[:, 1] * own[:, 1] + own[:, 2] * own[:, 2]
+    d_other = other[:, 0] * other[:, 0] + other[:, 1] * other[:, 1] + other[:, 2] * other[:, 2]
+    out = np.where((d_other < d_own)[:, None], second - turn * k_other, arr - turn * k_own)
+    if lock.any():
+        rows = np.flatnonzero(lock)
+        (a, b, c), (pa, pb, pc), s = arr[rows].T, prev[rows].T, sigma[rows]
+        delta = _wrap(pa + s * pc - (a + s * c), turn)
+        out[rows, 0] = pa - 0.5 * delta
+        out[rows, 1] = pb + _wrap(b - pb, turn)
+        out[rows, 2] = pc - 0.5 * s * delta
+    return out
 
 
 def _fill(keep, values, default):
@@ -249,7 +299,17 @@ def _norms(v):
     """Return row norms of ``v`` without overflow or underflow."""
     big = np.max(np.abs(v), axis=1)
     safe = np.where(big > 0.0, big, 1.0)
-    return big * np.sqrt(((v / safe[:, None]) ** 2).sum(axis=1))
+    u = v / safe[:, None]
+    return big * np.sqrt(u[:, 0] * u[:, 0] + u[:, 1] * u[:, 1] + u[:, 2] * u[:, 2])
+
+
+def _norm1(x, y, z):
+    """Return the norm of one 3-vector (one float; the operations of :func:`_norms`)."""
+    big = max(abs(x), abs(y), abs(z))
+    if big == 0.0:
+        return 0.0
+    x, y, z = x / big, y / big, z / big
+    return big * math.sqrt(x * x + y * y + z * z)
 
 
 def _axis_angle(arr, start, turn):
@@ -258,16 +318,73 @@ def _axis_angle(arr, start, turn):
     identity = _wrap(angle, turn) == 0.0
     if start is not None:
         start = np.concatenate([start[:3] / _norms(start[None, :3])[0], start[3:]])
-    if start is None:  # leading identity rows take the first axis that matters
-        moving = np.flatnonzero(~identity)
-        default = axis[moving[0] if moving.size else 0]
+    keep = ~identity
+    if start is None:  # the first row keeps its own axis, and leading identity rows with it
+        keep[0] = True
+        default = axis[0]
     else:
         default = start[:3]
-    axis = _fill(~identity, axis, default)
+    axis = _fill(keep, axis, default)
     cand = np.empty((len(arr), 4))
     cand[:, :3] = axis
     cand[:, 3] = angle
-    return _pick(cand, -cand, start, slice(3, 4), turn, 2.0 * math.pi / turn, mirror=True)
+    weight = 2.0 * math.pi / turn
+
+    def guess(begin, start):
+        return _pick(cand[begin:], -cand[begin:], start, slice(3, 4), turn, weight, mirror=True)
+
+    def after(begin, prev):
+        return _axis_angle_after(cand[begin:begin + len(prev)], identity[begin:begin + len(prev)],
+                                 prev, turn)
+
+    return _settle(guess(0, start), start, guess, after)
+
+
+def _axis_angle_after(cand, identity, prev, turn):
+    """Return each row's output after the output ``prev`` (the operations of _row_axis_angle)."""
+    axis = np.where(identity[:, None], prev[:, :3], cand[:, :3])
+    angle, pangle = cand[:, 3], prev[:, 3]
+    weight = 2.0 * math.pi / turn
+    d = weight * _wrap(angle - pangle, turn)
+    e = weight * _wrap(-angle - pangle, turn)
+    u, v = axis - prev[:, :3], axis + prev[:, :3]
+    own = u[:, 0] * u[:, 0] + u[:, 1] * u[:, 1] + u[:, 2] * u[:, 2] + d * d
+    other = v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2] + e * e
+    flip = np.where(other < own, -1.0, 1.0)
+    out = np.empty_like(cand)
+    out[:, :3] = axis * flip[:, None]
+    angle = angle * flip
+    out[:, 3] = angle - turn * _nearest((angle - pangle) / turn)
+    return out
+
+
+def _settle(out, start, guess, after):
+    """
+    Return ``out`` with every row checked against the definition, and re-guessed where wrong.
+
+    The vectorised guess chooses from the steps between raw candidates; the definition (and the
+    one-row path) measures from the previous *output*, whose rounding can differ at a near tie.
+    ``after(begin, prev)`` gives rows begin.. by the definition after the outputs ``prev``;
+    ``guess(begin, start)`` the vectorised guess of rows begin.. continuing from ``start``. One
+    pass when the guess is right; from the first wrong row the guess is redone.
+    """
+    first = 0 if start is not None else 1
+    for _ in range(_MAX_PASSES):
+        if first >= len(out):
+            return out
+        prev = np.vstack([start[None, :], out[:-1]]) if first == 0 else out[first - 1:-1]
+        want = after(first, prev)
+        wrong = np.flatnonzero((want != out[first:]).any(axis=1))
+        if not wrong.size:
+            return out
+        row = first + int(wrong[0])
+        out[row] = want[wrong[0]]
+        if row + 1 < len(out):
+            out[row + 1:] = guess(row + 1, out[row])
+        first = row + 1
+    for row in range(max(first, 1), len(out)):  # still unsettled: finish one row at a time
+        out[row] = after(row, out[row - 1:row])[0]
+    return out
 
 
 def _mrp(arr, start):
@@ -309,7 +426,7 @@ def _turns(theta, cosine, start_t, has_start, turn):
     """Solve k_i = round((c_i (theta_(i-1) + turn k_(i-1)) - theta_i) / turn) for all rows."""
     count = len(theta)
     prev_theta = np.concatenate([[start_t], theta[:-1]])
-    local = np.round((cosine * prev_theta - theta) / turn)
+    local = _nearest((cosine * prev_theta - theta) / turn)
     sign = np.where(cosine < 0.0, -1.0, 1.0)
     if not has_start:
         local[0], sign[0] = 0.0, 1.0
@@ -317,7 +434,7 @@ def _turns(theta, cosine, start_t, has_start, turn):
     begin = 0
     for _ in range(_MAX_PASSES):
         prev_t = np.concatenate([[start_t], (theta + turn * turns)[:-1]])
-        check = np.round((cosine * prev_t - theta) / turn)
+        check = _nearest((cosine * prev_t - theta) / turn)
         if not has_start:
             check[0] = 0.0
         wrong = np.flatnonzero(check[begin:] != turns[begin:])
@@ -329,7 +446,7 @@ def _turns(theta, cosine, start_t, has_start, turn):
             turns[begin + 1:] = _linear(local[begin + 1:], sign[begin + 1:], turns[begin])
     prev = theta[begin] + turn * turns[begin]  # still unsettled: finish one row at a time
     for row in range(begin + 1, count):
-        turns[row] = round((cosine[row] * prev - theta[row]) / turn)
+        turns[row] = _nearest1((cosine[row] * prev - theta[row]) / turn)
         prev = theta[row] + turn * turns[row]
     return turns
 
@@ -469,34 +586,34 @@ def _row_euler(row, conv, prev, turn):
         return [pa - 0.5 * delta, pb + _wrap1(b - pb, turn), pc - 0.5 * sigma * delta]
     # Each angle of each solution: its whole turns k from the previous angle, and the rest.
     b2 = -b if conv.proper else half - b
-    ka, kb, kc = (round((a - pa) / turn), round((b - pb) / turn), round((c - pc) / turn))
-    la, lb, lc = (round((a + half - pa) / turn), round((b2 - pb) / turn),
-                  round((c + half - pc) / turn))
-    own = ((a - pa - turn * ka) ** 2 + (b - pb - turn * kb) ** 2 + (c - pc - turn * kc) ** 2)
-    other = ((a + half - pa - turn * la) ** 2 + (b2 - pb - turn * lb) ** 2
-             + (c + half - pc - turn * lc) ** 2)
-    if other < own:
-        return [a + half - turn * la, b2 - turn * lb, c + half - turn * lc]
+    a2, c2 = a + half, c + half
+    ka, kb, kc = (_nearest1((a - pa) / turn), _nearest1((b - pb) / turn),
+                  _nearest1((c - pc) / turn))
+    la, lb, lc = (_nearest1((a2 - pa) / turn), _nearest1((b2 - pb) / turn),
+                  _nearest1((c2 - pc) / turn))
+    # The same operations, in the same order, as _euler_after (the array path's check).
+    da, db, dc = a - pa - turn * ka, b - pb - turn * kb, c - pc - turn * kc
+    ea, eb, ec = a2 - pa - turn * la, b2 - pb - turn * lb, c2 - pc - turn * lc
+    if ea * ea + eb * eb + ec * ec < da * da + db * db + dc * dc:
+        return [a2 - turn * la, b2 - turn * lb, c2 - turn * lc]
     return [a - turn * ka, b - turn * kb, c - turn * kc]
 
 
 def _row_axis_angle(row, prev, turn):
+    """Return one axis-angle row after the output ``prev`` (whose axis is already unit)."""
     ax, ay, az, angle = row
-    norm = math.hypot(ax, ay, az)
+    norm = _norm1(ax, ay, az)
     ax, ay, az = ax / norm, ay / norm, az / norm
     px, py, pz, pangle = prev
-    pnorm = math.hypot(px, py, pz)
-    px, py, pz = px / pnorm, py / pnorm, pz / pnorm
     if _wrap1(angle, turn) == 0.0:  # the identity: any axis, the previous one is nearest
         ax, ay, az = px, py, pz
     weight = 2.0 * math.pi / turn
-    own = ((ax - px) ** 2 + (ay - py) ** 2 + (az - pz) ** 2
-           + (weight * _wrap1(angle - pangle, turn)) ** 2)
-    other = ((ax + px) ** 2 + (ay + py) ** 2 + (az + pz) ** 2
-             + (weight * _wrap1(-angle - pangle, turn)) ** 2)
-    if other < own:
+    d = weight * _wrap1(angle - pangle, turn)
+    e = weight * _wrap1(-angle - pangle, turn)
+    ux, uy, uz, vx, vy, vz = ax - px, ay - py, az - pz, ax + px, ay + py, az + pz
+    if vx * vx + vy * vy + vz * vz + e * e < ux * ux + uy * uy + uz * uz + d * d:
         ax, ay, az, angle = -ax, -ay, -az, -angle
-    return [ax, ay, az, angle - turn * round((angle - pangle) / turn)]
+    return [ax, ay, az, angle - turn * _nearest1((angle - pangle) / turn)]
 
 
 def _row_mrp(row, prev):
@@ -514,8 +631,8 @@ def _row_mrp(row, prev):
 
 def _row_rotation_vector(row, prev, turn):
     x, y, z = row
-    theta = math.hypot(x, y, z)
-    start_t = math.hypot(*prev)
+    theta = _norm1(x, y, z)
+    start_t = _norm1(*prev)
     sx, sy, sz = (prev[0] / start_t, prev[1] / start_t, prev[2] / start_t) if start_t > 0.0 else (
         1.0, 0.0, 0.0)
     if theta > 0.0:
@@ -523,16 +640,21 @@ def _row_rotation_vector(row, prev, turn):
     else:
         nx, ny, nz = sx, sy, sz
     cosine = nx * sx + ny * sy + nz * sz
-    turns = round((cosine * start_t - theta) / turn)
+    turns = _nearest1((cosine * start_t - theta) / turn)
     if turns == 0 and theta > 0.0:
         return list(row)
     length = theta + turn * turns
     return [nx * length, ny * length, nz * length]
 
 
+def _nearest1(y):
+    """Return the integer nearest ``y``, halves rounded down (one float; as :func:`_nearest`)."""
+    return math.ceil(y - 0.5)
+
+
 def _wrap1(x, turn):
     """Return x minus the nearest multiple of ``turn`` (one float; as :func:`_wrap`)."""
-    return x - turn * round(x / turn)
+    return x - turn * _nearest1(x / turn)
 
 
 def _row(values, representation, conv, convention, degrees, prev):
@@ -540,7 +662,9 @@ def _row(values, representation, conv, convention, degrees, prev):
     quat = core.convert(values, representation, 'quaternion', from_convention=convention,
                         degrees=degrees)  # validates; canonical unit quaternion
     if representation == 'quaternion':
-        if prev is not None and sum(q * p for q, p in zip(quat, prev, strict=True)) < 0.0:
+        if prev is None:
+            return list(canonical(*quat))  # after normalisation, as the array path's first row
+        if sum(q * p for q, p in zip(quat, prev, strict=True)) < 0.0:
             return [-q for q in quat]
         return list(quat)
     row = [float(v) for v in values]
@@ -551,7 +675,7 @@ def _row(values, representation, conv, convention, degrees, prev):
                                degrees=degrees)
     if prev is None:
         if representation == 'axis_angle':
-            norm = math.hypot(*row[:3])
+            norm = _norm1(*row[:3])
             return [row[0] / norm, row[1] / norm, row[2] / norm, row[3]]
         return row
     turn = 360.0 if degrees else 2.0 * math.pi
