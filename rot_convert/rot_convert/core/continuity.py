@@ -36,26 +36,26 @@ picks the nearest axis-angle is measured with the angle in radians, so the choic
 on the unit.
 
 **Vectorised: how the choice is made in one pass.** The choice for row i depends on the output of
-row i-1, but in most representations only through a *discrete state*: which of two candidates
-was chosen (Euler solution, MRP or its shadow, axis sign). With all candidates computed
-vectorised, the distances between every candidate of row i-1 and of row i (2 x 2 per row, with
-the periodic components wrapped into half a turn; only 2 where the second candidate is an
-isometric image of the first, as for Euler angles and axis-angles) say which candidate each
-previous choice leads to. That map {0, 1} -> {0, 1} is a constant, the identity or a swap; the
-chosen index then follows from the last constant map before row i and the parity of swaps since
-(``cumsum`` and ``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of
-the wrapped steps, and each output is then written as its candidate plus an integer number of
-turns, so rounding does not accumulate. That guess measures steps between raw candidates, while
-the definition measures from the previous *output* (candidate plus turns), whose rounding can
-differ at a near tie; so Euler and axis-angle outputs are then checked against the definition
-for all rows in one vectorised pass, with the one-row path's operations in the same order, and
-re-guessed from the first row that differs (one more pass per such row; smooth data needs only
-the check). The array path and :meth:`ContinuityState.step` of one row therefore choose the same
-candidates. Quaternion signs are the cumulative product of sign(dot) of consecutive rows.
-Rotation vectors solve t_i = theta_i + turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved
-exactly as a linear recurrence when c_i = +-1 (a fixed axis); for turning axes the guess is
-checked row by row in one vectorised pass and re-solved from the first row it got wrong (one
-pass for smooth data; unrelated random rows need more, and after 64 a plain loop finishes).
+row i-1, but in most representations only through a *discrete state*: which of two candidates was
+chosen (Euler solution, MRP or its shadow, axis sign). With all candidates computed vectorised, the
+distances between every candidate of row i-1 and of row i (2 x 2 per row, with the periodic
+components wrapped into half a turn; only 2 where the second candidate is an isometric image of the
+first, as for Euler angles and axis-angles) say which candidate each previous choice leads to. That
+map {0, 1} -> {0, 1} is a constant, the identity or a swap; the chosen index then follows from the
+last constant map before row i and the parity of swaps since (``cumsum`` and
+``maximum.accumulate``). Multiples of a turn are unwrapped with a ``cumsum`` of the wrapped steps,
+and each output is then written as its candidate plus an integer number of turns, so rounding does
+not accumulate. That guess measures steps between raw candidates, while the definition measures
+from the previous *output* (candidate plus turns), whose rounding can differ at a near tie; so
+Euler and axis-angle outputs are then checked against the definition for all rows in one vectorised
+pass, with the one-row path's operations in the same order, and re-guessed from the first row that
+differs (one more pass per such row; smooth data needs only the check). The array path and
+:meth:`ContinuityState.step` of one row therefore choose the same candidates. Quaternion signs are
+the cumulative product of sign(dot) of consecutive rows. Rotation vectors solve t_i = theta_i +
+turn round((c_i t_(i-1) - theta_i) / turn), c_i = n_i . n_(i-1): this is solved exactly as a linear
+recurrence when c_i = +-1 (a fixed axis); for turning axes the guess is checked row by row in one
+vectorised pass and re-solved from the first row it got wrong (one pass for smooth data; unrelated
+random rows need more, and after 64 a plain loop finishes).
 
 **At an exact lock** (the Euler middle angle within :data:`EXACT_LOCK_TOLERANCE` = 1e-14 rad of
 a lock, tested as |cos b| for Tait-Bryan and |sin b| for proper Euler) the rotation fixes only
