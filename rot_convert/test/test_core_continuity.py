@@ -503,6 +503,24 @@ def test_one_row_step_errors_name_the_problem():
     assert state.previous is None  # a bad row leaves the state as it was
 
 
+def test_one_row_steps_near_the_float_limit():
+    # Found by the hostile-input property: the one-row MRP step squared with ** (OverflowError).
+    rows = [[0.0, 0.0, 1.3407807929942597e+154], [0.0, 0.0, 1.0]]
+    state = ContinuityState('mrp')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_array_equal(one, continuous(rows, 'mrp'))
+    np.testing.assert_array_equal(one[1], [0.0, 0.0, 1.0])  # both distances overflow: own row
+    # A spin continued from near the float limit stays finite (k ~ 2.7e307 turns), and a huge
+    # first row is reduced first on both paths.
+    out = continuous([[0.0, 0.0, 1.0]], 'rotation_vector', previous=[0.0, 0.0, 1.7e308])
+    assert out[0, 2] == pytest.approx(1.7e308, rel=1e-15)
+    rows = [[0.0, 0.0, 1.7e308], [0.0, 0.0, 1.0]]
+    state = ContinuityState('rotation_vector')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_allclose(one, continuous(rows, 'rotation_vector'), rtol=1e-12, atol=1e-9)
+    assert np.abs(one).max() < 2.0 * math.pi
+
+
 def test_half_turn_steps_go_forwards_on_both_paths():
     # A step of exactly half a turn: +180 whether the input says +180 or -180 (ties by hand).
     for last in (180.0, -180.0, 540.0):

@@ -708,6 +708,23 @@ TRANSFORMS = st.one_of(st.builds(lambda r, t: np.vstack([np.column_stack([r, t])
                                  ROTATIONS, st.lists(FINITE, min_size=3, max_size=3)), MAT)
 FLAG = st.one_of(st.booleans(), ANY)
 SPELLING = st.one_of(st.sampled_from(['sxyz', 'ZYX', 'rzxz', None]), ANY)
+SERIES = st.one_of(st.lists(st.lists(FINITE, min_size=3, max_size=4), max_size=4),
+                   st.lists(st.lists(ANY, max_size=5), max_size=3), VEC, QUAT, ANY)
+REPRESENTATION = st.one_of(st.sampled_from(REPRESENTATIONS), ANY)
+
+
+def _stream(representation, convention, degrees, steps):
+    """Step one ContinuityState through ``steps`` (rows or blocks); return every output value."""
+    state = rc.ContinuityState(representation, convention=convention, degrees=degrees)
+    outs = []
+    for values in steps:
+        try:
+            outs.append(np.ravel(state.step(values)))
+        except ConversionError:
+            pass  # a refused step leaves the state as it was: the stream goes on
+    return np.concatenate(outs) if outs else np.zeros(0)
+
+
 PUBLIC_CALLS = {
     'to_quaternion': (lambda v, r, c, d: to_quaternion(v, r, convention=c, degrees=d),
                       (VEC, st.sampled_from(REPRESENTATIONS), SPELLING, FLAG)),
@@ -733,6 +750,11 @@ PUBLIC_CALLS = {
     'transform_apply': (rc.transform_apply, (TRANSFORMS, VEC)),
     'cayley_from_skew': (rc.cayley_from_skew, (MAT,)),
     'cayley_to_skew': (rc.cayley_to_skew, (st.one_of(ROTATIONS, MAT),)),
+    'continuous': (lambda v, r, c, d, p: rc.continuous(v, r, convention=c, degrees=d, previous=p),
+                   (SERIES, REPRESENTATION, SPELLING, FLAG, st.one_of(st.none(), VEC, QUAT))),
+    'ContinuityState': (_stream, (REPRESENTATION, SPELLING, FLAG,
+                                  st.lists(st.one_of(SERIES, VEC, QUAT, st.lists(
+                                      FINITE, min_size=3, max_size=4)), max_size=4))),
 }
 
 

@@ -618,15 +618,16 @@ def _row_axis_angle(row, prev, turn):
 
 def _row_mrp(row, prev):
     x, y, z = row
-    n2 = x * x + y * y + z * z
-    if not 0.0 < n2 < math.inf:
+    if not x * x + y * y + z * z > 0.0:  # p = 0 (or underflowing) has no shadow
         return list(row)
-    norm = math.hypot(x, y, z)
-    f = -1.0 / norm / norm
-    shadow = (x * f, y * f, z * f)
-    own = sum((u - p) ** 2 for u, p in zip(row, prev, strict=True))
-    other = sum((u - p) ** 2 for u, p in zip(shadow, prev, strict=True))
-    return list(shadow if other < own else row)
+    norm = _norm1(x, y, z)
+    shadow = [-(x / norm) / norm, -(y / norm) / norm, -(z / norm) / norm]  # as _mrp
+    if not all(map(math.isfinite, shadow)):
+        return list(row)
+    px, py, pz = prev
+    own = (x - px) * (x - px) + (y - py) * (y - py) + (z - pz) * (z - pz)
+    sx, sy, sz = shadow[0] - px, shadow[1] - py, shadow[2] - pz
+    return shadow if sx * sx + sy * sy + sz * sz < own else list(row)
 
 
 def _row_rotation_vector(row, prev, turn):
@@ -649,7 +650,8 @@ def _row_rotation_vector(row, prev, turn):
 
 def _nearest1(y):
     """Return the integer nearest ``y``, halves rounded down (one float; as :func:`_nearest`)."""
-    return math.ceil(y - 0.5)
+    # An overflowed y (inf, nan) goes through as it is: the caller refuses non-finite rows.
+    return math.ceil(y - 0.5) if math.isfinite(y) else y
 
 
 def _wrap1(x, turn):
@@ -731,6 +733,10 @@ class ContinuityState:
             # One row: the pure-math path (microseconds: what a node needs per message).
             out = _row(values, self.representation, self._conv, self.convention, self.degrees,
                        self._previous)
+            if not all(map(math.isfinite, out)):
+                raise core.ConversionError('continuous: the row cannot be continued from the '
+                                           'previous row (values overflow): %s'
+                                           % _describe(values))
             self._previous = out
             return np.array(out)
         previous = None if self._previous is None else np.array(self._previous)
