@@ -19,6 +19,8 @@ import sys
 import numpy as np
 import pytest
 from rot_convert import cli
+from rot_convert.testing import samples
+from rot_convert.testing.asserts import assert_same_rotation
 from scipy.spatial.transform import Rotation
 
 SOURCE = pathlib.Path(__file__).resolve().parents[1]
@@ -57,8 +59,7 @@ def test_yaw_keeps_growing_across_blocks(monkeypatch, capsys, block):
     got = outputs(out)
     np.testing.assert_allclose(got[:, 2], yaw, rtol=0, atol=1e-9)
     np.testing.assert_allclose(got[:, :2], 0.0, rtol=0, atol=1e-9)
-    same = Rotation.from_euler('xyz', got, degrees=True) * Rotation.from_quat(quats).inv()
-    assert same.magnitude().max() <= 1e-12
+    assert_same_rotation('euler', got, Rotation.from_quat(quats), 'sxyz', degrees=True)
 
 
 def test_without_continuous_the_yaw_wraps(monkeypatch, capsys):
@@ -80,7 +81,7 @@ def test_text_output(monkeypatch, capsys):
 def test_quaternion_signs(monkeypatch, capsys):
     half = np.linspace(0.1, 6.0, 300)
     axis = np.array([2.0, -1.0, 2.0]) / 3.0
-    smooth = np.column_stack([np.outer(np.sin(half), axis), np.cos(half)])
+    smooth = samples.quaternions_from_axis_angle(np.tile(axis, (300, 1)), 2.0 * half)
     flips = np.where(np.random.default_rng(5).random(len(smooth)) < 0.5, -1.0, 1.0)
     code, out, err = run(monkeypatch, capsys, ['quaternion', 'quaternion', '--continuous',
                                                '--json'], rows_of(smooth * flips[:, None]), 13)
@@ -102,8 +103,7 @@ def test_path_through_gimbal_lock(monkeypatch, capsys, convention, scipy_seq, mi
     away = np.arange(2001) != 1000  # the exact-lock sample: within one step
     np.testing.assert_allclose(got[away], smooth[away], rtol=0, atol=1e-7)
     assert np.linalg.norm(got[1000] - smooth[1000]) <= np.linalg.norm(smooth[1] - smooth[0])
-    same = Rotation.from_euler(scipy_seq, got, degrees=True) * Rotation.from_quat(quats).inv()
-    assert same.magnitude().max() <= 1e-12
+    assert_same_rotation('euler', got, Rotation.from_quat(quats), convention, degrees=True)
 
 
 def test_keep_going_skips_a_bad_line_without_breaking_continuity(monkeypatch, capsys):

@@ -13,30 +13,21 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from rot_convert import (
-    ContinuityState,
-    continuous,
-    CONVENTIONS,
-    ConversionError,
-    convert,
-    parse_convention,
-)
-from rot_convert.testing import oracles
+from rot_convert import ContinuityState, continuous, ConversionError, convert
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_same_rotation
 from scipy.spatial.transform import Rotation
-from transforms3d.euler import euler2mat
 
 SAME = 1e-12
-TRANSFORMS3D = tuple(c for c in CONVENTIONS if len(c) == 4)  # sxyz ... rzyz
-SCIPY = tuple(c for c in CONVENTIONS if len(c) == 3 and c not in ('rpy', 'ypr'))
+TRANSFORMS3D = samples.TF_SPELLINGS  # sxyz ... rzyz
+SCIPY = tuple(oracles.scipy_sequence(c) for c in TRANSFORMS3D)  # xyz ... ZYZ
 
 
 def assert_same_rotations(out, rows, representation, convention='sxyz', degrees=False):
-    """Assert row i of ``out`` is the rotation of row i of ``rows`` (scipy matrices, 1e-12)."""
+    """Assert row i of ``out`` is the rotation of row i of ``rows`` (the oracle's matrices)."""
     assert np.shape(out) == np.shape(rows)
-    got = oracles.matrix_of(representation, np.atleast_2d(out), convention, degrees)
     want = oracles.matrix_of(representation, np.atleast_2d(rows), convention, degrees)
-    diff = np.abs(got - want).max(axis=(1, 2))
-    assert diff.max() <= SAME, 'row %d differs by %g' % (int(diff.argmax()), diff.max())
+    assert_same_rotation(representation, np.atleast_2d(out), want, convention, degrees, tol=SAME)
 
 
 def steps(rows):
@@ -55,7 +46,7 @@ def test_ten_turns_of_yaw(spelling, yaw, degrees):
     angle = np.arange(3601) * step
     smooth = np.zeros((3601, 3))
     smooth[:, yaw] = angle
-    quats = Rotation.from_euler(parse_convention(spelling).scipy, smooth,
+    quats = Rotation.from_euler(oracles.scipy_sequence(spelling), smooth,
                                 degrees=degrees).as_quat()
     rows = convert(quats, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
     assert np.abs(rows).max() <= (180.0 if degrees else math.pi)  # canonical: it wraps
@@ -70,7 +61,8 @@ def test_ten_turns_of_yaw(spelling, yaw, degrees):
 def lock_path(convention):
     """Return the 2001-sample smooth path (degrees) whose middle angle crosses the lock at 1000."""
     t = np.linspace(0.0, 1.0, 2001)
-    middle = (80.0 + 20.0 * t) if not parse_convention(convention).proper else 170.0 + 20.0 * t
+    proper = oracles.is_proper_convention(convention)
+    middle = (170.0 if proper else 80.0) + 20.0 * t
     path = np.column_stack([10.0 + 5.0 * t, middle, -20.0 + 3.0 * t])
     assert path[1000, 1] in (90.0, 180.0)  # one sample exactly at the lock
     return path
@@ -79,14 +71,15 @@ def lock_path(convention):
 @pytest.mark.parametrize('spelling', TRANSFORMS3D + SCIPY)
 def test_path_through_gimbal_lock(spelling):
     smooth = np.radians(lock_path(spelling))
-    quats = Rotation.from_euler(parse_convention(spelling).scipy, smooth).as_quat()
+    quats = Rotation.from_euler(oracles.scipy_sequence(spelling), smooth).as_quat()
     rows = convert(quats, 'quaternion', 'euler', to_convention=spelling)
     out = continuous(rows, 'euler', convention=spelling)
     assert_same_rotations(out, rows, 'euler', spelling)
     if len(spelling) == 4:  # a second, independent oracle: transforms3d's euler2mat
         for index in (0, 999, 1000, 1001, 2000):
-            np.testing.assert_allclose(euler2mat(*out[index], spelling),
-                                       euler2mat(*rows[index], spelling), rtol=0, atol=SAME)
+            np.testing.assert_allclose(oracles.transforms3d_euler_matrix(out[index], spelling),
+                                       oracles.transforms3d_euler_matrix(rows[index], spelling),
+                                       rtol=0, atol=SAME)
     away = np.ones(len(smooth), dtype=bool)
     away[1000] = False
     np.testing.assert_allclose(out[away], smooth[away], rtol=0, atol=1e-9)
@@ -113,12 +106,9 @@ def test_path_through_gimbal_lock_in_degrees_both_spellings_agree():
 
 def smooth_quaternions(count=500, seed=7):
     """Return a smooth unit-quaternion path (dot of neighbours > 0, first w > 0), by hand."""
-    rng = np.random.default_rng(seed)
-    axis = rng.normal(size=3)
-    axis /= np.linalg.norm(axis)
+    axis = samples.random_unit_vectors(1, seed)
     half = np.linspace(0.1, 6.0, count)  # more than a full turn: w changes sign
-    quats = np.column_stack([np.outer(np.sin(half), axis), np.cos(half)])
-    return quats
+    return samples.quaternions_from_axis_angle(np.repeat(axis, count, axis=0), 2.0 * half)
 
 
 def test_quaternion_random_sign_flips():
@@ -363,7 +353,7 @@ TOL = 1e-9
 
 def not_at_lock(rows, convention):
     b = np.asarray(rows)[:, 1]
-    off = np.abs(np.sin(b)) if parse_convention(convention).proper else np.abs(np.cos(b))
+    off = np.abs(np.sin(b)) if oracles.is_proper_convention(convention) else np.abs(np.cos(b))
     return bool((off > 1e-6).all())
 
 
@@ -547,7 +537,7 @@ def test_property_euler_is_the_nearest_candidate_by_brute_force(rows, convention
     assume(not_at_lock(rows, convention))
     rows = np.array(rows)
     out = continuous(rows, 'euler', convention=convention)
-    proper = parse_convention(convention).proper
+    proper = oracles.is_proper_convention(convention)
     turns = np.array(np.meshgrid(*[np.arange(-2, 3)] * 3)).reshape(3, -1).T * 2.0 * math.pi
     for i in range(1, len(rows)):
         a, b, c = rows[i]
