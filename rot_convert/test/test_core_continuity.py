@@ -13,30 +13,21 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from rot_convert import (
-    ContinuityState,
-    continuous,
-    CONVENTIONS,
-    ConversionError,
-    convert,
-    parse_convention,
-)
-from rot_convert.testing import oracles
+from rot_convert import ContinuityState, continuous, ConversionError, convert
+from rot_convert.testing import oracles, samples
+from rot_convert.testing.asserts import assert_same_rotation
 from scipy.spatial.transform import Rotation
-from transforms3d.euler import euler2mat
 
 SAME = 1e-12
-TRANSFORMS3D = tuple(c for c in CONVENTIONS if len(c) == 4)  # sxyz ... rzyz
-SCIPY = tuple(c for c in CONVENTIONS if len(c) == 3 and c not in ('rpy', 'ypr'))
+TRANSFORMS3D = samples.TF_SPELLINGS  # sxyz ... rzyz
+SCIPY = tuple(oracles.scipy_sequence(c) for c in TRANSFORMS3D)  # xyz ... ZYZ
 
 
 def assert_same_rotations(out, rows, representation, convention='sxyz', degrees=False):
-    """Assert row i of ``out`` is the rotation of row i of ``rows`` (scipy matrices, 1e-12)."""
+    """Assert row i of ``out`` is the rotation of row i of ``rows`` (the oracle's matrices)."""
     assert np.shape(out) == np.shape(rows)
-    got = oracles.matrix_of(representation, np.atleast_2d(out), convention, degrees)
     want = oracles.matrix_of(representation, np.atleast_2d(rows), convention, degrees)
-    diff = np.abs(got - want).max(axis=(1, 2))
-    assert diff.max() <= SAME, 'row %d differs by %g' % (int(diff.argmax()), diff.max())
+    assert_same_rotation(representation, np.atleast_2d(out), want, convention, degrees, tol=SAME)
 
 
 def steps(rows):
@@ -55,7 +46,7 @@ def test_ten_turns_of_yaw(spelling, yaw, degrees):
     angle = np.arange(3601) * step
     smooth = np.zeros((3601, 3))
     smooth[:, yaw] = angle
-    quats = Rotation.from_euler(parse_convention(spelling).scipy, smooth,
+    quats = Rotation.from_euler(oracles.scipy_sequence(spelling), smooth,
                                 degrees=degrees).as_quat()
     rows = convert(quats, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
     assert np.abs(rows).max() <= (180.0 if degrees else math.pi)  # canonical: it wraps
@@ -70,7 +61,8 @@ def test_ten_turns_of_yaw(spelling, yaw, degrees):
 def lock_path(convention):
     """Return the 2001-sample smooth path (degrees) whose middle angle crosses the lock at 1000."""
     t = np.linspace(0.0, 1.0, 2001)
-    middle = (80.0 + 20.0 * t) if not parse_convention(convention).proper else 170.0 + 20.0 * t
+    proper = oracles.is_proper_convention(convention)
+    middle = (170.0 if proper else 80.0) + 20.0 * t
     path = np.column_stack([10.0 + 5.0 * t, middle, -20.0 + 3.0 * t])
     assert path[1000, 1] in (90.0, 180.0)  # one sample exactly at the lock
     return path
@@ -79,14 +71,15 @@ def lock_path(convention):
 @pytest.mark.parametrize('spelling', TRANSFORMS3D + SCIPY)
 def test_path_through_gimbal_lock(spelling):
     smooth = np.radians(lock_path(spelling))
-    quats = Rotation.from_euler(parse_convention(spelling).scipy, smooth).as_quat()
+    quats = Rotation.from_euler(oracles.scipy_sequence(spelling), smooth).as_quat()
     rows = convert(quats, 'quaternion', 'euler', to_convention=spelling)
     out = continuous(rows, 'euler', convention=spelling)
     assert_same_rotations(out, rows, 'euler', spelling)
     if len(spelling) == 4:  # a second, independent oracle: transforms3d's euler2mat
         for index in (0, 999, 1000, 1001, 2000):
-            np.testing.assert_allclose(euler2mat(*out[index], spelling),
-                                       euler2mat(*rows[index], spelling), rtol=0, atol=SAME)
+            np.testing.assert_allclose(oracles.transforms3d_euler_matrix(out[index], spelling),
+                                       oracles.transforms3d_euler_matrix(rows[index], spelling),
+                                       rtol=0, atol=SAME)
     away = np.ones(len(smooth), dtype=bool)
     away[1000] = False
     np.testing.assert_allclose(out[away], smooth[away], rtol=0, atol=1e-9)
@@ -113,12 +106,9 @@ def test_path_through_gimbal_lock_in_degrees_both_spellings_agree():
 
 def smooth_quaternions(count=500, seed=7):
     """Return a smooth unit-quaternion path (dot of neighbours > 0, first w > 0), by hand."""
-    rng = np.random.default_rng(seed)
-    axis = rng.normal(size=3)
-    axis /= np.linalg.norm(axis)
+    axis = samples.random_unit_vectors(1, seed)
     half = np.linspace(0.1, 6.0, count)  # more than a full turn: w changes sign
-    quats = np.column_stack([np.outer(np.sin(half), axis), np.cos(half)])
-    return quats
+    return samples.quaternions_from_axis_angle(np.repeat(axis, count, axis=0), 2.0 * half)
 
 
 def test_quaternion_random_sign_flips():
@@ -215,7 +205,10 @@ def test_axis_angle_sign_and_angle_continuity(degrees):
     rows = convert(quats, 'quaternion', 'axis_angle', degrees=degrees)
     out = continuous(rows, 'axis_angle', degrees=degrees)
     assert_same_rotations(out, rows, 'axis_angle', degrees=degrees)
-    np.testing.assert_allclose(out[:, :3], np.tile(axis, (len(angle), 1)), rtol=0, atol=1e-12)
+    # Row 0 is the identity, returned as given (a stream cannot know the axis that follows).
+    np.testing.assert_array_equal(out[0], rows[0])
+    np.testing.assert_allclose(out[1:, :3], np.tile(axis, (len(angle) - 1, 1)), rtol=0,
+                               atol=1e-12)
     expected = angle if degrees else np.radians(angle)
     np.testing.assert_allclose(out[:, 3], expected, rtol=0, atol=1e-9)
 
@@ -224,7 +217,9 @@ def test_axis_angle_identity_rows_keep_the_axis():
     rows = [[0.0, 0.0, 1.0, 0.0], [0.0, 3.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0],
             [0.0, -1.0, 0.0, 0.5], [1.0, 0.0, 0.0, 360.0]]
     out = continuous(rows, 'axis_angle', degrees=True)
-    expected = [[0.0, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0],
+    # The first row keeps its own axis (without look-ahead, as a stream does); identity rows
+    # after it keep the previous output's.
+    expected = [[0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0],
                 [0.0, 1.0, 0.0, -0.5], [0.0, 1.0, 0.0, 0.0]]
     np.testing.assert_allclose(out, expected, rtol=0, atol=1e-15)
 
@@ -358,7 +353,7 @@ TOL = 1e-9
 
 def not_at_lock(rows, convention):
     b = np.asarray(rows)[:, 1]
-    off = np.abs(np.sin(b)) if parse_convention(convention).proper else np.abs(np.cos(b))
+    off = np.abs(np.sin(b)) if oracles.is_proper_convention(convention) else np.abs(np.cos(b))
     return bool((off > 1e-6).all())
 
 
@@ -498,6 +493,47 @@ def test_one_row_step_errors_name_the_problem():
     assert state.previous is None  # a bad row leaves the state as it was
 
 
+def test_one_row_steps_near_the_float_limit():
+    # Found by the hostile-input property: the one-row MRP step squared with ** (OverflowError).
+    rows = [[0.0, 0.0, 1.3407807929942597e+154], [0.0, 0.0, 1.0]]
+    state = ContinuityState('mrp')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_array_equal(one, continuous(rows, 'mrp'))
+    np.testing.assert_array_equal(one[1], [0.0, 0.0, 1.0])  # both distances overflow: own row
+    # A spin cannot be continued from beyond 2^40 (floats there no longer resolve a turn): a
+    # clear error on both paths; a huge first row is reduced first on both paths.
+    with pytest.raises(ConversionError, match='no longer resolve a turn'):
+        continuous([[0.0, 0.0, 1.0]], 'rotation_vector', previous=[0.0, 0.0, 1.7e308])
+    state = ContinuityState('rotation_vector')
+    state.step([0.0, 0.0, 1.0])
+    state._previous = [0.0, 0.0, 1.7e308]  # no public way to get there: the limit stops it first
+    with pytest.raises(ConversionError, match='no longer resolve a turn'):
+        state.step([0.0, 0.0, 1.0])
+    rows = [[0.0, 0.0, 1.7e308], [0.0, 0.0, 1.0]]
+    state = ContinuityState('rotation_vector')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_allclose(one, continuous(rows, 'rotation_vector'), rtol=1e-12, atol=1e-9)
+    assert np.abs(one).max() < 2.0 * math.pi
+
+
+def test_half_turn_steps_go_forwards_on_both_paths():
+    # A step of exactly half a turn: +180 whether the input says +180 or -180 (ties by hand).
+    for last in (180.0, -180.0, 540.0):
+        rows = [[0.0, 0.0, 0.0], [0.0, 0.0, last]]
+        state = ContinuityState('euler', degrees=True)
+        one = np.array([state.step(row) for row in rows])
+        np.testing.assert_array_equal(continuous(rows, 'euler', degrees=True), one)
+        assert one[1].tolist() == [0.0, 0.0, 180.0]
+    # The hypothesis example that found the 2 pi difference: row 1 takes the second solution
+    # (-pi, pi - 1, 3 - pi), so row 2's first angle is exactly half a turn from it: 0, not -2 pi.
+    rows = [[-1.0, 0.0, 0.0], [0.0, 1.0, 3.0], [0.0, 2.0, 0.0]]
+    state = ContinuityState('euler')
+    one = np.array([state.step(row) for row in rows])
+    np.testing.assert_array_equal(continuous(rows, 'euler'), one)
+    np.testing.assert_allclose(one, [[-1.0, 0.0, 0.0], [-math.pi, math.pi - 1.0, 3.0 - math.pi],
+                                     [0.0, 2.0, 0.0]], rtol=0, atol=1e-15)
+
+
 @settings(max_examples=200)
 @given(series3, conventions)
 def test_property_euler_is_the_nearest_candidate_by_brute_force(rows, convention):
@@ -506,7 +542,7 @@ def test_property_euler_is_the_nearest_candidate_by_brute_force(rows, convention
     assume(not_at_lock(rows, convention))
     rows = np.array(rows)
     out = continuous(rows, 'euler', convention=convention)
-    proper = parse_convention(convention).proper
+    proper = oracles.is_proper_convention(convention)
     turns = np.array(np.meshgrid(*[np.arange(-2, 3)] * 3)).reshape(3, -1).T * 2.0 * math.pi
     for i in range(1, len(rows)):
         a, b, c = rows[i]
