@@ -13,9 +13,9 @@ import sys
 import numpy as np
 import pytest
 
-from rot_convert import convert
+from rot_convert import convert, quaternion_angle
 from rot_convert.testing import samples, vmath
-from rot_convert.testing.asserts import assert_rows_match_single
+from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
 
 
 def _libm(name, *args):
@@ -95,8 +95,13 @@ def test_exact_cases_stay_exact():
                           [3.0, 4.0, 2.5])
     assert arctan(np.array([0.0]))[0] == 0.0
     big = np.array([1e300, -1e300])
-    assert (np.abs(arctan(big)) <= math.pi / 2).all()
-    assert (np.abs(arctan2(np.array([1e-300, -1e-300]), np.array([-1.0, -1.0]))) <= math.pi).all()
+    # At most one ulp beyond float(pi / 2) and float(pi), as a faithfully rounded library.
+    assert (np.abs(arctan(big)) <= math.nextafter(math.pi / 2, 4.0)).all()
+    assert (np.abs(arctan2(np.array([1e-300, -1e-300]), np.array([-1.0, -1.0])))
+            <= math.nextafter(math.pi, 4.0)).all()
+    half_plane = arctan2(np.full(200, 1.0), np.full(200, 1e-30))
+    assert (half_plane <= math.nextafter(math.pi / 2, 4.0)).all()
+    assert (half_plane > math.pi / 2).any()  # the one ulp above float(pi / 2) does occur
     h = hypot(np.array([1e-3, 5.0]), np.array([1.0, 1e-9]))
     assert (h >= [1.0, 5.0]).all()
     assert isinstance(arctan2(0.5, 0.25), np.float64)
@@ -132,3 +137,70 @@ def test_environment_off(text):
 def test_environment_bad_value_is_named(text):
     with pytest.raises(ValueError, match=vmath.ENVIRONMENT):
         vmath.from_environment({vmath.ENVIRONMENT: text})
+
+
+# ---------------------------------------------------------------------------------------------
+# Range promises (docs/core.md) under full-share perturbation: every arctan2, arctan and hypot
+# result of the array path one ulp off (or kept, where an exact case or the sign demands it),
+# up to one ulp beyond float(pi) and float(pi / 2). Before the clamps in axis_angle.py and
+# rotation_vector.py, arctan2(|xyz|, w >= 0) one ulp above float(pi / 2) gave an axis-angle
+# angle of pi + 1 ulp (180.00000000000003 degrees).
+
+def _range_samples():
+    """Return unit quaternions that reach every range's ends: half turns, locks, tiny angles."""
+    axes = samples.random_unit_vectors(300, 21)
+    near_lock = tuple(k * 1e-16 for k in range(1, 60))  # inside and just outside the snap band
+    rows = [samples.random_quaternions(2000, 20), samples.hard_quaternions(),
+            samples.near_half_turn_quaternions(40, seed=22),
+            samples.quaternions_from_axis_angle(axes, np.full(len(axes), math.pi)),
+            # w a few ulp above zero: atan2(|xyz|, w) rounds to float(pi / 2)
+            np.column_stack([axes, np.full(len(axes), 1e-17)])]
+    for spelling in samples.TF_SPELLINGS:
+        angles = np.vstack([samples.lock_rows(spelling, distances=(0.0,) + near_lock),
+                            samples.near_lock_euler(spelling, distances=near_lock,
+                                                    per_distance=1, seed=23)[0],
+                            samples.principal_euler(spelling, 50, 24)])
+        rows.append(convert(angles, 'euler', 'quaternion', from_convention=spelling))
+    q = np.vstack(rows)
+    return q / np.linalg.norm(q, axis=1)[:, None]
+
+
+@pytest.fixture(scope='module')
+def range_samples():
+    return _range_samples()
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+@pytest.mark.parametrize('rep, convention', [(r, None) for r in (
+    'quaternion', 'matrix', 'rotation_vector', 'mrp', 'axis_angle')] + [
+    ('euler', s) for s in samples.TF_SPELLINGS])
+def test_ranges_hold_under_full_share_perturbation(vmath_session, range_samples, rep,
+                                                   convention, degrees):
+    outside = vmath_session.paused() if vmath_session else contextlib.nullcontext()
+    seed = samples.spelling_seed('%s %s %s' % (rep, convention, degrees))
+    with outside, vmath.Perturbation(share=1.0, seed=seed) as p:
+        out = convert(range_samples, 'quaternion', rep, to_convention=convention,
+                      degrees=degrees)
+    assert p.moved() > 0 or rep in ('quaternion', 'matrix', 'mrp')
+    assert_in_range(rep, out, convention, degrees)
+    if rep == 'axis_angle':  # the closed end is reached, not only approached
+        assert out[:, 3].max() == (180.0 if degrees else math.pi)
+
+
+def _atan2_one_ulp_high(y, x):
+    return math.nextafter(math.atan2(y, x), math.copysign(math.inf, math.atan2(y, x)))
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+def test_single_path_clamps_a_high_atan2(monkeypatch, range_samples, degrees):
+    # The one-rotation path uses libm (math.atan2); here it is one ulp high on every call.
+    from rot_convert.core import axis_angle, ops, rotation_vector
+    for module in (axis_angle, ops, rotation_vector):
+        monkeypatch.setattr(module, '_atan2', _atan2_one_ulp_high)
+    half = 180.0 if degrees else math.pi
+    for rep in ('axis_angle', 'rotation_vector'):
+        rows = [convert(q, 'quaternion', rep, degrees=degrees) for q in range_samples.tolist()]
+        assert_in_range(rep, rows, None, degrees)
+    assert max(row[3] for row in (convert(q, 'quaternion', 'axis_angle', degrees=degrees)
+                                  for q in range_samples.tolist())) == half
+    assert quaternion_angle([0, 0, 0, 1], [1, 0, 0, 0], degrees=degrees) == half

@@ -5,7 +5,11 @@ Input axes of any non-zero length are normalised (overflow-safe); a zero axis is
 finite angle is accepted (in degrees reduced exactly modulo 360 first, see
 :mod:`rot_convert.core.angles`). The identity is returned as [1, 0, 0, 0]. The angle is
 2 atan2(|xyz|, w) and the axis xyz / |xyz| from the quaternion, so both stay accurate near 0 and
-near 180 degrees (where R - R^T vanishes).
+near 180 degrees (where R - R^T vanishes). With w >= 0, atan2(|xyz|, w) is at most pi / 2, but
+pi / 2 lies between float(pi / 2) and the next float up, so a faithfully rounded atan2 (numpy's
+SIMD one on AVX-512, for example) may return that next float, and the angle would be pi + 1 ulp:
+both paths clamp the angle to float(pi) (:data:`PI`), which keeps the range [0, pi] (and
+[0, 180] in degrees, as float(pi) * R2D is 180.0).
 
 """
 
@@ -28,6 +32,8 @@ _sqrt = math.sqrt
 _sin = math.sin
 _cos = math.cos
 _atan2 = math.atan2
+#: The largest angle returned, float(pi) (see the module docstring).
+PI = math.pi
 
 _ZERO_AXIS = 'axis_angle has a zero axis (norm 0); the axis must be a non-zero 3-vector'
 
@@ -62,6 +68,8 @@ def from_unit_quaternion(q, conv, degrees):
     if s == 0.0:
         return [1.0, 0.0, 0.0, 0.0]
     angle = 2.0 * _atan2(s, w)
+    if angle > PI:  # atan2 one ulp above float(pi / 2): see the module docstring
+        angle = PI
     if degrees:
         angle *= R2D
     return [x / s, y / s, z / s, angle]
@@ -96,6 +104,6 @@ def from_unit_quaternion_rows(q, conv, degrees):
     out = np.empty((q.shape[0], 4))
     with np.errstate(divide='ignore', invalid='ignore'):
         out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), q[:, :3] / s[:, None])
-    angle = 2.0 * np.arctan2(s, q[:, 3])
+    angle = np.minimum(2.0 * np.arctan2(s, q[:, 3]), PI)  # clamped: see the module docstring
     out[:, 3] = angle * R2D if degrees else angle
     return out

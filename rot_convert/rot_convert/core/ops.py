@@ -17,6 +17,7 @@ from rot_convert.core.quaternion import canonical, normalize
 
 _hypot = math.hypot
 _atan2 = math.atan2
+_PI = math.pi
 
 
 def _unit(q, what='quaternion'):
@@ -160,6 +161,8 @@ def quaternion_angle(q1, q2, *, degrees=False):
     diff = _hypot(*(p - r for p, r in zip(a, b, strict=True)))
     summ = _hypot(*(p + r for p, r in zip(a, b, strict=True)))
     angle = 4.0 * _atan2(diff, summ)
+    if angle > _PI:  # diff <= summ, so atan2 <= pi / 4, but a faithful atan2 may be 1 ulp above
+        angle = _PI
     return angle * R2D if degrees else angle
 
 

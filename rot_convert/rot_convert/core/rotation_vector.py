@@ -8,7 +8,11 @@ never overflows; for h < 1e-4, sin(h) / h uses the series 1 - h^2/6 (truncation 
 1e-18). In degrees, a magnitude of 360 or more is first reduced exactly modulo 360 (see
 :mod:`rot_convert.core.angles`); the magnitude itself is the rounded norm of the components
 (exact for a vector along an axis), in degrees as in radians. The inverse uses
-theta = 2 atan2(|xyz|, w), accurate at every angle including near 0 and 180 degrees.
+theta = 2 atan2(|xyz|, w), accurate at every angle including near 0 and 180 degrees. With
+w >= 0, atan2(|xyz|, w) is at most pi / 2, but a faithfully rounded atan2 (numpy's SIMD one on
+AVX-512, for example) may return the float one ulp above float(pi / 2), as pi / 2 lies between the
+two: both paths clamp it to float(pi / 2), so theta <= float(pi) (180.0 in degrees). The norm of
+the returned vector is the rounded norm of its components, within an ulp or two of theta.
 
 """
 
@@ -31,6 +35,7 @@ _fmod = math.fmod
 _sin = math.sin
 _cos = math.cos
 _atan2 = math.atan2
+HALF_PI = 0.5 * math.pi
 SERIES_BELOW = 1e-4
 
 
@@ -84,7 +89,10 @@ def from_unit_quaternion(q, conv, degrees):
     s = sin_half(x, y, z)
     if s == 0.0:
         return [0.0, 0.0, 0.0]
-    f = 2.0 * _atan2(s, w) / s
+    half = _atan2(s, w)
+    if half > HALF_PI:  # one ulp above float(pi / 2): see the module docstring
+        half = HALF_PI
+    f = 2.0 * half / s
     if degrees:
         f *= R2D
     return [x * f, y * f, z * f]
@@ -134,7 +142,8 @@ def from_unit_quaternion_rows(q, conv, degrees):
     """Convert (N, 4) canonical unit quaternions to (N, 3) rotation vectors."""
     s = sin_half_rows(q)
     with np.errstate(divide='ignore', invalid='ignore'):
-        f = np.where(s == 0.0, 0.0, 2.0 * np.arctan2(s, q[:, 3]) / s)
+        half = np.minimum(np.arctan2(s, q[:, 3]), HALF_PI)  # clamped: see the module docstring
+        f = np.where(s == 0.0, 0.0, 2.0 * half / s)
     if degrees:
         f = f * R2D
     return q[:, :3] * f[:, None]

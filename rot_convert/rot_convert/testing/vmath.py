@@ -20,8 +20,10 @@ share of its elements one ulp (``np.nextafter`` towards +inf or -inf, at random)
 generator, so a run is reproducible. Calls with keyword arguments or other dtypes than float64 go
 to numpy unchanged (the core makes none). It keeps what any faithfully rounded library keeps:
 exact special cases (zero, non-finite results, ``arctan2`` with a zero argument, ``hypot`` with
-a zero argument), the sign, ``|arctan2| <= pi`` (``<= pi / 2`` for ``x >= 0``),
-``|arctan| <= pi / 2`` and ``hypot >= max(|x|, |y|)``.
+a zero argument), the sign and ``hypot >= max(|x|, |y|)``. It does *not* keep ``|arctan2| <=
+float(pi)`` (``<= float(pi / 2)`` for ``x >= 0``) or ``|arctan| <= float(pi / 2)``: pi and pi / 2
+lie between their float and the next one up, so a faithfully rounded library may return that next
+float (one ulp beyond), and so may this mode; the core clamps where its ranges depend on it.
 
 Turn it on for a whole pytest session with ``ROT_CONVERT_TEST_VMATH=perturb`` (conftest reads it
 through the ``vmath_session`` fixture), or per test with the ``perturbed_vmath`` fixture. Both
@@ -46,6 +48,10 @@ DEFAULT_SHARE = 0.1
 DEFAULT_SEED = 20261215
 WRAPPED = ('arctan2', 'arctan', 'hypot')
 
+# The largest results a faithfully rounded arctan2 / arctan may give: one ulp above float(pi)
+# and float(pi / 2), which are below pi and pi / 2.
+_PI_UP = math.nextafter(math.pi, math.inf)
+_HALF_PI_UP = math.nextafter(math.pi / 2, math.inf)
 _ORIGINAL = {name: getattr(np, name) for name in WRAPPED}
 # The base of the perturbed results: libm through math, element by element, the same on every
 # CPU (numpy's own SIMD versions would add their own ulp on AVX-512 machines).
@@ -98,7 +104,7 @@ class Perturbation:
             if kwargs or len(args) != original.nin or np.result_type(*operands) != np.float64:
                 return original(*args, **kwargs)  # not the core's plain float64 calls: exact
             base = np.asarray(libm(*operands), dtype=float)
-            # arctan2(y, x >= 0) stays in [-pi/2, pi/2], as libm's does.
+            # arctan2(y, x >= 0) stays within one ulp of [-pi/2, pi/2], as a faithful one does.
             half_plane = np.asarray(operands[1]) >= 0.0 if name == 'arctan2' else False
             return self._move(name, base, keep(*operands), half_plane)
 
@@ -129,9 +135,9 @@ class Perturbation:
         chosen &= ~keep & np.isfinite(flat) & (flat != 0.0)
         moved = np.where(up, np.nextafter(flat, math.inf), np.nextafter(flat, -math.inf))
         if name == 'arctan2':
-            chosen &= np.abs(moved) <= np.where(half_plane, math.pi / 2, math.pi)
+            chosen &= np.abs(moved) <= np.where(half_plane, _HALF_PI_UP, _PI_UP)
         elif name == 'arctan':
-            chosen &= np.abs(moved) <= math.pi / 2
+            chosen &= np.abs(moved) <= _HALF_PI_UP
         chosen &= np.sign(moved) == np.sign(flat)
         if name == 'hypot':
             chosen &= moved >= flat  # never below max(|x|, |y|): step up only
