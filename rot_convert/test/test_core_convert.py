@@ -306,8 +306,8 @@ def test_plain_float_lists_take_the_fast_path(monkeypatch):
                 convert(container(values), rep_from, rep_to, to_convention='rzxz')
     assert calls == []
     # Anything else takes the careful path, and gives the same result.
-    assert convert([0, 0, 1, 1], 'quaternion', 'euler') == convert([0.0, 0.0, 1.0, 1.0],
-                                                                    'quaternion', 'euler')
+    assert convert([0, 0, 1, 1], 'quaternion', 'euler') == convert(
+        [0.0, 0.0, 1.0, 1.0], 'quaternion', 'euler')
     convert(np.array([0.0, 0.0, 1.0, 1.0]), 'quaternion', 'euler')
     convert([[0.0, 0.0, 1.0, 1.0]], 'quaternion', 'euler')
     assert calls == [('quaternion', 'euler')] * 3

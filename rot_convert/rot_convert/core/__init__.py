@@ -55,24 +55,24 @@ result of every public function is finite.
 
 """
 
-from rot_convert.core.cayley import SKEW_TOLERANCE, cayley_from_skew, cayley_to_skew
+from rot_convert.core.cayley import cayley_from_skew, cayley_to_skew, SKEW_TOLERANCE
 from rot_convert.core.continuity import ContinuityState, continuous
 from rot_convert.core.conventions import (
+    Convention,
     CONVENTIONS,
     DEFAULT_CONVENTION,
-    Convention,
     parse_convention,
 )
 from rot_convert.core.conversion import (
-    REPRESENTATIONS,
     convert,
     from_quaternion,
+    REPRESENTATIONS,
     to_quaternion,
 )
 from rot_convert.core.errors import ConversionError
 from rot_convert.core.euler import (
-    GIMBAL_LOCK_TOLERANCE,
     euler_second_solution,
+    GIMBAL_LOCK_TOLERANCE,
     is_gimbal_lock,
 )
 from rot_convert.core.matrix import ORTHONORMAL_TOLERANCE

@@ -183,8 +183,8 @@ def _is_batch(values, rep):
         return False
     if isinstance(values, (list, tuple)) and values:
         first = values[0]
-        return isinstance(first, (list, tuple)) or (isinstance(first, np.ndarray)
-                                                     and first.ndim > 0)
+        return isinstance(first, (list, tuple)) or (
+            isinstance(first, np.ndarray) and first.ndim > 0)
     return False
 
 
@@ -250,20 +250,29 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
 
     Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
-    bad input (a zero quaternion, ...).
+    bad input (a zero quaternion, ...). A canonical quaternion whose norm is within machine
+    epsilon of 1 (every result of :func:`to_quaternion`) is used as it is, not divided again.
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]
 
     """
-    first, second, cin, cout = _single_route('quaternion', to_repr, None, convention)
+    # Called per output and message by the node: the route lookup and the input check are
+    # inlined (each function call costs about 50 ns); quaternion.to_unit_quaternion checks and
+    # cleans its input itself, only the generated quaternion -> Euler route needs a plain first
+    # float (see the module docstring).
+    try:
+        first, second, cin, cout = _ROUTES['quaternion'][to_repr][None][convention]
+    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
+        first, second, cin, cout = _route('quaternion', to_repr, None, convention)
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        q = _plain(q, 4, 'quaternion')
-        if second is None:
-            return first(q, cout, degrees)
-        return second(first(q, cin, degrees), cout, degrees)
+        if second is not None:
+            return second(first(q, cin, degrees), cout, degrees)
+        if not ((q.__class__ is tuple or q.__class__ is list) and q and q[0].__class__ is float):
+            q = clean(q, 4, 'quaternion')
+        return first(q, cout, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
