@@ -34,10 +34,11 @@ sys.path.insert(0, str(HERE.parent / 'rot_convert'))  # the source tree
 
 import numpy as np  # noqa: E402
 
-from rot_convert import CONVENTIONS, convert, parse_convention  # noqa: E402
+from rot_convert import convert, parse_convention  # noqa: E402
+from rot_convert.testing import samples  # noqa: E402
+from rot_convert.testing.samples import TF_SPELLINGS  # noqa: E402 - sxyz ... rzyz: all 24
 
 LD = np.longdouble
-TF_SPELLINGS = [c for c in CONVENTIONS if len(c) == 4]  # sxyz ... rzyz: the 24 conventions
 
 
 # --------------------------------------------------------------------------- references
@@ -160,20 +161,9 @@ def t3d_rep_round_trip(q, rep):
 # --------------------------------------------------------------------------- sets
 
 def lock_set(spelling, rng, per_distance=20):
-    conv = parse_convention(spelling)
-    locks = [0.0, math.pi] if conv.proper else [math.pi / 2, -math.pi / 2]
-    rows = []
-    for lock in locks:
-        for d in [0.0] + [10.0 ** -k for k in range(3, 13)]:
-            for sign in (-1.0, 1.0):
-                b = lock + sign * d
-                if conv.proper and not 0.0 <= b <= math.pi:
-                    continue
-                if not conv.proper and abs(b) > math.pi / 2:
-                    continue
-                ac = rng.uniform(-math.pi, math.pi, (per_distance, 2))
-                rows.append(np.column_stack([ac[:, 0], np.full(per_distance, b), ac[:, 1]]))
-    return np.vstack(rows)
+    """Euler angles at (twice: both sides of 0) and 1e-3 .. 1e-12 rad from each lock, in range."""
+    return samples.near_lock_euler(spelling, (0.0,) + samples.LOCK_DISTANCES, per_distance,
+                                   rng)[0]
 
 
 PI_LD = np.arctan(LD(1)) * 4
@@ -242,32 +232,20 @@ def t3d_sweep_round_trip(q, spelling):
                      for x, y, z, w in q])
 
 
-def axes(rng, count):
-    a = rng.normal(size=(count, 3))
-    return a / np.linalg.norm(a, axis=1)[:, None]
-
-
-def quat_from_axis_angle(axis, angle):
-    return np.column_stack([axis * np.sin(angle / 2)[:, None], np.cos(angle / 2)])
-
-
 def half_turn_set(rng, per=200):
-    out = []
-    for d in (0.0, 1e-12, 1e-9, 1e-6):
-        out.append(quat_from_axis_angle(axes(rng, per), np.full(per, math.pi - d)))
-    return np.vstack(out)
+    """Rotations by pi - 0, 1e-12, 1e-9, 1e-6 rad about random axes."""
+    return samples.near_half_turn_quaternions(per, rng, samples.NEAR_HALF_TURN)
 
 
-def tiny_set(rng, per=200):
-    out = []
-    for angle in (1e-9, 1e-12):
-        out.append(quat_from_axis_angle(axes(rng, per), np.full(per, angle)))
-    return np.vstack(out)
+def tiny_set(rng, per=200, angles=(1e-9, 1e-12)):
+    """Rotations by 1e-9 and 1e-12 rad about random axes."""
+    return samples.quaternions_from_axis_angle(samples.random_unit_vectors(per * len(angles), rng),
+                                               np.repeat(angles, per))
 
 
 # --------------------------------------------------------------------------- main
 
-REPS = ('quaternion', 'matrix', 'euler', 'rodrigues', 'rotation_vector', 'mrp', 'axis_angle')
+REPS = tuple(samples.VALUE_COUNT)  # the seven representations, in the docs' order
 
 
 def fmt(value):
@@ -285,6 +263,8 @@ def main(argv=None):
 
     # 1. random rotations, every representation (rot_convert only: 1e6 in Python loops would
     # take minutes for transforms3d; scipy is vectorised and shown too).
+    # Not samples.random_quaternions, which flips every row to w >= 0: scipy's figures depend
+    # on the sign it is given, and the table keeps the figures it always had.
     q = rng.normal(size=(args.n, 4))
     q /= np.linalg.norm(q, axis=1)[:, None]
     ref = ref_matrix_from_quat(q)
