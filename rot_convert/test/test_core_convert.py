@@ -13,7 +13,11 @@ import pytest
 import rot_convert
 from rot_convert import convert, REPRESENTATIONS
 from rot_convert.testing import oracles, samples
-from rot_convert.testing.asserts import assert_in_range, assert_rows_match_single
+from rot_convert.testing.asserts import (
+    assert_in_range,
+    assert_rows_match_single,
+    assert_same_rotation,
+)
 
 SQRT_HALF = math.sqrt(0.5)
 OUT_COUNT = samples.VALUE_COUNT
@@ -275,6 +279,53 @@ def test_to_and_from_quaternion():
     assert rot_convert.to_quaternion(np.array([0.0, 0.0, 0.0, 2.0]), 'quaternion') == \
         (0.0, 0.0, 0.0, 1.0)
     assert rot_convert.from_quaternion([0.0, 0.0, 0.0, 1.0], 'axis_angle') == [1.0, 0, 0, 0]
+
+
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+def test_from_quaternion_gives_what_convert_gives(rep):
+    # The node's call: from_quaternion(to_quaternion(...)). Inputs of any norm, and norms a few
+    # ulp from 1 (the band in which quaternion -> Euler skips the division), give exactly what
+    # convert() gives for one rotation, a list of plain floats, and the right rotation.
+    q = samples.random_quaternions(300, 31)
+    scales = [1.0, 1.0 + 2.0 ** -52, 1.0 - 2.0 ** -52, 1.0 + 2.0 ** -51, 1.0 - 2.0 ** -50, 3.0,
+              1e-200, 1e200]
+    conventions = ('rzxz', 'sxyz') if rep == 'euler' else (None,)
+    for convention, degrees in itertools.product(conventions, (False, True)):
+        for n, row in enumerate(q.tolist()):
+            for values in (rot_convert.to_quaternion(row, 'quaternion'),
+                           tuple(v * scales[n % len(scales)] for v in row)):
+                got = rot_convert.from_quaternion(values, rep, convention=convention,
+                                                  degrees=degrees)
+                assert got == convert(list(values), 'quaternion', rep, to_convention=convention,
+                                      degrees=degrees)
+                assert all(v.__class__ is float for v in got)
+        outs = [rot_convert.from_quaternion(tuple(row), rep, convention=convention,
+                                            degrees=degrees) for row in q.tolist()]
+        assert_in_range(rep, outs, convention, degrees)
+        assert_same_rotation(rep, outs, oracles.rotation_of('quaternion', q), convention,
+                             degrees, tol=4e-15)
+
+
+@pytest.mark.parametrize('values', [
+    (0, 0, 0, 1), (False, False, False, True), (np.float64(0.0), 0.0, 0.0, 1.0),
+    [0.0, 0.0, 0.0, 1.0], np.array([0.0, 0.0, 0.0, 1.0]), (0.0, 0.0, 0.0, np.float64(1.0))])
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+def test_from_quaternion_of_other_numbers_gives_plain_floats(values, rep):
+    got = rot_convert.from_quaternion(values, rep)
+    assert all(v.__class__ is float for v in got)
+    assert got == convert([0.0, 0.0, 0.0, 1.0], 'quaternion', rep)
+
+
+@pytest.mark.parametrize('values', [
+    (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, math.nan, 1.0), (math.inf, 0.0, 0.0, 1.0), (0.0, 0.0, 1.0),
+    (1.0, 0.0, 0.0, 0.0, 0.0), ('0', 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, '1')])
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+def test_from_quaternion_refuses_what_convert_refuses(values, rep):
+    with pytest.raises(rot_convert.ConversionError) as caught:
+        rot_convert.from_quaternion(values, rep)
+    with pytest.raises(rot_convert.ConversionError) as expected:
+        convert(values, 'quaternion', rep)
+    assert str(caught.value) == str(expected.value)
 
 
 def test_convention_for_other_representations():

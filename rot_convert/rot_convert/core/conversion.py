@@ -250,8 +250,9 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
 
     Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
-    bad input (a zero quaternion, ...). A canonical quaternion whose norm is within machine
-    epsilon of 1 (every result of :func:`to_quaternion`) is used as it is, not divided again.
+    bad input (a zero quaternion, ...). To Euler angles, a canonical quaternion whose norm is
+    within machine epsilon of 1 (as nearly every result of :func:`to_quaternion` is) is used as
+    it is (:data:`rot_convert.core.quaternion.UNIT_LOW`).
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]

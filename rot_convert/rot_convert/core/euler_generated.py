@@ -8,8 +8,9 @@ differs. Each convention ``name`` has two functions:
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
 - ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
   hub's fast path checks it), normalised here unless its norm is within machine epsilon of 1
-  (the band of :data:`rot_convert.core.quaternion.UNIT_LOW`, as the hub's normalisation; ``conv``
-  is unused, it is there so that the hub calls every route alike); anything unusual (not four
+  (:data:`rot_convert.core.quaternion.UNIT_LOW`; the angles depend only on ratios of the
+  components, so dividing would change them by rounding only; ``conv`` is unused, it is there so
+  that the hub calls every route alike); anything unusual (not four
   plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.

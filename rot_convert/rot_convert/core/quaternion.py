@@ -24,10 +24,12 @@ from rot_convert.core.inputs import clean
 _sqrt = math.sqrt
 _hypot = math.hypot
 
-#: A quaternion whose norm (``math.hypot``) is within machine epsilon of 1, in
-#: [UNIT_LOW, UNIT_HIGH], is taken as unit as it is. Dividing it by its norm would change each
-#: component by at most that epsilon, no more than the division's own rounding: the result would be
-#: no closer to unit (every output of :func:`rot_convert.to_quaternion` lies in this band).
+#: Norms (``math.hypot``) within machine epsilon of 1. Quaternion -> Euler angles skips the
+#: normalisation of a quaternion in this band (:mod:`rot_convert.core.euler_generated`): the angles
+#: depend only on ratios of components, and nearly every result of
+#: :func:`rot_convert.to_quaternion` is in it. The other representations divide (unless the norm
+#: is exactly 1): dividing halves the remaining |q|^2 - 1 on average (2.4e-16 -> 1.2e-16 measured),
+#: which matrices and MRPs keep.
 UNIT_LOW = 1.0 - 2.0 ** -52
 UNIT_HIGH = 1.0 + 2.0 ** -52
 
@@ -97,8 +99,8 @@ def to_unit_quaternion(values, conv, degrees):
     n = _hypot(x, y, z, w)
     if 1e-300 < n < 1e300:
         if w > 0.0:
-            if UNIT_LOW <= n <= UNIT_HIGH:  # unit to rounding (see UNIT_LOW), e.g. to_quaternion's
-                return values if values.__class__ is tuple else (x, y, z, w)
+            if n == 1.0:  # already unit, e.g. from to_quaternion()
+                return (x, y, z, w)
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
     x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
