@@ -283,27 +283,44 @@ def test_to_and_from_quaternion():
 
 @pytest.mark.parametrize('rep', REPRESENTATIONS)
 def test_from_quaternion_gives_what_convert_gives(rep):
-    # The node's call: from_quaternion(to_quaternion(...)). Inputs of any norm, and norms a few
-    # ulp from 1 (the band in which quaternion -> Euler skips the division), give exactly what
-    # convert() gives for one rotation, a list of plain floats, and the right rotation.
+    # Inputs of any norm, and norms a few ulp from 1 (the band in which quaternion -> Euler skips
+    # the division), give exactly what convert() gives for one rotation, as plain floats.
     q = samples.random_quaternions(300, 31)
     scales = [1.0, 1.0 + 2.0 ** -52, 1.0 - 2.0 ** -52, 1.0 + 2.0 ** -51, 1.0 - 2.0 ** -50, 3.0,
               1e-200, 1e200]
     conventions = ('rzxz', 'sxyz') if rep == 'euler' else (None,)
     for convention, degrees in itertools.product(conventions, (False, True)):
         for n, row in enumerate(q.tolist()):
-            for values in (rot_convert.to_quaternion(row, 'quaternion'),
-                           tuple(v * scales[n % len(scales)] for v in row)):
+            unit = rot_convert.to_quaternion(row, 'quaternion')
+            rot_convert.to_quaternion([0.0, 0.0, 0.0, 1.0], 'quaternion')  # unit is not the last
+            for values in (unit, list(unit), tuple(v * scales[n % len(scales)] for v in row)):
                 got = rot_convert.from_quaternion(values, rep, convention=convention,
                                                   degrees=degrees)
                 assert got == convert(list(values), 'quaternion', rep, to_convention=convention,
                                       degrees=degrees)
                 assert all(v.__class__ is float for v in got)
-        outs = [rot_convert.from_quaternion(tuple(row), rep, convention=convention,
-                                            degrees=degrees) for row in q.tolist()]
+
+
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+def test_from_quaternion_of_to_quaternion(rep):
+    # The node's call: from_quaternion(to_quaternion(...)), where the tuple just returned is used
+    # as it is. The right rotation, in range, plain floats; a later call is not confused by it.
+    angles = samples.principal_euler('rzyx', 300, 32)
+    conventions = ('rzxz', 'sxyz') if rep == 'euler' else (None,)
+    for convention, degrees in itertools.product(conventions, (False, True)):
+        outs = []
+        for row in angles.tolist():
+            q = rot_convert.to_quaternion(row, 'euler', convention='rzyx')
+            got = rot_convert.from_quaternion(q, rep, convention=convention, degrees=degrees)
+            assert got == rot_convert.from_quaternion(q, rep, convention=convention,
+                                                      degrees=degrees)
+            assert all(v.__class__ is float for v in got)
+            outs.append(got)
         assert_in_range(rep, outs, convention, degrees)
-        assert_same_rotation(rep, outs, oracles.rotation_of('quaternion', q), convention,
+        assert_same_rotation(rep, outs, oracles.rotation_of('euler', angles, 'rzyx'), convention,
                              degrees, tol=4e-15)
+    with pytest.raises(rot_convert.ConversionError, match='zero quaternion'):
+        rot_convert.from_quaternion((0.0, 0.0, 0.0, 0.0), rep)
 
 
 @pytest.mark.parametrize('values', [

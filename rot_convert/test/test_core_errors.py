@@ -651,6 +651,14 @@ def test_row_accepted_alone_iff_accepted_in_a_batch(row, rep):
             assert accepted(stacked) == alone
 
 
+@pytest.mark.parametrize('tolerance', [10 ** 400, -(2 ** 2000), fractions.Fraction(10 ** 400, 3)],
+                         ids=['huge int', 'huge negative int', 'huge Fraction'])
+def test_is_gimbal_lock_tolerance_beyond_the_float_range(tolerance):
+    # Found by the hostile-input property test: float() of a huge int raised OverflowError.
+    with pytest.raises(ConversionError, match='tolerance must be a finite number'):
+        rc.is_gimbal_lock([0.0, 0.0, 0.0], 'sxyz', tolerance=tolerance)
+
+
 def test_issue_12_5_6_7_reproducers():
     with pytest.raises(ConversionError, match='zero quaternion'):
         from_quaternion([0, 0, 0, 0], 'euler')

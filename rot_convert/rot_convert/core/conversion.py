@@ -31,7 +31,7 @@ from rot_convert.core import (
 )
 from rot_convert.core.conventions import parse_convention
 from rot_convert.core.errors import ConversionError, describe
-from rot_convert.core.euler_generated import FROM_RAW_QUATERNION
+from rot_convert.core.euler_generated import FROM_RAW_QUATERNION, FROM_UNIT_QUATERNION
 from rot_convert.core.inputs import clean, flag, rows
 
 #: The seven representation names, in the order of the docs table.
@@ -237,12 +237,24 @@ def to_quaternion(values, from_repr, *, convention=None, degrees=False):
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        return to_unit(_plain(values, _COUNT[from_repr], from_repr), cin, degrees)
+        q = to_unit(_plain(values, _COUNT[from_repr], from_repr), cin, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
         raise ConversionError('cannot convert %s %s: %s' % (from_repr, describe(values), exc)
                               ) from exc
+    if q.__class__ is tuple and q is not values:  # only a tuple made here (see _last_unit)
+        global _last_unit
+        _last_unit = q
+    return q
+
+
+# The last result of to_quaternion(): a canonical unit quaternion of plain floats, in a tuple this
+# module made (immutable). from_quaternion() given this very object uses it as it is, without its
+# input check and normalisation (the node converts each message once to a quaternion, then to
+# every output). Another thread replacing it only makes the identity test fail, never a result
+# wrong. Anything else, equal or not, is checked and normalised.
+_last_unit = None
 
 
 def from_quaternion(q, to_repr, *, convention=None, degrees=False):
@@ -250,9 +262,9 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
 
     Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
-    bad input (a zero quaternion, ...). To Euler angles, a canonical quaternion whose norm is
-    within machine epsilon of 1 (as nearly every result of :func:`to_quaternion` is) is used as
-    it is (:data:`rot_convert.core.quaternion.UNIT_LOW`).
+    bad input (a zero quaternion, ...). The tuple just returned by :func:`to_quaternion` is used
+    as it is (it is canonical and unit to rounding); to Euler angles, any canonical quaternion
+    whose norm is within machine epsilon of 1 is (:data:`rot_convert.core.quaternion.UNIT_LOW`).
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]
@@ -269,6 +281,10 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
+        if q is _last_unit:  # to_quaternion's last result: nothing to check (see _last_unit)
+            if second is None:
+                return FROM_UNIT_QUATERNION[cout.index](q, degrees)
+            return second(q, cout, degrees)
         if second is not None:
             return second(first(q, cin, degrees), cout, degrees)
         if not ((q.__class__ is tuple or q.__class__ is list) and q and q[0].__class__ is float):

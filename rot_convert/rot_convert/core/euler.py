@@ -324,7 +324,11 @@ def is_gimbal_lock(angles, convention, *, degrees=False, tolerance=GIMBAL_LOCK_T
         b *= D2R
     if isinstance(tolerance, (bool, np.bool_)) or not isinstance(tolerance, numbers.Real):
         raise ConversionError('tolerance must be a number, got %s' % describe(tolerance))
-    tol = float(tolerance)
+    try:
+        tol = float(tolerance)
+    except OverflowError:  # an int or Fraction beyond the float range
+        raise ConversionError('tolerance must be a finite number, got %s (beyond the float '
+                              'range)' % describe(tolerance)) from None
     if not tol >= 0.0:
         raise ConversionError('tolerance must be >= 0, got %r' % (tolerance,))
     limit = _sin(min(tol, HALF_PI))
