@@ -283,8 +283,8 @@ def test_to_and_from_quaternion():
 
 @pytest.mark.parametrize('rep', REPRESENTATIONS)
 def test_from_quaternion_gives_what_convert_gives(rep):
-    # Inputs of any norm, and norms a few ulp from 1 (the band in which quaternion -> Euler skips
-    # the division), give exactly what convert() gives for one rotation, as plain floats.
+    # Inputs of any norm, also a few ulp from 1, give exactly what convert() gives for one
+    # rotation, as plain floats.
     q = samples.random_quaternions(300, 31)
     scales = [1.0, 1.0 + 2.0 ** -52, 1.0 - 2.0 ** -52, 1.0 + 2.0 ** -51, 1.0 - 2.0 ** -50, 3.0,
               1e-200, 1e200]

@@ -263,8 +263,7 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
 
     Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
     bad input (a zero quaternion, ...). The tuple just returned by :func:`to_quaternion` is used
-    as it is (it is canonical and unit to rounding); to Euler angles, any canonical quaternion
-    whose norm is within machine epsilon of 1 is (:data:`rot_convert.core.quaternion.UNIT_LOW`).
+    as it is (it is canonical and unit to rounding, see ``_last_unit``).
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]

@@ -7,11 +7,9 @@ differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
 - ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), normalised here unless its norm is within machine epsilon of 1
-  (:data:`rot_convert.core.quaternion.UNIT_LOW`; the angles depend only on ratios of the
-  components, so dividing would change them by rounding only; ``conv`` is unused, it is there so
-  that the hub calls every route alike); anything unusual (not four
-  plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
+  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
+  calls every route alike); anything unusual (not four plain floats, a norm outside
+  (1e-300, 1e300), zero, nan, inf) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -86,13 +84,12 @@ def _raw_sxyz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -179,13 +176,12 @@ def _raw_rxyz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -272,13 +268,12 @@ def _raw_sxzy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -365,13 +360,12 @@ def _raw_rxzy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -458,13 +452,12 @@ def _raw_syxz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -551,13 +544,12 @@ def _raw_ryxz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -644,13 +636,12 @@ def _raw_syzx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -737,13 +728,12 @@ def _raw_ryzx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -830,13 +820,12 @@ def _raw_szxy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -923,13 +912,12 @@ def _raw_rzxy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -1016,13 +1004,12 @@ def _raw_szyx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -1109,13 +1096,12 @@ def _raw_rzyx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -1202,13 +1188,12 @@ def _raw_sxyx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
@@ -1295,13 +1280,12 @@ def _raw_rxyx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
@@ -1388,13 +1372,12 @@ def _raw_sxzx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
@@ -1481,13 +1464,12 @@ def _raw_rxzx(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
@@ -1574,13 +1556,12 @@ def _raw_syxy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
@@ -1667,13 +1648,12 @@ def _raw_ryxy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
@@ -1760,13 +1740,12 @@ def _raw_syzy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
@@ -1853,13 +1832,12 @@ def _raw_ryzy(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
@@ -1946,13 +1924,12 @@ def _raw_szxz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
@@ -2039,13 +2016,12 @@ def _raw_rzxz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
@@ -2132,13 +2108,12 @@ def _raw_szyz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
@@ -2225,13 +2200,12 @@ def _raw_rzyz(q, conv, degrees):
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x

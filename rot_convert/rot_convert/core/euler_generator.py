@@ -28,11 +28,9 @@ differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
 - ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), normalised here unless its norm is within machine epsilon of 1
-  (:data:`rot_convert.core.quaternion.UNIT_LOW`; the angles depend only on ratios of the
-  components, so dividing would change them by rounding only; ``conv`` is unused, it is there so
-  that the hub calls every route alike); anything unusual (not four
-  plain floats, a norm outside (1e-300, 1e300), zero, nan, inf) goes through
+  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
+  calls every route alike); anything unusual (not four plain floats, a norm outside
+  (1e-300, 1e300), zero, nan, inf) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -67,13 +65,12 @@ _RAW_PROLOGUE = """\
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
         return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
     n = _hypot(x, y, z, w)
-    if not 0.9999999999999998 <= n <= 1.0000000000000002:  # UNIT_LOW, UNIT_HIGH: unit as it is
-        if not 1e-300 < n < 1e300:
-            return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
-        x = x / n
-        y = y / n
-        z = z / n
-        w = w / n
+    if not 1e-300 < n < 1e300:
+        return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
+    x = x / n
+    y = y / n
+    z = z / n
+    w = w / n
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
 """

@@ -24,15 +24,6 @@ from rot_convert.core.inputs import clean
 _sqrt = math.sqrt
 _hypot = math.hypot
 
-#: Norms (``math.hypot``) within machine epsilon of 1. Quaternion -> Euler angles skips the
-#: normalisation of a quaternion in this band (:mod:`rot_convert.core.euler_generated`): the angles
-#: depend only on ratios of components, and nearly every result of
-#: :func:`rot_convert.to_quaternion` is in it. The other representations divide (unless the norm
-#: is exactly 1): dividing halves the remaining |q|^2 - 1 on average (2.4e-16 -> 1.2e-16 measured),
-#: which matrices and MRPs keep.
-UNIT_LOW = 1.0 - 2.0 ** -52
-UNIT_HIGH = 1.0 + 2.0 ** -52
-
 
 def canonical(x, y, z, w):
     """
