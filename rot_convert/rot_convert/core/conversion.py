@@ -31,7 +31,7 @@ from rot_convert.core import (
 )
 from rot_convert.core.conventions import parse_convention
 from rot_convert.core.errors import ConversionError, describe
-from rot_convert.core.euler_generated import FROM_RAW_QUATERNION
+from rot_convert.core.euler_generated import FROM_RAW_QUATERNION, FROM_UNIT_QUATERNION
 from rot_convert.core.inputs import clean, flag, rows
 
 #: The seven representation names, in the order of the docs table.
@@ -183,8 +183,8 @@ def _is_batch(values, rep):
         return False
     if isinstance(values, (list, tuple)) and values:
         first = values[0]
-        return isinstance(first, (list, tuple)) or (isinstance(first, np.ndarray)
-                                                     and first.ndim > 0)
+        return isinstance(first, (list, tuple)) or (
+            isinstance(first, np.ndarray) and first.ndim > 0)
     return False
 
 
@@ -237,12 +237,24 @@ def to_quaternion(values, from_repr, *, convention=None, degrees=False):
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        return to_unit(_plain(values, _COUNT[from_repr], from_repr), cin, degrees)
+        q = to_unit(_plain(values, _COUNT[from_repr], from_repr), cin, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
         raise ConversionError('cannot convert %s %s: %s' % (from_repr, describe(values), exc)
                               ) from exc
+    if q.__class__ is tuple and q is not values:  # only a tuple made here (see _last_unit)
+        global _last_unit
+        _last_unit = q
+    return q
+
+
+# The last result of to_quaternion(): a canonical unit quaternion of plain floats, in a tuple this
+# module made (immutable). from_quaternion() given this very object uses it as it is, without its
+# input check and normalisation (the node converts each message once to a quaternion, then to
+# every output). Another thread replacing it only makes the identity test fail, never a result
+# wrong. Anything else, equal or not, is checked and normalised.
+_last_unit = None
 
 
 def from_quaternion(q, to_repr, *, convention=None, degrees=False):
@@ -250,20 +262,33 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
 
     Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
-    bad input (a zero quaternion, ...).
+    bad input (a zero quaternion, ...). The tuple just returned by :func:`to_quaternion` is used
+    as it is (it is canonical and unit to rounding, see ``_last_unit``).
 
     >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
     [1.0, 0.0, 0.0, 0.0]
 
     """
-    first, second, cin, cout = _single_route('quaternion', to_repr, None, convention)
+    # Called per output and message by the node: the route lookup and the input check are
+    # inlined (each function call costs about 50 ns); quaternion.to_unit_quaternion checks and
+    # cleans its input itself, only the generated quaternion -> Euler route needs a plain first
+    # float (see the module docstring).
+    try:
+        first, second, cin, cout = _ROUTES['quaternion'][to_repr][None][convention]
+    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
+        first, second, cin, cout = _route('quaternion', to_repr, None, convention)
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        q = _plain(q, 4, 'quaternion')
-        if second is None:
-            return first(q, cout, degrees)
-        return second(first(q, cin, degrees), cout, degrees)
+        if q is _last_unit:  # to_quaternion's last result: nothing to check (see _last_unit)
+            if second is None:
+                return FROM_UNIT_QUATERNION[cout.index](q, degrees)
+            return second(q, cout, degrees)
+        if second is not None:
+            return second(first(q, cin, degrees), cout, degrees)
+        if not ((q.__class__ is tuple or q.__class__ is list) and q and q[0].__class__ is float):
+            q = clean(q, 4, 'quaternion')
+        return first(q, cout, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only

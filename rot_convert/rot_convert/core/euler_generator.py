@@ -156,8 +156,8 @@ def _body(conv):
         combine = '    c = plus + minus\n    a = %s' % third
     else:
         combine = '    a = plus + minus\n    c = %s' % third
-    locks = dict(lock_minus='-plus' if conv.extrinsic else 'plus',
-                 lock_plus='-minus' if conv.extrinsic else 'minus')
+    locks = {'lock_minus': '-plus' if conv.extrinsic else 'plus',
+             'lock_plus': '-minus' if conv.extrinsic else 'minus'}
     if conv.proper:
         core = _PROPER.format(qi=qi, qj=qj, qm=qk if positive else '-' + qk, **locks)
     else:
