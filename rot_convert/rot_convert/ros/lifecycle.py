@@ -135,10 +135,16 @@ def run(make_node, *, args=None, executor=None, name='node', after_start=None):
 
 
 def _clean_up(spinner, node):
-    """Take the node off the executor, destroy it, then shut the executor down."""
-    if node is not None:
-        if spinner is not None:
-            spinner.remove_node(node)
-        node.destroy_node()
+    """
+    Shut the executor down first, then destroy the node.
+
+    The order matters for rclpy's EventsExecutor: ``remove_node`` only schedules the release of
+    the node's entities for its next spin, and ``shutdown`` releases them at once, which needs
+    them alive. Destroying the node before that left callbacks registered in the executor, and
+    its destructor then aborted the process ("Destroying callback manager with callbacks
+    remaining", exit -6; seen 1 in 16 repeated-signal stops on a loaded machine).
+    """
     if spinner is not None:
-        spinner.shutdown(timeout_sec=0.5)
+        spinner.shutdown(timeout_sec=5.0)
+    if node is not None:
+        node.destroy_node()

@@ -299,10 +299,9 @@ class RosHarness:
                 return True
 
     def close(self):
-        """Destroy the node and shut its executor down."""
-        self.executor.remove_node(self.node)
+        """Shut the executor down, then destroy the node."""
+        self.executor.shutdown(timeout_sec=5.0)  # first: see rot_convert.ros.lifecycle
         self.node.destroy_node()
-        self.executor.shutdown(timeout_sec=1.0)
 
 
 # -- pytest fixtures (conftest.py imports them) ------------------------------------------------
