@@ -94,11 +94,16 @@ class StopFlag:
         """Make this the handler of both stop signals; return {signal: previous handler}."""
         return {signum: signal.signal(signum, self) for signum in self.SIGNALS}
 
-    @staticmethod
-    def restore(previous):
-        """Put back the handlers :meth:`install` returned."""
+    def restore(self, previous):
+        """
+        Put back the handlers :meth:`install` returned, unless a stop was asked for.
+
+        After a stop request the process is ending: further signals are then ignored instead
+        (Ctrl-C under ``ros2 launch`` sends a second SIGINT, which the default handler would
+        turn into a traceback or a death by signal just before the clean exit).
+        """
         for signum, handler in previous.items():
-            signal.signal(signum, handler)
+            signal.signal(signum, signal.SIG_IGN if self.requested else handler)
 
 
 class _UsageError(Exception):
@@ -379,7 +384,7 @@ def main(argv=None):
             from rot_convert.ros.echo import main as echo_main
             return echo_main(argv[1:], stop=stop)
         finally:
-            StopFlag.restore(previous)
+            stop.restore(previous)
     if argv[:1] == ['bag']:
         from rot_convert.bag.command import main as bag_main  # imports rosbags only when used
         return bag_main(argv[1:])

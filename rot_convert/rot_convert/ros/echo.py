@@ -689,7 +689,7 @@ def main(argv=None, stop=None):
             return EXIT_BROKEN_PIPE
     finally:
         _quiet_broken_stdout(out)
-        StopFlag.restore(previous)
+        stop.restore(previous)
 
 
 def _quiet_broken_stdout(out):
