@@ -2,11 +2,11 @@
 rot-convert bag: rosbag2 bags written here with rosbags' writer, in both storages.
 
 Values are checked against scipy's Rotation (an independent oracle); --write round-trips are
-read back with rosbags; plots are checked as files. No ROS process is started.
+read back with rosbags; plots are checked as files. No ROS process is started. Every run goes
+through rot_convert.testing.bag_runs, which asserts that the input bag is unchanged.
 """
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -25,6 +25,7 @@ from rot_convert import is_gimbal_lock
 from rot_convert.bag import command
 from rot_convert.bag.blocks import gimbal_lock_mask
 from rot_convert.testing import asserts, oracles
+from rot_convert.testing.bag_runs import InputGuard, run
 from rot_convert.testing.samples import random_quaternions, rng_of
 
 REPO = Path(__file__).resolve().parents[2]
@@ -139,13 +140,6 @@ def write_bag(path, storage, topics):
     return path
 
 
-def run(args, capsys):
-    """Run ``rot-convert bag ARGS`` in process; return (exit code, stdout, stderr)."""
-    code = command.main([str(a) for a in args])
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
-
-
 def read_csv(text):
     return list(csv.DictReader(io.StringIO(text)))
 
@@ -197,7 +191,7 @@ def test_every_orientation_topic_matches_scipy(mixed_bag, samples, capsys):
     assert code == 0, err
     assert err == ''
     rows = read_csv(out)
-    assert list(rows[0]) == ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'field',
+    assert list(rows[0]) == ['topic', 'receive_time_ns', 'stamp_ns', 'frame_id', 'field',
                              'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_lock', 'problem']
     by_topic = {}
     for row in rows:
@@ -217,8 +211,8 @@ def test_every_orientation_topic_matches_scipy(mixed_bag, samples, capsys):
         values = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')]
                            for r in got])
         assert np.allclose(values, oracle_euler(quaternions), atol=1e-9)
-        assert [r['stamp_s'] for r in got] == [f'{1000 + i}.123456789'
-                                               for i in range(len(quaternions))]
+        assert [r['stamp_ns'] for r in got] == [f'{1000 + i}123456789'
+                                                for i in range(len(quaternions))]
     # PoseArray: one row per pose, indices in the field path; message i holds i % 4 poses.
     targets = by_topic['/targets']
     expected_fields = [f'poses[{k}].orientation' for i in range(5) for k in range(i % 4)]
@@ -233,12 +227,8 @@ def test_receive_times_are_exact_and_ordered(mixed_bag, capsys):
     path, _ = mixed_bag
     code, out, _ = run([path, '--topic', '/imu/data'], capsys)
     assert code == 0
-    times = [r['receive_time_s'] for r in read_csv(out)]
-    expected = []
-    for i in range(20):
-        ns = START_NS + i * STEP_NS
-        expected.append(f'{ns // 10**9}.{ns % 10**9:09d}')
-    assert times == expected
+    times = [r['receive_time_ns'] for r in read_csv(out)]
+    assert times == [str(START_NS + i * STEP_NS) for i in range(20)]
 
 
 @pytest.mark.parametrize('convention, seq', [('rzyx', 'ZYX'), ('szxz', 'zxz')])
@@ -275,7 +265,10 @@ def test_json_lines_same_content(mixed_bag, samples, capsys):
     records = [json.loads(line) for line in out.splitlines()]
     assert len(records) == 20
     assert records[0]['topic'] == '/imu/data'
-    assert records[0]['stamp_s'] == pytest.approx(1000.123456789)
+    assert [r['stamp_ns'] for r in records] == [(1000 + i) * 10**9 + 123456789
+                                                for i in range(20)]
+    assert [r['receive_time_ns'] for r in records] == [START_NS + i * STEP_NS
+                                                       for i in range(20)]
     values = np.array([[r['roll_deg'], r['pitch_deg'], r['yaw_deg']] for r in records])
     assert np.allclose(values, oracle_euler(samples[:20]), atol=1e-9)
     assert {r['gimbal_lock'] for r in records} == {False}
@@ -424,7 +417,7 @@ def test_write_skips_rodrigues_at_180_degrees(tmp_path, builder, capsys):
 
 def test_write_refuses_existing_target_and_leaves_input_alone(mixed_bag, tmp_path, capsys):
     path, _ = mixed_bag
-    before = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in path.iterdir()}
+    guard = InputGuard(path)  # run() checks each run; this checks the whole test
     target = tmp_path / 'exists'
     target.mkdir()
     code, _, err = run([path, '--write', target], capsys)
@@ -433,8 +426,7 @@ def test_write_refuses_existing_target_and_leaves_input_alone(mixed_bag, tmp_pat
     code, _, err = run([path, '--write', tmp_path / 'fresh', '--csv', tmp_path / 'x.csv',
                         '--plot', tmp_path / 'x.png'], capsys)
     assert code == 0, err
-    after = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in path.iterdir()}
-    assert after == before
+    guard.check()
 
 
 def _png_size(path):
@@ -546,16 +538,33 @@ def _long_imu_bag(path, storage, builder, count):
 
 @pytest.mark.parametrize('storage', sorted(STORAGES))
 def test_truncated_file(tmp_path, builder, storage, capsys):
-    bag = _long_imu_bag(tmp_path / 'long', storage, builder, 3000)
+    """Cut in half: what is readable before the cut is converted and written, exit 3."""
+    bag = _long_imu_bag(tmp_path / 'long', storage, builder, 20000)
+    code, intact, _ = run([bag], capsys)
+    assert code == 0
     data_file = next(p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3'))
     data = data_file.read_bytes()
     data_file.write_bytes(data[:len(data) // 2])
     out_bag = tmp_path / 'out'
-    code, _, err = run([bag, '--csv', tmp_path / 'x.csv', '--write', out_bag], capsys)
-    assert code == 2, err
-    assert 'truncated or corrupt' in err
+    table = tmp_path / 'x.csv'
+    code, _, err = run([bag, '--csv', table, '--write', out_bag], capsys)
     assert 'Traceback' not in err
-    assert not out_bag.exists()  # a partial output bag is removed
+    if storage == 'sqlite3':  # SQLite refuses to open a database cut in half: nothing written
+        assert code == 2, err
+        assert 'truncated or corrupt' in err and '.recover' in err
+        assert list(tmp_path.iterdir()) == [bag]
+        return
+    assert code == 3, err
+    assert ' is damaged' in err and 'Reading stopped there' in err
+    rows = read_csv(table.read_text())
+    expected = read_csv(intact)
+    assert 0 < len(rows) < len(expected)
+    assert rows == expected[:len(rows)]  # a complete prefix, every row whole
+    if storage == 'mcap':
+        assert 'mcap recover' in err and 'ros2 bag reindex' in err
+    with AnyReader([out_bag]) as reader:  # the --write bag holds what was readable
+        assert sum(c.msgcount for c in reader.connections if c.topic == '/imu') == len(rows)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['long', 'out', 'x.csv']
 
 
 def test_blocks_span_many_messages(tmp_path, builder, capsys, monkeypatch):
@@ -583,33 +592,40 @@ def test_command_line_entry_point(mixed_bag):
     path, _ = mixed_bag
     env_python = sys.executable
     cwd = REPO / 'rot_convert'
+    guard = InputGuard(path)
     done = subprocess.run([env_python, '-m', 'rot_convert.cli', 'bag', str(path), '--topic',
                            '/arm', '--degrees'], capture_output=True, text=True, timeout=120,
                           cwd=cwd, check=False)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith('topic,receive_time_s,')
+    assert done.stdout.startswith('topic,receive_time_ns,stamp_ns,')
     assert done.stderr == ''  # not a terminal: no progress
     done = subprocess.run([env_python, '-m', 'rot_convert.cli', 'bag', str(path / 'nope')],
                           capture_output=True, text=True, timeout=120, cwd=cwd, check=False)
     assert done.returncode == 2
     assert done.stderr.startswith('rot-convert bag: ') and 'Traceback' not in done.stderr
+    guard.check()
 
 
 @pytest.mark.parametrize('storage', sorted(STORAGES))
 def test_damaged_middle_of_file(tmp_path, builder, storage, capsys):
     bag = _long_imu_bag(tmp_path / 'damaged', storage, builder, 20000)
+    code, intact, _ = run([bag], capsys)
     data_file = next(p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3'))
     data = bytearray(data_file.read_bytes())
     middle = len(data) // 2
     data[middle:middle + 4000] = b'\xff' * 4000
     data_file.write_bytes(bytes(data))
     code, out, err = run([bag], capsys)
-    assert code == 2, err
-    assert 'truncated or corrupt' in err
     assert 'Traceback' not in err
-    if out:  # what could be read before the damage is written, each row complete
+    if storage == 'mcap':  # what could be read before the damage is written, each row whole
+        assert code == 3, err
+        assert ' is damaged' in err and 'mcap recover' in err
         rows = read_csv(out)
-        assert all(row['problem'] == '' and row['yaw_rad'] for row in rows)
+        assert 0 < len(rows) < 20000
+        assert rows == read_csv(intact)[:len(rows)]
+    else:  # SQLite finds its database malformed on opening it
+        assert code == 2, err
+        assert 'truncated or corrupt' in err and out == ''
 
 
 def test_csv_quotes_awkward_frame_ids(tmp_path, builder, capsys):
@@ -711,7 +727,7 @@ def test_demo_recording(tmp_path, capsys):
     code, out, err = run([bag, '--degrees', '--continuous', '--topic', '/imu/data'], capsys)
     assert code == 0, err
     rows = read_csv(out)
-    assert [r['stamp_s'] for r in rows[:2]] == ['1700000000.000000000', '1700000000.010000000']
+    assert [r['stamp_ns'] for r in rows[:2]] == ['1700000000000000000', '1700000000010000000']
     times = np.arange(len(rows)) / 100.0  # 100 Hz, as the stamps say
     got = np.array([[float(r[k]) for k in ('roll_deg', 'pitch_deg', 'yaw_deg')] for r in rows])
     want = demo.imu_angles(times)
@@ -741,6 +757,7 @@ def test_progress_only_when_enabled(monkeypatch):
 
 def test_imports_neither_rclpy_nor_matplotlib_without_plot(mixed_bag, tmp_path):
     path, _ = mixed_bag
+    guard = InputGuard(path)
     code = ('import sys\n'
             'from rot_convert.bag import command\n'
             f'assert command.main([{str(path)!r}, "--csv", {str(tmp_path / "x.csv")!r}]) == 0\n'
@@ -749,6 +766,7 @@ def test_imports_neither_rclpy_nor_matplotlib_without_plot(mixed_bag, tmp_path):
                           timeout=120, cwd=REPO / 'rot_convert', check=False)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == '[]'
+    guard.check()
 
 
 def test_written_mcap_passes_the_mcap_projects_reader(tmp_path, builder, samples, capsys):

@@ -7,10 +7,17 @@ Usage::
                     [--degrees] [--continuous] [--csv FILE | --json [FILE]] [--precision N]
                     [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES] [--quiet]
 
-Without --csv, --json, --plot and --write, CSV goes to standard output. Exit codes: 0 done
-(invalid orientations are marked in the ``problem`` column and counted on stderr); 2 bad input
-(not a bag, a topic that is not there or has no orientation, a truncated or corrupt file, an
-existing --write target), with one message on stderr; 130 interrupted.
+Without --csv, --json, --plot and --write, CSV goes to standard output. Every output path is
+checked before the bag is read (:mod:`rot_convert.bag.outputs`: never into the input bag), and
+every output file is written under a temporary name and renamed when the run is complete.
+
+Exit codes (:data:`EXIT_CODES`): 0 done (invalid orientations are marked in the ``problem``
+column and counted on stderr); 2 bad input or output (not a bag, a topic that is not there or
+has no orientation, an output path that is refused, an error while writing), one message on
+stderr, no output file left; 3 the bag is damaged (truncated, corrupt, an MCAP file without its
+summary): everything readable up to the damage was converted and written, stderr says where it
+stops and how to repair the file; 130 interrupted (Ctrl-C: no output file left, stderr says
+where reading stopped); 141 the reader of standard output went away.
 """
 
 import argparse
@@ -28,9 +35,21 @@ from rot_convert.bag.blocks import (
     problems_of,
     value_names,
 )
+from rot_convert.bag import outputs
+from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
 
 EXIT_BAD_INPUT = 2
+EXIT_DAMAGED = 3
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141
+#: Exit codes and their meaning (the usage text and docs/cli.md say the same).
+EXIT_CODES = {
+    0: 'done',
+    EXIT_BAD_INPUT: 'bad input or output; nothing written',
+    EXIT_DAMAGED: 'damaged bag; what was readable is converted and written',
+    EXIT_INTERRUPTED: 'interrupted; nothing written',
+}
 #: Seconds between two progress updates.
 PROGRESS_PERIOD = 0.5
 
@@ -42,20 +61,27 @@ examples:
   rot-convert bag recording/ --write converted/ --degrees     (input + <topic>/euler, ...)
 
 exit codes: 0 done (invalid orientations are marked in the problem column and counted);
-2 not a bag, no such topic, no orientation, truncated or corrupt file, or --write exists.
+2 not a bag, no such topic, no orientation, an output that would land in the input bag, an
+  output folder that is missing or not writable, --write exists, or an error while writing
+  (no output file is left);
+3 damaged bag (truncated, corrupt, an MCAP file without its summary): everything readable up
+  to the damage is converted and written; stderr says where it stops and how to repair it;
+130 Ctrl-C (no output file is left; stderr says where reading stopped).
+outputs are written under a hidden temporary name beside the target (.NAME.partial-XXXXXXXX)
+and renamed when complete; outputs never go into the input bag.
 """
 
 
 def _parser():
     parser = argparse.ArgumentParser(
         prog='rot-convert bag', formatter_class=argparse.RawDescriptionHelpFormatter,
-        description='Convert the orientations recorded in a rosbag2 bag (MCAP or sqlite3) to '
-                    "CSV, JSON Lines,\na new bag with the converter node's outputs, or a "
-                    'plot. No ROS install needed.',
+        description='Convert the orientations recorded in a rosbag2 bag (MCAP or sqlite3) or '
+                    "a ROS 1 bag to CSV,\nJSON Lines, a new bag with the converter node's "
+                    'outputs, or a plot. No ROS install needed.',
         epilog=_EPILOG)
     parser.add_argument('bag', metavar='BAG',
-                        help='a rosbag2 directory (metadata.yaml + .mcap or .db3 files), or a '
-                             'bare .mcap file')
+                        help='a rosbag2 directory (metadata.yaml + .mcap or .db3 files), a '
+                             'bare .mcap file, or a ROS 1 .bag file; never modified')
     parser.add_argument('--topic', metavar='T', nargs='+', action='extend', default=None,
                         help='topics to convert (default: every topic whose type carries a '
                              'geometry_msgs/Quaternion)')
@@ -178,6 +204,10 @@ def _extractor(topic, block):
     return extract_many
 
 
+class _StopError(Exception):
+    """A run that stopped part-way (error or Ctrl-C): where reading stopped, for stderr."""
+
+
 class _Run:
     """One run of the command: options, outputs and counters."""
 
@@ -190,51 +220,78 @@ class _Run:
         self.names = value_names(args.to, self.convention, args.degrees)
         self.table = None
         self.plot = None
+        self.plot_path = None
         self.outbag = None
         self.files = []
         self.invalid = {}
         self.rows = 0
+        self.converted = 0  # messages whose block was converted and handed to the outputs
+        self.stopped = None  # (messages read, topic, receive ns) when reading stopped early
+        self.total = 0
+        self.outputs = Outputs()
+        self.targets = {}
         self.continuity = Continuity(args.to, self.convention, args.degrees) if (
             args.continuous) else None
+
+    def check_outputs(self):
+        """Check every output path and option before the bag is opened (OutputError/BagError)."""
+        args = self.args
+        bag = args.bag
+        if args.plot is not None:
+            from rot_convert.bag.plot import SUFFIXES
+            if os.path.splitext(args.plot)[1].lower() not in SUFFIXES:
+                raise BagError(f'--plot {args.plot}: the file name must end in .png or .svg')
+            self.targets['--plot'] = outputs.check('--plot', args.plot, bag)
+        if args.write is not None:
+            from rot_convert.bag.outbag import OUTPUTS
+            names = [o.strip() for o in args.outputs.split(',') if o.strip()]
+            unknown = [o for o in names if o not in OUTPUTS]
+            if unknown or not names:
+                raise BagError(f'--outputs: unknown {", ".join(unknown) or "(none given)"}; '
+                               f'accepted: {", ".join(OUTPUTS)}')
+            self.targets['--write'] = outputs.check('--write', args.write, bag, directory=True)
+        for option, value in (('--csv', args.csv), ('--json', args.json)):
+            if value is not None and value != '-':
+                self.targets[option] = outputs.check(option, value, bag)
+        outputs.check_distinct(self.targets)
 
     def open_outputs(self, bag, topics):
         args = self.args
         table_path = args.csv if args.csv is not None else args.json
         if table_path is None and args.plot is None and args.write is None:
             table_path = '-'
+        if args.write is not None and bag.ros1:
+            raise BagError(f'--write makes a rosbag2 bag from a rosbag2 input; {args.bag} is a '
+                           'ROS 1 bag: convert it first with rosbags-convert (`rosbags-convert '
+                           '--src IN.bag --dst OUT_DIR`), or use --csv, --json or --plot')
         if args.plot is not None:
-            from rot_convert.bag.plot import PlotData, SUFFIXES
-            if os.path.splitext(args.plot)[1].lower() not in SUFFIXES:
-                raise BagError(f'--plot {args.plot}: the file name must end in .png or .svg')
-            folder = os.path.dirname(os.path.abspath(args.plot))
-            if not os.path.isdir(folder):
-                raise BagError(f'--plot {args.plot}: no such folder {folder}')
+            from rot_convert.bag.plot import PlotData
             self.plot = PlotData(self.names)
+            self.plot_path = self.outputs.file(self.targets['--plot'])
         if args.write is not None:
-            from rot_convert.bag.outbag import OUTPUTS, OutBag
-            outputs = [o.strip() for o in args.outputs.split(',') if o.strip()]
-            unknown = [o for o in outputs if o not in OUTPUTS]
-            if unknown or not outputs:
-                raise BagError(f'--outputs: unknown {", ".join(unknown) or "(none given)"}; '
-                               f'accepted: {", ".join(OUTPUTS)}')
-            self.outbag = OutBag(args.write, bag, topics, outputs, self.convention,
-                                 args.degrees, args.continuous)
+            from rot_convert.bag.outbag import OutBag
+            names = [o.strip() for o in args.outputs.split(',') if o.strip()]
+            self.outbag = OutBag(self.outputs.directory(self.targets['--write']), bag, topics,
+                                 names, self.convention, args.degrees, args.continuous)
         if table_path is not None:
             from rot_convert.bag.table import CsvTable, JsonTable
             if table_path == '-':
                 stream = self.out
             else:
+                option = '--csv' if args.csv is not None else '--json'
+                path = self.outputs.file(self.targets[option])
                 try:
-                    stream = open(table_path, 'w', newline='', encoding='utf-8')
+                    stream = open(path, 'w', newline='', encoding='utf-8')
                 except OSError as exc:
                     raise BagError(f'cannot write {table_path}: {exc.strerror}') from None
                 self.files.append(stream)
             kind = JsonTable if args.json is not None else CsvTable
             self.table = kind(stream, self.names, self.euler, args.precision)
 
-    def convert(self, block):
-        """Convert one block and hand it to every output."""
+    def convert(self, block, messages):
+        """Convert one block (``messages`` read) and hand it to every output."""
         if not block.meta and not block.messages:
+            self.converted += messages
             return
         quaternions = block.quaternion_array()
         problems = list(block.problems)
@@ -258,8 +315,10 @@ class _Run:
             if problem is not None:
                 self.invalid[problem] = self.invalid.get(problem, 0) + 1
         self.rows += len(block.meta)
+        self.converted += messages
 
     def finish(self, bag_path):
+        """Complete every output under its temporary name, then rename them all."""
         if self.table is not None:
             self.table.close()
         for stream in self.files:
@@ -271,16 +330,33 @@ class _Run:
         if self.plot is not None:
             what = self.args.to + (f' {self.convention}' if self.euler else '') + (
                 ', continuous' if self.args.continuous else '')
-            self.plot.save(self.args.plot, f'{os.path.basename(str(bag_path).rstrip("/"))}: '
+            self.plot.save(self.plot_path, f'{os.path.basename(str(bag_path).rstrip("/"))}: '
                                            f'{what}')
+        self.outputs.commit()
 
     def abandon(self):
+        """Delete every output not yet renamed (after an error or Ctrl-C)."""
         for stream in self.files:
-            stream.close()
+            try:
+                stream.close()
+            except OSError:
+                pass  # e.g. the disk is full: the file is deleted next
         self.files = []
         if self.outbag is not None:
             self.outbag.discard()
             self.outbag = None
+        self.outputs.discard()
+
+    def where(self):
+        """Return where reading stopped and what happened to the outputs, for stderr."""
+        files = ('no output file was written (the partial ones were deleted)' if self.targets
+                 else 'the table on standard output is incomplete')
+        if self.stopped is None:
+            return f'; {files}' if self.targets else ''
+        read, topic, receive_ns = self.stopped
+        at = f', {topic} at receive_time_ns {receive_ns}' if topic is not None else ''
+        return (f'; reading stopped after message {read} of {self.total}{at}; '
+                f'{self.converted} messages converted; {files}')
 
 
 def _run(args, out, err):
@@ -289,24 +365,36 @@ def _run(args, out, err):
         if args.to != 'euler':
             raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
     run = _Run(args, out, err)
+    run.check_outputs()  # before anything is read or written
+    damage = None
     with Bag(args.bag) as bag:
         topics = bag.choose(args.topic, args.field)
-        run.open_outputs(bag, topics)
         try:
-            _read(bag, topics, run, err)
-        except BaseException:
+            run.open_outputs(bag, topics)
+            damage = _read(bag, topics, run, err)
+            run.finish(args.bag)
+        except BaseException as exc:
             run.abandon()
+            if isinstance(exc, OSError) and not isinstance(exc, BrokenPipeError):
+                raise _StopError(f'cannot write: {exc.strerror or exc}{run.where()}') from None
+            if isinstance(exc, (BagError, ConversionError, OutputError)):
+                raise _StopError(f'{exc}{run.where()}') from None
+            if isinstance(exc, KeyboardInterrupt):
+                raise _StopError(f'interrupted (Ctrl-C){run.where()}') from exc
             raise
-        run.finish(args.bag)
     if run.invalid:
         total = sum(run.invalid.values())
         detail = ', '.join(f'{count} {reason}' for reason, count in run.invalid.items())
         err.write(f'rot-convert bag: {total} of {run.rows} orientations invalid, marked in '
                   f'the problem column and not converted ({detail})\n')
+    if damage is not None:
+        err.write(f'rot-convert bag: {damage}\n')
+        return EXIT_DAMAGED
     return 0
 
 
 def _read(bag, topics, run, err):
+    """Read and convert every message; return None, or what stopped reading at the damage."""
     block = Block()
     extract = {}
     for topic in topics:
@@ -315,13 +403,14 @@ def _read(bag, topics, run, err):
             extract[connection.id] = (function, connection.msgtype)
     writing = run.outbag is not None
     connections = bag.connections if writing else [c for t in topics for c in t.connections]
-    total = sum(c.msgcount for c in connections) or bag.message_count
+    total = run.total = sum(c.msgcount for c in connections) or bag.message_count
     progress = _Progress(total, err, not run.args.quiet and err.isatty())
-    deserialise = bag.typestore.deserialize_cdr
+    deserialise = bag.deserialise
     meta = block.meta
     messages = block.messages
     done = 0
     pending = 0
+    connection = receive_ns = None
     # Hot loop, one pass per message: errors raised by rosbags (reading, decoding) mean a
     # damaged bag; they are told apart from this module's own by where they are caught.
     source = iter(bag.messages(connections))
@@ -332,6 +421,8 @@ def _read(bag, topics, run, err):
             except StopIteration:
                 break
             except Exception as exc:  # noqa: BLE001 - rosbags raises many kinds on bad data
+                if isinstance(exc, CorruptBagError):
+                    raise
                 raise CorruptBagError(f'{type(exc).__name__}: {exc}') from None
             found = extract.get(connection.id)
             first = len(meta)
@@ -340,43 +431,75 @@ def _read(bag, topics, run, err):
                 try:
                     msg = deserialise(raw, msgtype)
                 except Exception as exc:  # noqa: BLE001 - the CDR decoder raises many kinds
-                    raise CorruptBagError(f'a {msgtype} message does not decode '
-                                          f'({type(exc).__name__}: {exc})') from None
+                    raise CorruptBagError(f'a {msgtype} message on {connection.topic} does '
+                                          f'not decode ({type(exc).__name__}: {exc})') from None
                 function(msg, receive_ns)
             if writing:
                 messages.append((connection, receive_ns, raw, first, len(meta)))
             pending += 1
             if pending >= BLOCK_MESSAGES:
-                run.convert(block)
+                run.convert(block, pending)
                 block.clear()
                 done += pending
                 pending = 0
                 progress.update(done)
     except CorruptBagError as exc:
-        run.convert(block)  # what could be read is written; the message says where it ended
-        raise BagError(f'{bag.path}: cannot read past message {done + pending}: the bag is '
-                       f'truncated or corrupt ({exc})') from None
-    run.convert(block)
+        # The message that failed added nothing to the block: what was read before it is written.
+        run.convert(block, pending)
+        block.clear()
+        progress.finish()
+        last = (f' (the last one read: {connection.topic} at receive_time_ns {receive_ns})'
+                if connection is not None else '')
+        note = f' ({bag.damage})' if bag.damage and bag.damage not in str(exc) else ''
+        return (f'{bag.path} is damaged: {exc}{note}. Reading stopped there: {run.converted} '
+                f'messages read and converted{last}; every output is complete up to that '
+                f'point. {_repair_hint(bag)}')
+    except BaseException:
+        run.stopped = (done + pending, None if connection is None else connection.topic,
+                       receive_ns)
+        progress.finish()
+        raise
+    run.convert(block, pending)
     block.clear()
     progress.finish()
+    if bag.damage:  # read to its end, but the recording itself is damaged (no metadata.yaml)
+        return (f'{bag.path} is damaged: {bag.damage}. All {run.converted} messages in it '
+                f'were read and converted. {_repair_hint(bag)}')
+    return None
+
+
+def _repair_hint(bag):
+    if bag.repair:
+        return bag.repair
+    if bag.ros1:
+        return "ROS 1's `rosbag reindex` repairs an unindexed bag."
+    if bag.storage == 'sqlite3':
+        return ("The sqlite3 shell's `.recover` command salvages what is left of a damaged "
+                '.db3 file.')
+    return ('To repair: `mcap recover FILE -o FIXED.mcap` (the mcap command-line tool)'
+            + (f'; `ros2 bag reindex {bag.path}` rebuilds metadata.yaml'
+               if bag.path.is_dir() else '') + '.')
 
 
 def main(argv=None):
-    """Run ``rot-convert bag``; return the exit code (0 done, 2 bad input)."""
+    """Run ``rot-convert bag``; return the exit code (see :data:`EXIT_CODES`)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv)
     out, err = sys.stdout, sys.stderr
     try:
         return _run(args, out, err)
-    except (BagError, ConversionError) as exc:
+    except (BagError, ConversionError, OutputError, _StopError) as exc:
         err.write(f'rot-convert bag: {exc}\n')
+        if isinstance(exc.__cause__, KeyboardInterrupt):
+            return EXIT_INTERRUPTED
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        return 130
+        err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly, as cat does.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 141
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == '__main__':

@@ -1,10 +1,14 @@
 """
-Open a rosbag2 recording, choose its orientation topics and read their quaternions.
+Open a recording, choose its orientation topics and read their quaternions.
 
-A recording is a directory with ``metadata.yaml`` and ``.mcap`` or ``.db3`` files, or a bare
-``.mcap`` (or ``.db3``) file; rosbags reads both storages. Message types are deserialised with
-rosbags' ROS 2 Jazzy typestore; types it does not know (custom messages) are registered from the
-definitions the bag stores (rosbag2 records them since Iron, rosbags' writer always does).
+A recording is a rosbag2 directory with ``metadata.yaml`` and ``.mcap`` or ``.db3`` files, a
+bare ``.mcap`` (or ``.db3``) file, or a ROS 1 ``.bag`` file; rosbags reads them all. Message
+types are deserialised with rosbags' ROS 2 Jazzy typestore (ROS 1: its Noetic typestore and
+the ROS 1 serialisation); types it does not know (custom messages) are registered from the
+definitions the bag stores (rosbag2 records them since Iron, rosbags' writer always does, ROS 1
+always did). An MCAP recording whose summary is missing or broken (a crashed recorder, a file
+cut short) is read front to back up to the damage (:mod:`rot_convert.bag.mcap_stream`), as is a
+directory of MCAP files without ``metadata.yaml``.
 
 Every ``geometry_msgs/msg/Quaternion`` inside a type is an orientation (found by
 :func:`rot_convert.orientations.quaternion_paths`). Each orientation read gives one row: the
@@ -16,9 +20,11 @@ field path with indices (``poses[2].orientation``) and (x, y, z, w).
 from dataclasses import dataclass, field
 from operator import attrgetter
 from pathlib import Path
+import re
 import struct
 
 from rosbags.interfaces import MessageDefinitionFormat
+from rosbags.rosbag1 import Reader as Reader1, ReaderError as Reader1Error
 from rosbags.rosbag2 import Reader, ReaderError
 from rosbags.serde import SerdeError
 from rosbags.typesys import (
@@ -30,6 +36,7 @@ from rosbags.typesys import (
 )
 from rosbags.typesys.base import Nodetype
 
+from rot_convert.bag.mcap_stream import DamageError, McapStream
 from rot_convert.orientations import (
     Field,
     HEADER_TYPE,
@@ -44,10 +51,11 @@ NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
 #: bag (reading messages turns every error of the reader into :class:`CorruptBagError`).
 try:
     import apsw
-    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, OverflowError, struct.error,
-                       apsw.Error)
+    _STORAGE_ERRORS = (ReaderError, Reader1Error, SerdeError, OSError, OverflowError,
+                       struct.error, apsw.Error)
 except ImportError:  # apsw comes with rosbags; without it sqlite3 bags cannot be read at all
-    _STORAGE_ERRORS = (ReaderError, SerdeError, OSError, OverflowError, struct.error)
+    _STORAGE_ERRORS = (ReaderError, Reader1Error, SerdeError, OSError, OverflowError,
+                       struct.error)
 
 
 class BagError(Exception):
@@ -199,60 +207,159 @@ class Topic:
 
 class Bag:
     """
-    A rosbag2 recording opened for reading; use as a context manager.
+    A recording opened for reading; use as a context manager.
 
     Attributes after opening: ``connections`` (rosbags connections), ``typestore``,
-    ``fields_of``, ``storage`` ('mcap' or 'sqlite3'), ``message_count``.
+    ``fields_of``, ``deserialise`` (``(raw, msgtype) -> message``), ``storage`` ('mcap',
+    'sqlite3' or 'ros1'), ``message_count``, and ``damage``: None, or a sentence saying what is
+    wrong with a recording that is read only up to some point (an MCAP file without its summary
+    and footer, cut short or corrupt; a directory without metadata.yaml), which
+    :meth:`messages` then reaches as :class:`CorruptBagError`; ``repair`` then says how to
+    repair it.
     """
 
     def __init__(self, path):
         self.path = Path(path)
         self.reader = None
+        self.streams = None
         self.typestore = None
         self.fields_of = None
+        self.deserialise = None
         self.connections = []
         self.storage = None
         self.message_count = 0
+        self.damage = None
+        self.repair = None
+
+    @property
+    def ros1(self):
+        """Return whether the recording is a ROS 1 bag (read with rosbags' rosbag1 reader)."""
+        return self.storage == 'ros1'
 
     def __enter__(self):
         path = self.path
-        if not path.exists():
-            raise BagError(f'{path}: no such file or directory')
-        if path.is_dir():
-            if not (path / 'metadata.yaml').is_file():
-                raise BagError(f'{path} is not a rosbag2 recording: the directory has no '
-                               'metadata.yaml (give the directory ros2 bag record made, or a '
-                               'bare .mcap file)')
-        elif path.suffix not in ('.mcap', '.db3'):
-            raise BagError(f'{path} is not a rosbag2 recording: expected a directory with '
-                           'metadata.yaml, or a .mcap or .db3 file')
         try:
-            self.reader = Reader(path)
-            self.reader.open()
-        except (*_STORAGE_ERRORS, KeyError, TypeError, ValueError) as exc:
-            self.reader = None
-            raise BagError(f'{path}: cannot read the bag: it is truncated or corrupt, or not a '
-                           f'rosbag2 recording ({type(exc).__name__}: {exc})') from None
-        self.connections = list(self.reader.connections)
-        self.message_count = self.reader.message_count
-        self.storage = self._storage_name()
-        store = get_typestore(Stores.ROS2_JAZZY)
+            self._open(path)
+        except OSError as exc:
+            self.__exit__()
+            raise BagError(f'{path}: cannot read: {exc.strerror or exc}') from None
+        except BaseException:
+            self.__exit__()
+            raise
+        ros1 = self.ros1
+        store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_JAZZY)
         extra = {name: fields for name, fields in _bag_types(self.connections).items()
                  if name not in store.fielddefs}
         if extra:
             try:
                 store.register(extra)
             except TypesysError as exc:
+                self.__exit__()
                 raise BagError(f'{path}: the message definitions stored in the bag do not '
                                f'parse ({exc})') from None
         self.typestore = store
+        self.deserialise = store.deserialize_ros1 if ros1 else store.deserialize_cdr
         self.fields_of = typestore_fields_of(store)
         return self
 
+    def _open(self, path):
+        if not path.exists():
+            raise BagError(f'{path}: no such file or directory')
+        if path.is_dir():
+            files = sorted(path.iterdir())  # PermissionError: an unreadable directory
+            if not (path / 'metadata.yaml').is_file():
+                mcaps = _storage_files(files, '.mcap')
+                if mcaps:
+                    self._open_streams(mcaps, f'{path} has no metadata.yaml (a recording '
+                                              'that was not closed)')
+                    return
+                raise BagError(f'{path} is not a rosbag2 recording: the directory has no '
+                               'metadata.yaml (give the directory ros2 bag record made, or a '
+                               'bare .mcap file)' + (
+                                   '; `ros2 bag reindex` rebuilds metadata.yaml' if
+                                   _storage_files(files, '.db3') else ''))
+        elif _is_ros1(path):
+            self._open_ros1(path)
+            return
+        elif path.suffix not in ('.mcap', '.db3'):
+            raise BagError(f'{path} is not a rosbag2 recording: expected a directory with '
+                           'metadata.yaml, a .mcap or .db3 file, or a ROS 1 .bag file')
+        elif path.stat().st_size == 0:
+            raise BagError(f'{path} is empty (0 bytes)')
+        try:
+            self.reader = Reader(path)
+            self.reader.open()
+        except (*_STORAGE_ERRORS, KeyError, TypeError, ValueError) as exc:
+            self.reader = None
+            problem = f'{type(exc).__name__}: {exc}'
+            mcaps = _mcap_files(path)
+            if mcaps:
+                self._open_streams(mcaps, None, problem)
+                return
+            sqlite = '' if self._storage_name() != 'sqlite3' else (
+                "; the sqlite3 shell's `.recover` command salvages what is left of a damaged "
+                '.db3 file')
+            raise BagError(f'{path}: cannot read the bag: it is truncated or corrupt, or not a '
+                           f'rosbag2 recording ({problem}){sqlite}') from None
+        self.connections = list(self.reader.connections)
+        self.message_count = self.reader.message_count
+        self.storage = self._storage_name()
+
+    def _open_ros1(self, path):
+        try:
+            self.reader = Reader1(path)
+            self.reader.open()
+        except (*_STORAGE_ERRORS, KeyError, TypeError, ValueError) as exc:
+            self.reader = None
+            raise BagError(f'{path}: cannot read the ROS 1 bag ({type(exc).__name__}: {exc}); '
+                           "an unindexed bag is repaired with ROS 1's `rosbag reindex`") from None
+        self.connections = list(self.reader.connections)
+        self.message_count = self.reader.message_count
+        self.storage = 'ros1'
+
+    def _open_streams(self, files, note, problem=None):
+        """Read ``files`` (MCAP) front to back (their summary is missing or unreadable)."""
+        streams = [McapStream(f).scan() for f in files]
+        damaged = [s for s in streams if s.damage is not None]
+        if note is None and (not damaged or streams[0].damage is not None and (
+                streams[0].damage.offset == 0)):
+            # Not MCAP at all, or the files read well as streams: rosbags refused something
+            # else.
+            raise BagError(f'{self.path}: cannot read the bag: it is truncated or corrupt, or '
+                           f'not a rosbag2 recording ({problem})')
+        self.streams = []
+        found = []
+        for stream in streams:  # up to the first damage: later files are not read
+            self.streams.append(stream)
+            if stream.damage is not None:
+                found.append(f'{stream.path} is damaged {stream.damage}')
+                break
+        if not any(s.connections for s in self.streams):
+            detail = '; '.join(found) or note
+            raise BagError(f'{self.path}: nothing readable before the damage ({detail}). '
+                           f'{_repair(self.path, self.streams[-1].path)}')
+        by_key = {}
+        self.connections = []
+        for stream in self.streams:
+            for c in stream.connections:
+                key = (c.topic, c.msgtype)
+                if key not in by_key:
+                    by_key[key] = c._replace(id=len(by_key) + 1, msgcount=0, owner=self)
+                    self.connections.append(by_key[key])
+                kept = by_key[key]
+                by_key[key] = kept._replace(msgcount=kept.msgcount + c.msgcount)
+        self.connections = [by_key[(c.topic, c.msgtype)] for c in self.connections]
+        self._ids = {(number, c.id): by_key[(c.topic, c.msgtype)]
+                     for number, stream in enumerate(self.streams) for c in stream.connections}
+        self.message_count = sum(s.message_count for s in self.streams)
+        self.storage = 'mcap'
+        self.damage = '; '.join([*([note] if note else []), *found])
+        self.repair = _repair(self.path, self.streams[-1].path)
+
     def __exit__(self, *exc_info):
         if self.reader is not None:
-            self.reader.close()
-            self.reader = None
+            reader, self.reader = self.reader, None
+            reader.close()
         return False
 
     def _storage_name(self):
@@ -329,9 +436,73 @@ class Bag:
 
     def messages(self, connections=()):
         """
-        Return an iterator of ``(connection, receive time ns, raw CDR bytes)`` in time order.
+        Return an iterator of ``(connection, receive time ns, raw bytes)`` in time order.
 
         rosbags raises on a damaged file while iterating; the caller turns that into
         :class:`CorruptBagError` (the bag tool's read loop does, without a wrapper per message).
+        A recording read as a stream (:attr:`damage` is set) raises CorruptBagError where the
+        damage is.
         """
-        return self.reader.messages(connections=list(connections))
+        if self.streams is None:
+            return self.reader.messages(connections=list(connections))
+        return self._stream_messages(list(connections) or self.connections)
+
+    def _stream_messages(self, connections):
+        wanted = {(c.topic, c.msgtype) for c in connections}
+        for number, stream in enumerate(self.streams):
+            mine = [c for c in stream.connections if (c.topic, c.msgtype) in wanted]
+            ids = self._ids
+            try:
+                for connection, receive_ns, raw in stream.messages(mine):
+                    yield ids[(number, connection.id)], receive_ns, raw
+            except DamageError as damage:
+                raise CorruptBagError(f'{stream.path} is damaged {damage}') from None
+            except OSError as exc:
+                raise CorruptBagError(f'{stream.path}: {exc.strerror or exc}') from None
+
+
+def _is_ros1(path):
+    """Return whether ``path`` is a file that starts as a ROS 1 bag does."""
+    if path.suffix == '.bag':
+        return True
+    try:
+        with path.open('rb') as stream:
+            return stream.read(13) == b'#ROSBAG V2.0\n'
+    except OSError:
+        return False
+
+
+def _number_key(path):
+    """Sort ``rec_2.mcap`` before ``rec_10.mcap``."""
+    return [int(part) if part.isdigit() else part for part in re.split(r'(\d+)', path.name)]
+
+
+def _storage_files(files, suffix):
+    return sorted((f for f in files if f.suffix == suffix and f.is_file()), key=_number_key)
+
+
+def _mcap_files(path):
+    """Return the MCAP files to read as streams for ``path``, or [] (not an MCAP recording)."""
+    if path.is_file():
+        return [path] if path.suffix == '.mcap' else []
+    metadata = path / 'metadata.yaml'
+    try:
+        text = metadata.read_text(encoding='utf-8', errors='replace')
+    except OSError:
+        return []
+    storage = re.search(r'storage_identifier:\s*[\'"]?(\w+)', text)
+    compression = re.search(r'compression_mode:\s*[\'"]?(\w+)', text)
+    if storage is None or storage.group(1) != 'mcap' or (
+            compression is not None and compression.group(1).lower() not in ('none', '')):
+        return []
+    return _storage_files(list(path.iterdir()), '.mcap')
+
+
+def _repair(bag, damaged_file):
+    """Return how to repair a damaged MCAP recording."""
+    text = (f'To repair: `mcap recover {damaged_file} -o FIXED.mcap` (the mcap command-line '
+            'tool) rewrites the file with its summary and index')
+    if bag.is_dir():
+        text += (f"; `ros2 bag reindex {bag}` rebuilds the directory's metadata.yaml from "
+                 'its files')
+    return text + '.'

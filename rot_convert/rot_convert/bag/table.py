@@ -3,8 +3,8 @@ Write converted rows as CSV or JSON Lines, block by block (memory does not grow 
 
 Columns, in order (the CSV header line, and the keys of every JSON object):
 
-``topic``, ``receive_time_s`` (the bag's receive time, seconds since the epoch, exact to the
-nanosecond: 9 decimals), ``stamp_s`` (the nearest header's stamp, the same way; empty / null
+``topic``, ``receive_time_ns`` (the bag's receive time, integer nanoseconds since the epoch),
+``stamp_ns`` (the nearest header's stamp, ``sec * 10**9 + nanosec``, an integer; empty / null
 without a header), ``frame_id``, ``field`` (the field path with indices,
 ``poses[2].orientation``), the values with their units (``roll_deg``, ``pitch_deg``,
 ``yaw_deg``; see :func:`rot_convert.bag.blocks.value_names`), ``gimbal_lock`` (Euler output
@@ -13,7 +13,9 @@ that could not be converted (NaN, infinite or zero quaternion, REP 145 "no orien
 reason, with the values left empty (CSV) or null (JSON).
 
 Values are written at full precision (the shortest text that reads back to the same float)
-unless a number of decimals is given (``--precision``).
+unless a number of decimals is given (``--precision``). Times are integers, the one exact form
+in both formats (a JSON reader turns a decimal such as 1700000000.123456789 into a float, which
+is about 240 ns off at today's epoch).
 """
 
 import csv
@@ -23,17 +25,9 @@ import json
 _NS = 1_000_000_000
 
 
-def seconds_text(sec, nanosec):
-    """Return ``sec + nanosec * 1e-9`` as exact decimal text with 9 decimals."""
-    total = sec * _NS + nanosec
-    sign = '-' if total < 0 else ''
-    whole, frac = divmod(abs(total), _NS)
-    return f'{sign}{whole}.{frac:09d}'
-
-
 def columns(names, euler):
     """Return the column names for value ``names`` (with the gimbal_lock column for Euler)."""
-    return ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'field', *names,
+    return ['topic', 'receive_time_ns', 'stamp_ns', 'frame_id', 'field', *names,
             *(['gimbal_lock'] if euler else []), 'problem']
 
 
@@ -83,15 +77,9 @@ class CsvTable:
         append = lines.append
         for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
                 block.meta, values.tolist(), lock_rows, problems, strict=True):
-            if sec is None:
-                stamp = ''
-            elif sec >= 0 and 0 <= nanosec < _NS:
-                stamp = f'{sec}.{nanosec:09d}'
-            else:
-                stamp = seconds_text(sec, nanosec)
-            head = (f'{quoted.get(topic) or quote(topic)},{receive_ns // _NS}.'
-                    f'{receive_ns % _NS:09d},{stamp},{quoted.get(frame) or quote(frame)},'
-                    f'{quoted.get(label) or quote(label)},')
+            stamp = '' if sec is None else sec * _NS + nanosec
+            head = (f'{quoted.get(topic) or quote(topic)},{receive_ns},{stamp},'
+                    f'{quoted.get(frame) or quote(frame)},{quoted.get(label) or quote(label)},')
             if problem is None:
                 body = value_format % tuple(vals)
                 tail = (lock_text[lock] if lock_text else '') + ','
@@ -113,7 +101,7 @@ class JsonTable:
     JSON Lines output: one object per orientation, keys as the CSV columns.
 
     Lines are formatted like the CSV rows: text fields through json.dumps once per distinct
-    value, finite numbers as ``repr`` (valid JSON), times as exact decimal literals.
+    value, finite numbers as ``repr`` (valid JSON), times as integers.
     """
 
     def __init__(self, stream, names, euler, precision=None):
@@ -143,10 +131,9 @@ class JsonTable:
         append = lines.append
         for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
                 block.meta, values.tolist(), lock_rows, problems, strict=True):
-            stamp = 'null' if sec is None else seconds_text(sec, nanosec)
-            head = (f'{{"topic": {dumped.get(topic) or dump(topic)}, "receive_time_s": '
-                    f'{receive_ns // _NS}.{receive_ns % _NS:09d}, "stamp_s": {stamp}, '
-                    f'"frame_id": {dumped.get(frame) or dump(frame)}, '
+            stamp = 'null' if sec is None else sec * _NS + nanosec
+            head = (f'{{"topic": {dumped.get(topic) or dump(topic)}, "receive_time_ns": '
+                    f'{receive_ns}, "stamp_ns": {stamp}, "frame_id": {dumped.get(frame) or dump(frame)}, '
                     f'"field": {dumped.get(label) or dump(label)}, ')
             if problem is None:
                 if precision is not None:
