@@ -260,10 +260,6 @@ class _Run:
         table_path = args.csv if args.csv is not None else args.json
         if table_path is None and args.plot is None and args.write is None:
             table_path = '-'
-        if args.write is not None and bag.ros1:
-            raise BagError(f'--write makes a rosbag2 bag from a rosbag2 input; {args.bag} is a '
-                           'ROS 1 bag: convert it first with rosbags-convert (`rosbags-convert '
-                           '--src IN.bag --dst OUT_DIR`), or use --csv, --json or --plot')
         if args.plot is not None:
             from rot_convert.bag.plot import PlotData
             self.plot = PlotData(self.names)
@@ -369,6 +365,10 @@ def _run(args, out, err):
     damage = None
     with Bag(args.bag) as bag:
         topics = bag.choose(args.topic, args.field)
+        if args.write is not None and bag.ros1:
+            raise BagError(f'--write makes a rosbag2 bag from a rosbag2 input; {args.bag} is a '
+                           'ROS 1 bag: convert it first with rosbags-convert (`rosbags-convert '
+                           '--src IN.bag --dst OUT_DIR`), or use --csv, --json or --plot')
         try:
             run.open_outputs(bag, topics)
             damage = _read(bag, topics, run, err)
@@ -443,6 +443,9 @@ def _read(bag, topics, run, err):
                 done += pending
                 pending = 0
                 progress.update(done)
+        run.convert(block, pending)
+        done += pending
+        pending = 0
     except CorruptBagError as exc:
         # The message that failed added nothing to the block: what was read before it is written.
         run.convert(block, pending)
@@ -459,7 +462,6 @@ def _read(bag, topics, run, err):
                        receive_ns)
         progress.finish()
         raise
-    run.convert(block, pending)
     block.clear()
     progress.finish()
     if bag.damage:  # read to its end, but the recording itself is damaged (no metadata.yaml)

@@ -79,19 +79,27 @@ class McapStream:
         if stream.read(8) != MAGIC:
             raise DamageError(0, 'the file does not start with the MCAP magic')
         offset = 8
+        summary = False  # after the Data End record: the summary, up to the footer
         while True:
             head = stream.read(9)
             if not head:
-                raise DamageError(offset, 'the file ends without its summary and footer (a '
-                                     'recording that was not closed)')
+                raise DamageError(offset, 'the summary is cut short (every message was read)'
+                                  if summary else 'the file ends without its summary and '
+                                  'footer (a recording that was not closed)')
             if len(head) < 9:
                 raise DamageError(offset, 'the file ends inside a record (truncated)')
             op, length = _OP_LENGTH.unpack(head)
             if offset + 9 + length > self.size:
                 raise DamageError(offset, 'a record runs past the end of the file (truncated)')
+            if op == _FOOTER:
+                return
+            if op == _DATA_END:
+                summary = True
+            if summary:
+                stream.seek(length, 1)
+                offset += 9 + length
+                continue
             body = stream.read(length)
-            if op in (_DATA_END, _FOOTER):
-                return  # the summary follows: everything before it was read
             if op == _CHUNK:
                 yield from self._chunk(offset, body)
             else:

@@ -320,13 +320,12 @@ class Bag:
     def _open_streams(self, files, note, problem=None):
         """Read ``files`` (MCAP) front to back (their summary is missing or unreadable)."""
         streams = [McapStream(f).scan() for f in files]
-        damaged = [s for s in streams if s.damage is not None]
-        if note is None and (not damaged or streams[0].damage is not None and (
-                streams[0].damage.offset == 0)):
-            # Not MCAP at all, or the files read well as streams: rosbags refused something
-            # else.
+        if note is None and streams[0].damage is not None and streams[0].damage.offset == 0:
             raise BagError(f'{self.path}: cannot read the bag: it is truncated or corrupt, or '
-                           f'not a rosbag2 recording ({problem})')
+                           f'not a rosbag2 recording ({problem})')  # not MCAP at all
+        if note is None and all(s.damage is None for s in streams):
+            # Every record reads, up to a footer: rosbags refused the summary or the index.
+            note = f'its summary or index does not read ({problem})'
         self.streams = []
         found = []
         for stream in streams:  # up to the first damage: later files are not read
@@ -495,7 +494,11 @@ def _mcap_files(path):
     if storage is None or storage.group(1) != 'mcap' or (
             compression is not None and compression.group(1).lower() not in ('none', '')):
         return []
-    return _storage_files(list(path.iterdir()), '.mcap')
+    named = [path / Path(name).name
+             for name in re.findall(r'^\s*-\s*[\'"]?([^\s\'":]+\.mcap)', text, re.M)]
+    if any(not p.is_file() for p in named):
+        return []  # a file the metadata names is missing: rosbags says which
+    return list(dict.fromkeys(named)) or _storage_files(list(path.iterdir()), '.mcap')
 
 
 def _repair(bag, damaged_file):

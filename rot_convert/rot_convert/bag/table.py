@@ -133,7 +133,8 @@ class JsonTable:
                 block.meta, values.tolist(), lock_rows, problems, strict=True):
             stamp = 'null' if sec is None else sec * _NS + nanosec
             head = (f'{{"topic": {dumped.get(topic) or dump(topic)}, "receive_time_ns": '
-                    f'{receive_ns}, "stamp_ns": {stamp}, "frame_id": {dumped.get(frame) or dump(frame)}, '
+                    f'{receive_ns}, "stamp_ns": {stamp}, '
+                    f'"frame_id": {dumped.get(frame) or dump(frame)}, '
                     f'"field": {dumped.get(label) or dump(label)}, ')
             if problem is None:
                 if precision is not None:
