@@ -26,6 +26,7 @@ import sys
 import time
 
 from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
+from rot_convert.bag import outputs
 from rot_convert.bag.blocks import (
     Block,
     BLOCK_MESSAGES,
@@ -35,7 +36,6 @@ from rot_convert.bag.blocks import (
     problems_of,
     value_names,
 )
-from rot_convert.bag import outputs
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
 

@@ -119,8 +119,8 @@ class McapStream:
         except (ReaderError, ValueError, struct.error, RuntimeError, MemoryError) as exc:
             raise DamageError(offset, f'a chunk does not check out ({exc})') from None
         except Exception as exc:  # noqa: BLE001 - zstd and lz4 raise their own error kinds
-            raise DamageError(offset, f'a chunk does not decompress ({type(exc).__name__}: '
-                                 f'{exc})') from None
+            kind = type(exc).__name__
+            raise DamageError(offset, f'a chunk does not decompress ({kind}: {exc})') from None
         at = 0
         messages = []
         while at < len(records):
