@@ -13,8 +13,9 @@ for later runs. Then, alternating side by side in fresh processes:
 
 Wall and CPU times (user + system) are the best of ``--repeats``, process start-up included in
 both; on a loaded machine the CPU ratio is the steadier one. Peak memory is each process's
-maximum resident set size (``os.wait4``). The target of issue #16: the tool
-within 1.5x of the floor; peak memory that does not grow with the bag's length.
+maximum resident set size (``os.wait4``). The target of issues #16 and #20: the tool (CSV at
+full precision, written under a temporary name and renamed, as every output is) within 1.5x of
+the floor; peak memory that does not grow with the bag's length. Figures: docs/speed.md.
 """
 
 import argparse
