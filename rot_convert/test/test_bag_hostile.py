@@ -149,6 +149,37 @@ def test_damaged_mcap(pristine, tmp_path, capsys, layout, name, make, code, word
         assert lines == pristine['rows'][:len(lines)]  # whole rows, in order, up to the damage
 
 
+@pytest.mark.parametrize('compression', ['ZSTD', 'LZ4', 'NONE'])
+def test_damaged_mcap_from_the_mcap_projects_writer(tmp_path, capsys, compression):
+    """Another writer (the MCAP project's, compressed chunks of 16 KiB), cut at 60 %."""
+    writer_module = pytest.importorskip('mcap.writer')  # no rosdep key: skips if absent
+    store = get_typestore(Stores.ROS2_JAZZY)
+    path = tmp_path / 'other.mcap'
+    with open(path, 'wb') as stream:
+        writer = writer_module.Writer(
+            stream, chunk_size=16384,
+            compression=getattr(writer_module.CompressionType, compression))
+        writer.start(profile='ros2', library='test')
+        schema = writer.register_schema(
+            'sensor_msgs/msg/Imu', 'ros2msg',
+            store.generate_msgdef('sensor_msgs/msg/Imu', ros_version=2)[0].encode())
+        channel = writer.register_channel('/imu', 'cdr', schema)
+        for i, (receive_ns, msg) in enumerate(imu_messages(store, 3000)):
+            writer.add_message(channel, receive_ns,
+                               store.serialize_cdr(msg, 'sensor_msgs/msg/Imu'), receive_ns, i)
+        writer.finish()
+    code, intact, err = run([path], capsys)
+    assert code == 0, err
+    data = path.read_bytes()
+    path.write_bytes(data[:len(data) * 6 // 10])
+    code, out, err = run([path], capsys)
+    assert code == 3, err
+    assert 'is damaged' in err and 'mcap recover' in err and 'Traceback' not in err
+    rows, expected = out.splitlines(), intact.splitlines()
+    assert len(expected) * 0.3 < len(rows) < len(expected) * 0.9
+    assert rows == expected[:len(rows)]
+
+
 def _metadata(pristine, tmp_path, edit):
     bag = tmp_path / 'rec'
     shutil.copytree(pristine['bag'], bag)
