@@ -262,6 +262,8 @@ OUTPUTS = [
         m, '--csv', s / '..' / 'rec' / 'rec.mcap'], 'is the input bag'),
     ('--csv onto metadata.yaml', lambda b, m, s: [b, '--csv', b / 'metadata.yaml'],
      'inside the input bag'),
+    ('--csv onto metadata.yaml beside a bare .mcap input', lambda b, m, s: [
+        m, '--csv', b / 'metadata.yaml'], 'inside the rosbag2 directory'),
     ('--csv onto the .mcap of a bag directory', lambda b, m, s: [b, '--csv', m],
      'inside the input bag'),
     ('--json into the bag directory', lambda b, m, s: [b, '--json', b / 'rows.jsonl'],

@@ -478,7 +478,9 @@ def _repair_hint(bag):
     if bag.storage == 'sqlite3':
         return ("The sqlite3 shell's `.recover` command salvages what is left of a damaged "
                 '.db3 file.')
-    return ('To repair: `mcap recover FILE -o FIXED.mcap` (the mcap command-line tool)'
+    files = [bag.path] if bag.path.is_file() else sorted(bag.path.glob('*.mcap'))
+    name = files[0] if len(files) == 1 else 'FILE'
+    return (f'To repair: `mcap recover {name} -o FIXED.mcap` (the mcap command-line tool)'
             + (f'; `ros2 bag reindex {bag.path}` rebuilds metadata.yaml'
                if bag.path.is_dir() else '') + '.')
 

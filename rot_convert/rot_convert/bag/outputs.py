@@ -2,11 +2,12 @@
 The files ``rot-convert bag`` writes: checked before the bag is read, written atomically.
 
 A recording is the user's data. :func:`check` refuses, before anything is read or written, an
-output that resolves to the input bag (a bare ``.mcap``/``.db3`` file, or the bag directory)
-or to anything inside the bag directory, through symlinks, ``..``, a trailing ``/`` or a hard
-link; an output whose folder does not exist or is not writable; a file output that names a
-directory or an existing file that is not writable; a ``--write`` target that exists; and two
-outputs that name the same path.
+output that resolves to the input bag (a bare ``.mcap``/``.db3``/``.bag`` file, or the bag
+directory) or to anything inside the bag directory (also the directory of a bare file that has a
+``metadata.yaml`` beside it: a file of a rosbag2 directory), through symlinks, ``..``, a
+trailing ``/`` or a hard link; an output whose folder does not exist or is not writable; a
+file output that names a directory or an existing file that is not writable; a ``--write``
+target that exists; and two outputs that name the same path.
 
 :class:`Outputs` writes each output under a temporary name beside its target, a hidden
 ``.NAME.partial-XXXXXXXX.SUFFIX`` file, or for ``--write`` a hidden
@@ -80,6 +81,11 @@ def check(option, path, bag, directory=False):
     if os.path.isdir(source) and _inside(real, source):
         raise OutputError(f'{where} is inside the input bag {bag}; outputs never go into '
                           'the recording')
+    folder = os.path.dirname(source)
+    if not os.path.isdir(source) and os.path.isfile(os.path.join(folder, 'metadata.yaml')) and (
+            _inside(real, folder)):
+        raise OutputError(f'{where} is inside the rosbag2 directory {folder} of the input '
+                          f'{bag}; outputs never go into the recording')
     try:
         info = os.stat(real)
     except OSError:
