@@ -155,7 +155,7 @@ def test_interrupt_part_way_in_process(imu_bag, tmp_path, capsys, monkeypatch):
 
 
 def test_ctrl_c_in_a_child_leaves_nothing_and_says_where(tmp_path):
-    """A real SIGINT while the CSV is being written: exit 130, no file, stderr says where."""
+    """Two real SIGINTs while the CSV is written: exit 130, no file at all, stderr says where."""
     store = get_typestore(Stores.ROS2_JAZZY)
     bag = tmp_path / 'big'
     q = [0.0, 0.0, 0.0, 1.0]
@@ -180,6 +180,8 @@ def test_ctrl_c_in_a_child_leaves_nothing_and_says_where(tmp_path):
             time.sleep(0.02)
         assert child.poll() is None, 'the child finished before it could be interrupted'
         child.send_signal(signal.SIGINT)
+        time.sleep(0.001)
+        child.send_signal(signal.SIGINT)  # as ros2 launch does: the clean-up must survive it
         err = child.communicate(timeout=60)[1]
     finally:
         if child.poll() is None:

@@ -22,7 +22,9 @@ where reading stopped); 141 the reader of standard output went away.
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import time
 
 from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
@@ -331,17 +333,18 @@ class _Run:
         self.outputs.commit()
 
     def abandon(self):
-        """Delete every output not yet renamed (after an error or Ctrl-C)."""
-        for stream in self.files:
-            try:
-                stream.close()
-            except OSError:
-                pass  # e.g. the disk is full: the file is deleted next
-        self.files = []
-        if self.outbag is not None:
-            self.outbag.discard()
-            self.outbag = None
-        self.outputs.discard()
+        """Delete every output not yet renamed (after an error or Ctrl-C; a second is held)."""
+        with outputs.HeldInterrupts():
+            for stream in self.files:
+                try:
+                    stream.close()
+                except OSError:
+                    pass  # e.g. the disk is full: the file is deleted next
+            self.files = []
+            if self.outbag is not None:
+                self.outbag.discard()
+                self.outbag = None
+            self.outputs.discard()
 
     def where(self):
         """Return where reading stopped and what happened to the outputs, for stderr."""
@@ -485,10 +488,26 @@ def _repair_hint(bag):
                if bag.path.is_dir() else '') + '.')
 
 
+def _interrupt(signum, frame):
+    """SIGINT: stop reading; a second one (``ros2 launch`` sends two) waits for the clean-up."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     """Run ``rot-convert bag``; return the exit code (see :data:`EXIT_CODES`)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv)
+    if threading.current_thread() is not threading.main_thread():
+        return _main(args)
+    previous = signal.signal(signal.SIGINT, _interrupt)
+    try:
+        return _main(args)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _main(args):
     out, err = sys.stdout, sys.stderr
     try:
         return _run(args, out, err)

@@ -121,8 +121,8 @@ def check_distinct(named):
                 raise OutputError(f'{first} and {second} name the same path {a}')
 
 
-class _Deferred:
-    """Ctrl-C held off while temporary files are renamed or deleted (main thread only)."""
+class HeldInterrupts:
+    """Ctrl-C ignored while temporary files are renamed or deleted (main thread only)."""
 
     def __enter__(self):
         self.old = None
@@ -188,7 +188,7 @@ class Outputs:
 
     def commit(self):
         """Rename every output to its final name (outputs written in place stay as they are)."""
-        with _Deferred():
+        with HeldInterrupts():
             pending, self.pending = self.pending, []
             for number, (temporary, final, directory) in enumerate(pending):
                 try:
@@ -205,7 +205,7 @@ class Outputs:
 
     def discard(self):
         """Delete every output that is not committed."""
-        with _Deferred():
+        with HeldInterrupts():
             pending, self.pending = self.pending, []
             for temporary, final, directory in pending:
                 if directory:
