@@ -197,8 +197,9 @@ def test_every_orientation_topic_matches_scipy(mixed_bag, samples, capsys):
     assert code == 0, err
     assert err == ''
     rows = read_csv(out)
-    assert list(rows[0]) == ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'field',
-                             'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_lock', 'problem']
+    assert list(rows[0]) == ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'child_frame_id',
+                             'field', 'roll_deg', 'pitch_deg', 'yaw_deg', 'gimbal_lock',
+                             'problem']
     by_topic = {}
     for row in rows:
         by_topic.setdefault(row['topic'], []).append(row)
@@ -450,13 +451,14 @@ def test_plot_png_and_svg(mixed_bag, tmp_path, capsys):
     code, out, err = run([path, '--degrees', '--plot', png], capsys)
     assert code == 0, err
     assert out == ''
-    assert _png_size(png) == (1000, 850)  # 10 x (3 * 2.5 + 1) inches at 100 dpi
+    # (10 + 2.5) x (5 topics * 2.5 + 1) inches at 100 dpi: one panel per orientation topic
+    assert _png_size(png) == (1250, 1350)
     svg = tmp_path / 'angles.svg'
     code, _, err = run([path, '--to', 'quaternion', '--plot', svg], capsys)
     assert code == 0, err
     root = ElementTree.parse(svg).getroot()
     assert root.tag.endswith('svg')
-    assert (root.get('width'), root.get('height')) == ('720pt', '792pt')  # 4 subplots
+    assert (root.get('width'), root.get('height')) == ('900pt', '972pt')  # 72 pt per inch
     code, _, err = run([path, '--plot', tmp_path / 'angles.jpg'], capsys)
     assert code == 2 and '.png or .svg' in err
     code, _, err = run([path, '--plot', tmp_path / 'missing' / 'angles.png'], capsys)
@@ -690,7 +692,7 @@ def test_continuous_write_and_plot(tmp_path, builder, capsys):
     code, _, err = run([bag, '--degrees', '--continuous', '--write', out_bag, '--plot', png],
                        capsys)
     assert code == 0, err
-    assert _png_size(png) == (1000, 850)
+    assert _png_size(png) == (1250, 350)  # one topic
     with AnyReader([out_bag]) as reader:
         def series(topic):
             return [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(

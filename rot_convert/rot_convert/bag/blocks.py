@@ -9,7 +9,10 @@ core still refuses the block (a quaternion too small to normalise, say) is it co
 row by row, so the one bad row gets the core's own message and the others their values.
 """
 
+from fnmatch import fnmatchcase
 import math
+import re
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -23,6 +26,7 @@ from rot_convert import (
 
 #: Messages read before a block is converted and written (bounds memory; see bench/bag_speed.py).
 BLOCK_MESSAGES = 8192
+_NS = 1_000_000_000
 
 #: Value names per representation (the core's order), without units.
 _NAMES = {
@@ -113,15 +117,109 @@ def convert_block(quaternions, problems, representation, convention=None, degree
     return out
 
 
+class Row(NamedTuple):
+    """
+    One orientation read from a bag, before conversion (one item of :attr:`Block.meta`).
+
+    ``topic``; ``receive_ns``: the bag's receive time, integer nanoseconds since the epoch;
+    ``sec``, ``nanosec``: the stamp of the nearest header as recorded (None, None without a
+    header; see :attr:`stamp_ns`); ``frame_id``: that header's frame_id ('' without one);
+    ``child_frame_id``: the child frame of a transform (``TransformStamped``, so every /tf
+    element, and ``nav_msgs/Odometry``), None for every other type; ``field``: the field path
+    with indices, ``poses[2].orientation``. :attr:`series` names the row's series.
+    """
+
+    topic: str
+    receive_ns: int
+    sec: Optional[int]
+    nanosec: Optional[int]
+    frame_id: str
+    child_frame_id: Optional[str]
+    field: str
+
+    @property
+    def stamp_ns(self):
+        """Return the header stamp as integer nanoseconds since the epoch, or None."""
+        return None if self.sec is None else self.sec * _NS + self.nanosec
+
+    @property
+    def series(self):
+        """Return the row's series key: see :func:`series_key`."""
+        return series_key(self)
+
+
+def series_key(row):
+    """
+    Return the series ``row`` belongs to: ``(topic, frame_id, child_frame_id, field)``.
+
+    A transform (a row with a child_frame_id) is one series per (topic, parent, child) wherever
+    it sits in its message: its field is given without indices
+    (``transforms[].transform.rotation``). Other rows keep the field with indices, so the poses
+    of a PoseArray are one series per index.
+    """
+    label = row.field
+    if row.child_frame_id is not None:
+        label = _UNINDEXED.get(label) or _unindexed(label)
+    return (row.topic, row.frame_id, row.child_frame_id, label)
+
+
+_UNINDEXED = {}
+_INDICES = re.compile(r'\[\d+\]')
+
+
+def _unindexed(label):
+    text = _UNINDEXED[label] = _INDICES.sub('[]', label)
+    return text
+
+
+class FrameSelection:
+    """
+    ``--frames PARENT:CHILD ...``: which transforms to keep, by frame names or globs.
+
+    A transform (a row with a child_frame_id) is kept when its frame_id and child_frame_id match
+    the two sides of at least one pattern (:func:`fnmatch.fnmatchcase`: ``*``, ``?``, ``[...]``,
+    case-sensitive, as frame names are); rows without a child_frame_id are not transforms and
+    are not affected. :meth:`unmatched` names the patterns that matched no transform.
+    """
+
+    def __init__(self, patterns):
+        self.patterns = [parse_frame_pattern(p) for p in patterns]
+        self.matched = set()
+        self.seen = {}
+
+    def selects(self, parent, child):
+        """Return whether the transform ``parent`` -> ``child`` is kept."""
+        pair = (parent, child)
+        kept = self.seen.get(pair)
+        if kept is None:
+            hits = {i for i, (p, c) in enumerate(self.patterns)
+                    if fnmatchcase(parent, p) and fnmatchcase(child, c)}
+            self.matched |= hits
+            kept = self.seen[pair] = bool(hits)
+        return kept
+
+    def unmatched(self):
+        """Return the patterns (as given, ``PARENT:CHILD``) that matched no transform."""
+        return [f'{p}:{c}' for i, (p, c) in enumerate(self.patterns) if i not in self.matched]
+
+
+def parse_frame_pattern(text):
+    """Return ``(parent, child)`` of a ``--frames`` pattern ``PARENT:CHILD``; ValueError if bad."""
+    parent, colon, child = text.partition(':')
+    if not colon or not parent or not child or ':' in child:
+        raise ValueError(f'expected PARENT:CHILD (frame names or globs, e.g. odom:base_link '
+                         f'or "map:*"), got {text!r}')
+    return parent, child
+
+
 class Block:
     """
     The rows read from up to :data:`BLOCK_MESSAGES` messages, before conversion.
 
-    ``meta``: per row ``(topic, receive ns, stamp sec or None, stamp nanosec or None,
-    frame_id, field label)``; ``quaternions``: the rows' x, y, z, w, flat; ``problems``: per row
-    a reason it is no orientation (REP 145) or None; ``messages`` (only for ``--write``): per
-    message ``(connection, receive ns, raw bytes, first row, end row)``. :meth:`clear` empties
-    the lists in place, so functions bound to them stay valid.
+    ``meta``: per row a :class:`Row`; ``quaternions``: the rows' x, y, z, w, flat;
+    ``problems``: per row a reason it is no orientation (REP 145) or None; ``messages`` (only
+    for ``--write``): per message ``(connection, receive ns, raw bytes, first row, end row)``.
+    :meth:`clear` empties the lists in place, so functions bound to them stay valid.
     """
 
     def __init__(self):
@@ -149,11 +247,12 @@ class Continuity:
     """
     ``--continuous``: each series' values continuous over time, across blocks.
 
-    A series is one (topic, field path with indices) pair, e.g. ``/imu`` ``orientation`` or
-    ``/targets`` ``poses[2].orientation``; each has its own
-    :class:`rot_convert.ContinuityState`. As in the node, a series starts afresh when its
-    frame_id changes or its header stamp goes backwards (a bag of two runs, a re-initialised
-    sensor). Invalid rows are skipped: the series continues from the last valid row.
+    A series is a :func:`series_key`: (topic, frame_id, child_frame_id, field), e.g. ``/imu``
+    ``imu_link`` ``orientation``, or ``/tf`` ``odom`` -> ``base_link`` wherever that transform
+    sits in its TFMessage; each has its own :class:`rot_convert.ContinuityState`. A new frame is
+    a new series; as in the node, a series starts afresh when its header stamp goes backwards (a
+    bag of two runs, a re-initialised sensor). Invalid rows are skipped: the series continues
+    from the last valid row.
     """
 
     def __init__(self, representation, convention=None, degrees=False):
@@ -168,7 +267,7 @@ class Continuity:
         series = {}
         for i, (row, problem) in enumerate(zip(meta, problems, strict=True)):
             if problem is None:
-                series.setdefault((row[0], row[5]), []).append(i)
+                series.setdefault(series_key(row), []).append(i)
         for key, rows in series.items():
             state = self.states.get(key)
             if state is None:
@@ -179,13 +278,12 @@ class Continuity:
             last = self.last.get(key)
             start = 0
             for n, i in enumerate(rows):
-                _, _, sec, nanosec, frame, _ = meta[i]
-                stamp = None if sec is None else sec * 1_000_000_000 + nanosec
-                if last is not None and (frame != last[0] or (
-                        stamp is not None and last[1] is not None and stamp < last[1])):
+                stamp = meta[i].stamp_ns
+                if stamp is not None and last is not None and stamp < last:
                     pieces.append((start, n))
                     start = n
-                last = (frame, stamp)
+                if stamp is not None:
+                    last = stamp
             pieces.append((start, len(rows)))
             self.last[key] = last
             for number, (begin, end) in enumerate(pieces):

@@ -24,8 +24,11 @@ from rot_convert.bag.blocks import (
     BLOCK_MESSAGES,
     Continuity,
     convert_block,
+    FrameSelection,
     gimbal_lock_mask,
+    parse_frame_pattern,
     problems_of,
+    Row,
     value_names,
 )
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
@@ -62,6 +65,11 @@ def _parser():
     parser.add_argument('--field', metavar='PATH', default=None,
                         help='only this orientation field, e.g. pose.pose.orientation or '
                              'poses[].orientation')
+    parser.add_argument('--frames', metavar='PARENT:CHILD', nargs='+', action='extend',
+                        type=_frame_pattern, default=None,
+                        help='only these transforms (TF, TransformStamped, Odometry), by '
+                             'frame_id and child_frame_id; globs allowed, e.g. odom:base_link '
+                             '"map:*" (rows of other types are kept)')
     parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
                         help='output representation (default euler)')
     parser.add_argument('--to-convention', metavar='C', default=None,
@@ -95,6 +103,14 @@ def _parser():
                         help='no progress on stderr (there is none when stderr is not a '
                              'terminal)')
     return parser
+
+
+def _frame_pattern(text):
+    try:
+        parse_frame_pattern(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
 
 
 def _precision(text):
@@ -137,24 +153,31 @@ class _Progress:
             self.stream.flush()
 
 
-def _extractor(topic, block):
-    """Return ``extract(msg, receive_ns)`` that appends a message's rows to ``block``."""
+def _extractor(topic, block, frames=None):
+    """
+    Return ``extract(msg, receive_ns)`` that appends a message's rows to ``block``.
+
+    ``frames`` (a :class:`~rot_convert.bag.blocks.FrameSelection`, ``--frames``) drops the
+    transforms it does not select; rows without a child_frame_id are always kept.
+    """
     meta, quaternions, problems = block.meta, block.quaternions, block.problems
     name = topic.name
-    if topic.one_per_message:
+    keep = frames.selects if frames is not None else None
+    if topic.one_per_message and (keep is None or topic.readers[0].child is None):
         reader = topic.readers[0]
-        get_q, get_h, get_c, label = (reader.quaternion, reader.header, reader.covariance,
-                                      reader.label)
+        get_q, get_h, get_c, get_child, label = (
+            reader.quaternion, reader.header, reader.covariance, reader.child, reader.label)
 
         def extract_one(msg, receive_ns):
             q = get_q(msg)
             quaternions.extend((q.x, q.y, q.z, q.w))
             if get_h is None:
-                meta.append((name, receive_ns, None, None, '', label))
+                meta.append(Row(name, receive_ns, None, None, '', None, label))
             else:
                 h = get_h(msg)
                 s = h.stamp
-                meta.append((name, receive_ns, s.sec, s.nanosec, h.frame_id, label))
+                meta.append(Row(name, receive_ns, s.sec, s.nanosec, h.frame_id,
+                                get_child(msg) if get_child is not None else None, label))
             if get_c is None:
                 problems.append(None)
             else:
@@ -167,13 +190,16 @@ def _extractor(topic, block):
 
     def extract_many(msg, receive_ns):
         for reader in readers:
-            for label, q, h, problem in reader.read(msg):
-                quaternions.extend((q.x, q.y, q.z, q.w))
+            for label, q, h, child, problem in reader.read(msg):
                 if h is None:
-                    meta.append((name, receive_ns, None, None, '', label))
+                    row = Row(name, receive_ns, None, None, '', child, label)
                 else:
-                    meta.append((name, receive_ns, h.stamp.sec, h.stamp.nanosec, h.frame_id,
-                                 label))
+                    row = Row(name, receive_ns, h.stamp.sec, h.stamp.nanosec, h.frame_id,
+                              child, label)
+                if keep is not None and child is not None and not keep(row.frame_id, child):
+                    continue
+                quaternions.extend((q.x, q.y, q.z, q.w))
+                meta.append(row)
                 problems.append(problem)
     return extract_many
 
@@ -196,6 +222,7 @@ class _Run:
         self.rows = 0
         self.continuity = Continuity(args.to, self.convention, args.degrees) if (
             args.continuous) else None
+        self.frames = FrameSelection(args.frames) if args.frames else None
 
     def open_outputs(self, bag, topics):
         args = self.args
@@ -250,8 +277,7 @@ class _Run:
         if self.table is not None:
             self.table.write(block, values, locks, problems)
         if self.plot is not None:
-            self.plot.add([(m[0], m[5]) for m in block.meta], [m[1] for m in block.meta],
-                          values, locks)
+            self.plot.add(block.meta, values, locks)
         if self.outbag is not None:
             self.outbag.write_block(block, quaternions, problems)
         for problem in problems:
@@ -310,7 +336,7 @@ def _read(bag, topics, run, err):
     block = Block()
     extract = {}
     for topic in topics:
-        function = _extractor(topic, block)
+        function = _extractor(topic, block, run.frames)
         for connection in topic.connections:
             extract[connection.id] = (function, connection.msgtype)
     writing = run.outbag is not None
@@ -359,6 +385,10 @@ def _read(bag, topics, run, err):
     run.convert(block)
     block.clear()
     progress.finish()
+    if run.frames is not None and run.frames.unmatched():
+        seen = ', '.join(f'{p}:{c}' for p, c in run.frames.seen) or 'none'
+        err.write(f'rot-convert bag: --frames {" ".join(run.frames.unmatched())} matched no '
+                  f'transform; the transforms there are: {seen}\n')
 
 
 def main(argv=None):

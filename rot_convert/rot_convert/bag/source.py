@@ -104,15 +104,24 @@ def _bag_types(connections):
 
 @dataclass
 class PathReader:
-    """Reads one orientation field path of one message type (see :meth:`read`)."""
+    """
+    Reads one orientation field path of one message type (see :meth:`read`).
+
+    ``header_steps`` and ``child_steps``: per level of the path (the message, then each field
+    below it), whether the type there has a ``std_msgs/Header`` ``header``, and whether it also
+    has a ``child_frame_id`` beside it (a transform: ``TransformStamped``, ``Odometry``). For a
+    path without a sequence (:attr:`simple`), ``quaternion``, ``header``, ``child`` and
+    ``covariance`` are getters of the message (None where there is no such field).
+    """
 
     path: object
     label: str
     header_steps: tuple
+    child_steps: tuple = ()
     covariance: object = None
-    element_headers: tuple = ()
     quaternion: object = None
     header: object = None
+    child: object = None
 
     @property
     def simple(self):
@@ -121,9 +130,11 @@ class PathReader:
 
     def read(self, msg):
         """
-        Return ``[(label, quaternion object, header or None, REP 145 problem or None), ...]``.
+        Return ``[(label, quaternion, header or None, child_frame_id or None, problem), ...]``.
 
-        One item per orientation in ``msg`` (none for an empty sequence).
+        One item per orientation in ``msg`` (none for an empty sequence). ``header`` is the
+        nearest header above the quaternion, ``child_frame_id`` the one beside that header
+        (None for types without one), ``problem`` the REP 145 reason or None.
         """
         if self.simple:
             problem = None
@@ -132,46 +143,57 @@ class PathReader:
                 if len(covariance) and covariance[0] == -1:
                     problem = NO_ORIENTATION
             header = self.header(msg) if self.header is not None else None
-            return [(self.label, self.quaternion(msg), header, problem)]
-        root_header = getattr(msg, 'header', None) if self.header_steps[0] else None
-        items = [('', msg, root_header)]
-        for (name, sequence), has_header in zip(self.path.steps, self.header_steps[1:],
-                                                strict=True):
+            child = self.child(msg) if self.child is not None else None
+            return [(self.label, self.quaternion(msg), header, child, problem)]
+        flags = zip(self.header_steps, self.child_steps, strict=True)
+        root_header, root_child = next(flags)
+        items = [('', msg, getattr(msg, 'header', None) if root_header else None,
+                  msg.child_frame_id if root_child else None)]
+        for (name, sequence), (has_header, has_child) in zip(self.path.steps, flags,
+                                                             strict=True):
             nxt = []
-            for label, obj, header in items:
-                child = getattr(obj, name)
+            for label, obj, header, child in items:
+                value = getattr(obj, name)
                 prefix = f'{label}.{name}' if label else name
-                if sequence:
-                    for i, element in enumerate(child):
-                        nxt.append((f'{prefix}[{i}]', element,
-                                    element.header if has_header else header))
-                else:
-                    nxt.append((prefix, child, child.header if has_header else header))
+                elements = enumerate(value) if sequence else [(None, value)]
+                for i, element in elements:
+                    nxt.append((prefix if i is None else f'{prefix}[{i}]', element,
+                                element.header if has_header else header,
+                                element.child_frame_id if has_child else (
+                                    None if has_header else child)))
             items = nxt
-        return [(label, q, header, None) for label, q, header in items]
+        return [(label, q, header, child, None) for label, q, header, child in items]
 
 
 def path_reader(type_name, path, fields_of):
     """Return the :class:`PathReader` of ``path`` in ``type_name``."""
     has_header = []
+    has_child = []
     name = normalise_type(type_name)
     types = [name]
     for step, _ in path.steps:
         fields = {f.name: f for f in fields_of(name)}
-        has_header.append('header' in fields and fields['header'].type_name == HEADER_TYPE)
+        header = 'header' in fields and fields['header'].type_name == HEADER_TYPE
+        has_header.append(header)
+        child = fields.get('child_frame_id')
+        has_child.append(header and child is not None and child.type_name is None and
+                         not child.sequence)
         name = fields[step].type_name
         types.append(name)
     # The quaternion itself has no header; keep one flag per level below the root.
     has_header.append(False)
-    reader = PathReader(path, str(path), tuple(has_header))
+    has_child.append(False)
+    reader = PathReader(path, str(path), tuple(has_header), tuple(has_child))
     if reader.simple:
         dotted = '.'.join(step for step, _ in path.steps)
         reader.quaternion = attrgetter(dotted) if dotted else (lambda msg: msg)
-        # The nearest header above the quaternion.
+        # The nearest header above the quaternion, and the child_frame_id beside it.
         levels = [i for i, flag in enumerate(has_header) if flag]
         if levels:
             prefix = [step for step, _ in path.steps[:levels[-1]]]
             reader.header = attrgetter('.'.join([*prefix, 'header']))
+            if has_child[levels[-1]]:
+                reader.child = attrgetter('.'.join([*prefix, 'child_frame_id']))
         if path.steps:
             parent_type = types[-2]
             last = path.steps[-1][0]

@@ -5,7 +5,9 @@ Columns, in order (the CSV header line, and the keys of every JSON object):
 
 ``topic``, ``receive_time_s`` (the bag's receive time, seconds since the epoch, exact to the
 nanosecond: 9 decimals), ``stamp_s`` (the nearest header's stamp, the same way; empty / null
-without a header), ``frame_id``, ``field`` (the field path with indices,
+without a header), ``frame_id``, ``child_frame_id`` (a transform's child frame:
+``TransformStamped``, every /tf element, ``nav_msgs/Odometry``; empty / null for other types),
+``field`` (the field path with indices,
 ``poses[2].orientation``), the values with their units (``roll_deg``, ``pitch_deg``,
 ``yaw_deg``; see :func:`rot_convert.bag.blocks.value_names`), ``gimbal_lock`` (Euler output
 only: ``true`` / ``false``), and ``problem``: empty for a converted row; for an orientation
@@ -33,7 +35,7 @@ def seconds_text(sec, nanosec):
 
 def columns(names, euler):
     """Return the column names for value ``names`` (with the gimbal_lock column for Euler)."""
-    return ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'field', *names,
+    return ['topic', 'receive_time_s', 'stamp_s', 'frame_id', 'child_frame_id', 'field', *names,
             *(['gimbal_lock'] if euler else []), 'problem']
 
 
@@ -81,7 +83,7 @@ class CsvTable:
         lock_rows = locks.tolist() if locks is not None else [None] * len(block.meta)
         lines = []
         append = lines.append
-        for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
+        for (topic, receive_ns, sec, nanosec, frame, child, label), vals, lock, problem in zip(
                 block.meta, values.tolist(), lock_rows, problems, strict=True):
             if sec is None:
                 stamp = ''
@@ -91,6 +93,7 @@ class CsvTable:
                 stamp = seconds_text(sec, nanosec)
             head = (f'{quoted.get(topic) or quote(topic)},{receive_ns // _NS}.'
                     f'{receive_ns % _NS:09d},{stamp},{quoted.get(frame) or quote(frame)},'
+                    f'{"" if child is None else quoted.get(child) or quote(child)},'
                     f'{quoted.get(label) or quote(label)},')
             if problem is None:
                 body = value_format % tuple(vals)
@@ -141,12 +144,13 @@ class JsonTable:
         lock_rows = locks.tolist() if locks is not None else [None] * len(block.meta)
         lines = []
         append = lines.append
-        for (topic, receive_ns, sec, nanosec, frame, label), vals, lock, problem in zip(
+        for (topic, receive_ns, sec, nanosec, frame, child, label), vals, lock, problem in zip(
                 block.meta, values.tolist(), lock_rows, problems, strict=True):
             stamp = 'null' if sec is None else seconds_text(sec, nanosec)
             head = (f'{{"topic": {dumped.get(topic) or dump(topic)}, "receive_time_s": '
                     f'{receive_ns // _NS}.{receive_ns % _NS:09d}, "stamp_s": {stamp}, '
-                    f'"frame_id": {dumped.get(frame) or dump(frame)}, '
+                    f'"frame_id": {dumped.get(frame) or dump(frame)}, "child_frame_id": '
+                    f'{"null" if child is None else dumped.get(child) or dump(child)}, '
                     f'"field": {dumped.get(label) or dump(label)}, ')
             if problem is None:
                 if precision is not None:
