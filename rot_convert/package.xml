@@ -46,7 +46,9 @@
   <test_depend>python3-transforms3d</test_depend>
   <!-- No rosdep key, so not declared (test_dependencies.py lists them): Gohlke's
        `transformations` (an oracle and a benchmark reference; `pip install transformations`)
-       and `mcap` (the MCAP project's reader, one bag test; `pip install mcap`). Their tests
+       and `mcap` (the MCAP project's reader, one bag test; `pip install mcap`), and
+       `mcap_ros2` (`pip install mcap-ros2-support`: writes and decodes the bag tests'
+       recordings from another writer, rot_convert/testing/foreign_bags.py). Their tests
        skip, naming the module, only when it is absent; CI has both and nothing skips there. -->
   <test_depend>python3-psutil</test_depend>
   <test_depend>python3-yaml</test_depend>

@@ -53,6 +53,8 @@ ROSDEP = {
     'rosbags': 'python3-rosbags-pip',
     'apsw': 'python3-rosbags-pip',
     'mcap': None,  # no rosdep key: `pip install mcap`; tests reading MCAP directly skip if absent
+    'mcap_ros2': None,  # no rosdep key: `pip install mcap-ros2-support`; its tests skip if absent
+    'lz4': 'python3-rosbags-pip',  # MCAP chunk codec, installed with rosbags (as apsw)
     'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
 }
 
