@@ -199,6 +199,12 @@ class OutBag:
         if not digest:  # recorded without hash: metadata.yaml gets none either
             index = self.writer.connections.index(copy)
             copy = self.writer.connections[index] = copy._replace(digest='')
+        if not connection.msgdef.data and self.storage == 'sqlite3':
+            # Recorded without definition (Foxy, Humble): rosbags' writer stores an empty
+            # ros2msg one, which readers take for an empty type; store none, as recorded.
+            self.writer.storage.cursor.execute(
+                'DELETE FROM message_definitions WHERE topic_type = ? AND '
+                "encoded_message_definition = ''", (connection.msgtype,))
         return copy
 
     def series_topic(self, row):
