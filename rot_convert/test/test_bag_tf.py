@@ -9,7 +9,6 @@ made from, and /odom carrying the same motion.
 import csv
 import io
 import json
-import math
 import re
 
 import numpy as np
@@ -18,9 +17,9 @@ from rosbags.highlevel import AnyReader
 from rot_convert.bag import command
 from rot_convert.bag.blocks import FrameSelection, Row, series_key
 from rot_convert.bag.outbag import frame_token
+from rot_convert.testing import foreign_bags
 
 pytest.importorskip('mcap_ros2')  # no rosdep key: `pip install mcap-ros2-support`
-from rot_convert.testing import foreign_bags  # noqa: E402 - needs mcap_ros2
 
 #: A valid absolute ROS 2 topic name: tokens of letters, digits, _ not starting with a digit.
 TOPIC_NAME = re.compile(r'^(/[A-Za-z_][A-Za-z0-9_]*)+$')
@@ -199,3 +198,73 @@ def test_frame_token_rule():
     assert frame_token('3d') == '_3d'
     assert frame_token('') == frame_token('/') == '_'
     assert frame_token('läser') == 'l_ser'
+
+
+def _boxes_overlap(a, b):
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def test_plot_panel_per_topic_distinct_colours_legend_clear_of_title():
+    from matplotlib import colors
+    from rot_convert.bag.plot import PlotData
+
+    plot = PlotData(['roll_deg', 'pitch_deg', 'yaw_deg'])
+    meta, values = [], []
+    for i in range(50):
+        for k in range(14):  # 14 transforms: more than tab10's colours, more legend entries
+            meta.append(Row('/tf', i * 1000, i, 0, 'base', f'link{k}',
+                            f'transforms[{(i + k) % 14}].transform.rotation'))
+            values.append([0.0, 0.0, float(k + i)])
+        meta.append(Row('/odom', i * 1000, i, 0, 'odom', 'base_link', 'pose.pose.orientation'))
+        values.append([0.0, 0.0, float(-i)])
+    plot.add(meta, np.array(values), np.zeros(len(meta), bool))
+    figure = plot.draw('a rather long title of a bag: euler sxyz, continuous ' * 2)
+    try:
+        figure.canvas.draw()
+        renderer = figure.canvas.get_renderer()
+        axes = figure.axes
+        assert len(axes) == 2 * 3  # one panel (row of 3 subplots) per topic
+        title = figure._suptitle.get_window_extent(renderer)
+        legends = [ax.get_legend() for ax in axes if ax.get_legend() is not None]
+        assert len(legends) == 2
+        for legend in legends:
+            assert not _boxes_overlap(legend.get_window_extent(renderer), title)
+        tf_lines = axes[2].get_lines()
+        assert len(tf_lines) == 14  # one line per transform, not per array index
+        assert len({colors.to_hex(line.get_color()) for line in tf_lines}) == 14
+        for line, k in zip(tf_lines, range(14), strict=True):  # each line is one transform
+            assert np.allclose(line.get_ydata(), k + np.arange(50))
+    finally:
+        from matplotlib import pyplot
+        pyplot.close(figure)
+
+
+def test_plot_memory_bounded_and_extremes_kept():
+    from rot_convert.bag import plot as plot_module
+
+    plot = plot_module.PlotData(['x', 'y', 'z', 'w'])
+    rng = np.random.default_rng(20)
+    count, block = 1_000_000, 8192
+    spike_at = 654_321
+    low = high = None
+    for start in range(0, count, block):
+        n = min(block, count - start)
+        values = rng.normal(size=(n, 4))
+        if start <= spike_at < start + n:
+            values[spike_at - start] = [50.0, -50.0, 40.0, -40.0]
+        values[rng.random(n) < 0.001] = np.nan  # invalid rows
+        low = np.fmin(low, np.nanmin(values, axis=0)) if low is not None else np.nanmin(
+            values, axis=0)
+        high = np.fmax(high, np.nanmax(values, axis=0)) if high is not None else np.nanmax(
+            values, axis=0)
+        meta = [Row('/imu', (start + i) * 1_000_000, None, None, 'imu', None, 'orientation')
+                for i in range(n)]
+        plot.add(meta, values, None)
+    (series,) = plot.series.values()
+    t, v = series.points()
+    assert len(t) <= plot_module.MAX_POINTS + 2 * plot_module.MAX_POINTS // 4
+    assert np.array_equal(np.nanmin(v, axis=0), low)
+    assert np.array_equal(np.nanmax(v, axis=0), high)
+    spike = np.flatnonzero(v[:, 0] == 50.0)
+    assert len(spike) == 1 and t[spike[0], 0] == pytest.approx(spike_at * 1e-3)
+    assert np.all(np.diff(t, axis=0) >= 0)  # still in time order, every column

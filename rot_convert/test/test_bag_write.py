@@ -15,10 +15,10 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from rot_convert.bag import command
+from rot_convert.testing import foreign_bags
 import yaml
 
 pytest.importorskip('mcap_ros2')  # no rosdep key: `pip install mcap-ros2-support`
-from rot_convert.testing import foreign_bags  # noqa: E402 - needs mcap_ros2
 
 CHANGED_IN_JAZZY = ('/range', '/battery', '/fix')
 

@@ -12,7 +12,7 @@ row by row, so the one bad row gets the core's own message and the others their 
 from fnmatch import fnmatchcase
 import math
 import re
-from typing import NamedTuple, Optional
+from typing import NamedTuple
 
 import numpy as np
 
@@ -131,10 +131,10 @@ class Row(NamedTuple):
 
     topic: str
     receive_ns: int
-    sec: Optional[int]
-    nanosec: Optional[int]
+    sec: int | None
+    nanosec: int | None
     frame_id: str
-    child_frame_id: Optional[str]
+    child_frame_id: str | None
     field: str
 
     @property

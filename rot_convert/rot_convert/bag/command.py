@@ -3,8 +3,9 @@ The ``rot-convert bag`` command (also ``ros2 run rot_convert bag``).
 
 Usage::
 
-    rot-convert bag BAG [--topic T ...] [--field PATH] [--to REPR] [--to-convention C]
-                    [--degrees] [--continuous] [--csv FILE | --json [FILE]] [--precision N]
+    rot-convert bag BAG [--topic T ...] [--field PATH] [--frames PARENT:CHILD ...]
+                    [--to REPR] [--to-convention C] [--degrees] [--continuous]
+                    [--csv FILE | --json [FILE]] [--precision N]
                     [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES] [--quiet]
 
 Without --csv, --json, --plot and --write, CSV goes to standard output. Exit codes: 0 done
@@ -43,6 +44,10 @@ examples:
   rot-convert bag run.mcap --topic /imu/data --degrees --continuous --plot imu.png
   rot-convert bag recording/ --topic /odom --json | head
   rot-convert bag recording/ --write converted/ --degrees     (input + <topic>/euler, ...)
+  rot-convert bag run.mcap --topic /tf --frames odom:base_link --degrees --continuous
+
+/tf: one row per transform with frame_id and child_frame_id; one series per (topic, frame_id,
+child_frame_id) for --continuous, the plot and --write (/tf/<parent>/<child>/euler, ...).
 
 exit codes: 0 done (invalid orientations are marked in the problem column and counted);
 2 not a bag, no such topic, no orientation, truncated or corrupt file, or --write exists.

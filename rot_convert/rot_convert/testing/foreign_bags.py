@@ -20,7 +20,7 @@ definition from one regenerated from rosbags' Jazzy types. Everything is generat
 and tiny. Needs ``mcap`` and ``mcap_ros2`` (test-only; no rosdep key, see package.xml).
 """
 
-from functools import lru_cache
+from functools import cache
 import math
 from pathlib import Path
 import sqlite3
@@ -36,13 +36,13 @@ HUMBLE_METADATA_VERSION = 5
 START_NS = 1_700_000_000_000_000_000
 
 
-@lru_cache(maxsize=None)
+@cache
 def humble_store():
     """Return rosbags' ROS 2 Humble type store."""
     return get_typestore(Stores.ROS2_HUMBLE)
 
 
-@lru_cache(maxsize=None)
+@cache
 def definition(msgtype):
     """Return the Humble definition text of ``msgtype`` (ros2msg, dependencies appended)."""
     text, _ = humble_store().generate_msgdef(msgtype, ros_version=2)
