@@ -98,10 +98,25 @@ class _NoHash(str):
         return True
 
 
-def recorded_storage(reader):
-    """Return ``'sqlite3'`` or ``'mcap'``: the storage of an open rosbags Reader's files."""
-    storage = reader.storage
-    parts = getattr(storage, 'storages', None) or [storage]
+def _storages(reader):
+    """Return the per-file storage readers of an open rosbags Reader (none for other readers)."""
+    storage = getattr(reader, 'storage', None)
+    if storage is None:
+        return []
+    return getattr(storage, 'storages', None) or [storage]
+
+
+def recorded_storage(bag):
+    """
+    Return ``'sqlite3'`` or ``'mcap'``: the storage of the bag's files as its reader opened them.
+
+    rosbags opens a rosbag2 directory's files with the plugin its metadata's
+    ``storage_identifier`` names, a bare file by its format; a reader without those details
+    falls back to ``bag.storage``.
+    """
+    parts = _storages(bag.reader)
+    if not parts:
+        return bag.storage
     return 'sqlite3' if isinstance(parts[0], Sqlite3Reader) else 'mcap'
 
 
@@ -112,10 +127,9 @@ def recorded_compression(reader):
     The mode is ``'file'``, ``'message'`` or None (rosbag2 compresses with zstd only); the chunk
     compression is ``'zstd'``, ``'lz4'`` or None, the one most chunks use.
     """
-    mode = (reader.compression_mode or '').lower() or None
-    storage = reader.storage
+    mode = (getattr(reader, 'compression_mode', None) or '').lower() or None
     counts = {}
-    for part in getattr(storage, 'storages', None) or [storage]:
+    for part in _storages(reader):
         for chunk in getattr(part, 'chunks', ()):
             if chunk.compression:
                 counts[chunk.compression] = counts.get(chunk.compression, 0) + 1
@@ -144,7 +158,7 @@ class OutBag:
         self.topics = {t.name: t for t in topics}
         self.existing = set(bag.topics())
         self.types = get_typestore(Stores.ROS2_JAZZY)
-        self.storage = recorded_storage(bag.reader)
+        self.storage = recorded_storage(bag)
         plugin = StoragePlugin.SQLITE3 if self.storage == 'sqlite3' else StoragePlugin.MCAP
         self.writer = Writer(self.path, version=9, storage_plugin=plugin)
         self.compression = recorded_compression(bag.reader)
