@@ -196,3 +196,26 @@ def test_bare_mcap_from_mcap_ros2_keeps_its_schemas(tmp_path, capsys):
         assert after[topic].msgdef.data == foreign_bags.definition(msgtype)
         assert after[topic].digest == ''
     assert metadata(out_bag)['storage_identifier'] == 'mcap'
+
+
+@pytest.mark.parametrize('plugin', [StoragePlugin.SQLITE3, StoragePlugin.MCAP])
+def test_recorded_definition_with_comments_and_hash_kept_exactly(tmp_path, plugin, capsys):
+    jazzy = get_typestore(Stores.ROS2_JAZZY)
+    msgdef, _ = jazzy.generate_msgdef('sensor_msgs/msg/Imu', ros_version=2)
+    msgdef = '# IMU of the left arm, as recorded (a comment to keep)\n' + msgdef
+    digest = jazzy.hash_rihs01('sensor_msgs/msg/Imu')
+    records = [r for r in foreign_bags.humble_sensor_records() if r[0] == '/imu']
+    bag = tmp_path / 'in'
+    with Writer(bag, version=9, storage_plugin=plugin) as writer:
+        imu = writer.add_connection('/imu', 'sensor_msgs/msg/Imu', msgdef=msgdef, rihs01=digest)
+        for _, _, receive_ns, data in records:
+            writer.write(imu, receive_ns, data)
+    out_bag = tmp_path / 'out'
+    code, _, err = run([bag, '--write', out_bag], capsys)
+    assert code == 0, err
+    copy = connections_of(out_bag)['/imu']
+    assert (copy.msgdef.data, copy.digest) == (msgdef, digest)
+    with AnyReader([out_bag]) as reader:
+        yaw = [reader.deserialize(raw, c.msgtype).vector.z for c, _, raw in reader.messages(
+            [c for c in reader.connections if c.topic == '/imu/euler'])]
+    assert yaw == pytest.approx([0.2 * i for i in range(5)], abs=1e-12)
