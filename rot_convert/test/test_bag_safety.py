@@ -226,8 +226,8 @@ def test_ros1_bag_is_read(tmp_path, samples, capsys):
     code, out, err = run([bag, '--degrees'], capsys)
     assert code == 0, err
     lines = out.splitlines()
-    assert lines[0] == ('topic,receive_time_ns,stamp_ns,frame_id,field,roll_deg,pitch_deg,'
-                        'yaw_deg,gimbal_lock,problem')
+    assert lines[0] == ('topic,receive_time_ns,stamp_ns,frame_id,child_frame_id,field,roll_deg,'
+                        'pitch_deg,yaw_deg,gimbal_lock,problem')
     rows = [line.split(',') for line in lines[1:]]
     assert [r[0] for r in rows] == ['/imu', '/pose'] * 50
     assert [int(r[1]) for r in rows] == [START_NS + i for i in range(100)]
@@ -235,7 +235,7 @@ def test_ros1_bag_is_read(tmp_path, samples, capsys):
                                          for i in range(50)]
     assert [r[2] for r in rows[1::2]] == [str(5 * 10**9 + i) for i in range(50)]
     assert {r[3] for r in rows[::2]} == {'imu_link'} and {r[3] for r in rows[1::2]} == {'map'}
-    values = np.array([[float(v) for v in r[5:8]] for r in rows])
+    values = np.array([[float(v) for v in r[6:9]] for r in rows])
     for part, quaternions in ((values[::2], samples[:50]), (values[1::2], samples[50:100])):
         want = oracles.values_of('euler', oracles.rotation_of('quaternion', quaternions),
                                  'xyz', degrees=True)
