@@ -18,18 +18,13 @@ from rot_convert.bag import command
 from rot_convert.bag.blocks import FrameSelection, Row, series_key
 from rot_convert.bag.outbag import frame_token
 from rot_convert.testing import foreign_bags
+from rot_convert.testing.bag_runs import InputGuard, run  # every run hashes its input
 
 pytest.importorskip('mcap_ros2')  # no rosdep key: `pip install mcap-ros2-support`
 
 #: A valid absolute ROS 2 topic name: tokens of letters, digits, _ not starting with a digit.
 TOPIC_NAME = re.compile(r'^(/[A-Za-z_][A-Za-z0-9_]*)+$')
 STEPS = 200
-
-
-def run(args, capsys):
-    code = command.main([str(a) for a in args])
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def rows_of(text):
@@ -115,10 +110,12 @@ def test_frames_option_selects_transforms(nav2_bag, capsys):
     assert code == 0
     assert len(rows_of(out)) == STEPS
     assert '--frames earth:map matched no transform' in err and 'map:odom' in err
+    guard = InputGuard(nav2_bag)
     for bad in ('odom', 'odom:', ':base_link', 'a:b:c'):
         with pytest.raises(SystemExit) as stop:
             command.main([str(nav2_bag), '--frames', bad])
         assert stop.value.code == 2
+    guard.check()
     assert 'expected PARENT:CHILD' in capsys.readouterr().err
 
 

@@ -14,19 +14,13 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
-from rot_convert.bag import command
 from rot_convert.testing import foreign_bags
+from rot_convert.testing.bag_runs import run  # every run hashes its input
 import yaml
 
 pytest.importorskip('mcap_ros2')  # no rosdep key: `pip install mcap-ros2-support`
 
 CHANGED_IN_JAZZY = ('/range', '/battery', '/fix')
-
-
-def run(args, capsys):
-    code = command.main([str(a) for a in args])
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def connections_of(path):
