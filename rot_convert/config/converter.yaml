@@ -6,8 +6,11 @@
     # Euler convention of ~/in/euler, ~/out/euler and of service requests that leave theirs empty.
     # sxyz = ROS roll, pitch, yaw (REP 103); also rzyx, szxz, ... or scipy's xyz / ZYX, rpy, ypr.
     euler_convention: sxyz
-    # Angles of the euler and rotation_vector topics in degrees instead of radians.
-    degrees: false
+    # Angles of ~/in/euler and ~/in/rotation_vector, and of ~/out/euler and
+    # ~/out/rotation_vector, in degrees instead of radians (REP 103: radians). The old `degrees`
+    # (both at once) is retired: giving it stops the node with a message.
+    input_degrees: false
+    output_degrees: false
     # Quaternion, Euler and rotation-vector outputs continuous per input topic (no sign flips, no
     # jumps at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts
     # when the frame_id changes, the stamp goes backwards or a parameter changes.

@@ -3,8 +3,9 @@ rot-convert: convert rotations between representations at the command line, with
 
 Usage::
 
-    rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C] [--degrees]
-                [--json] [--precision N] [--keep-going] [--continuous]
+    rot-convert FROM TO [VALUES...] [--from-convention C] [--to-convention C]
+                [--degrees | --input-degrees | --output-degrees] [--json] [--precision N]
+                [--keep-going] [--continuous]
     rot-convert --list [--json]
     rot-convert echo TOPIC [...]      (a live ROS topic's orientations: rot_convert.ros.echo)
     rot-convert bag BAG ...          (recorded bags: see rot_convert.bag.command)
@@ -29,6 +30,11 @@ read (:class:`rot_convert.ContinuityState`): no yaw wrap at +-180 degrees, no qu
 flips, Euler angles smooth through gimbal lock; values may leave their principal ranges. A bad
 line skipped with ``--keep-going`` does not break it: the next good line continues the last.
 
+Units: ``--input-degrees`` reads the input's angles (Euler angles, rotation-vector magnitude,
+axis-angle angle) in degrees, ``--output-degrees`` writes the output's in degrees; ``--degrees`` is
+short for both (what it always meant). Radians otherwise. The names and conventions are checked by
+:func:`rot_convert.request.check_request`, the same check the node's ~/convert service makes.
+
 This module imports no rclpy.
 """
 
@@ -40,6 +46,7 @@ import signal
 import sys
 
 import rot_convert  # the core (numpy) loads on first use, inside main()
+from rot_convert.request import check_request, convert_units, RequestError
 
 #: Exit code for bad input or usage, as argparse uses for usage errors.
 EXIT_BAD_INPUT = 2
@@ -130,8 +137,13 @@ def _parser():
     parser.add_argument('--to-convention', metavar='C', default=None,
                         help='Euler convention of the output when TO is euler (default sxyz)')
     parser.add_argument('--degrees', action='store_true',
-                        help='Euler angles, rotation-vector magnitude and axis-angle angle in '
-                             'degrees, in and out (default radians)')
+                        help='short for --input-degrees --output-degrees: Euler angles, '
+                             'rotation-vector magnitude and axis-angle angle in degrees, in and '
+                             'out (default radians)')
+    parser.add_argument('--input-degrees', action='store_true',
+                        help="the input's angles in degrees (default radians)")
+    parser.add_argument('--output-degrees', action='store_true',
+                        help="the output's angles in degrees (default radians)")
     parser.add_argument('--json', action='store_true',
                         help='one JSON object per rotation (per line for standard input); '
                              'full precision unless --precision is given')
@@ -236,7 +248,7 @@ class _Converter:
         self.continuity = None
         if args.continuous:
             self.continuity = rot_convert.ContinuityState(
-                args.to_repr, convention=args.to_convention, degrees=args.degrees)
+                args.to_repr, convention=args.to_convention, degrees=args.output_degrees)
 
     def convert(self, rotations):
         """Convert a list of flat rotations; return the list of results (lists of floats)."""
@@ -250,9 +262,9 @@ class _Converter:
 
     def _one(self, values):
         a = self.args
-        return rot_convert.convert(values, a.from_repr, a.to_repr,
-                                   from_convention=a.from_convention,
-                                   to_convention=a.to_convention, degrees=a.degrees)
+        return convert_units(values, a.from_repr, a.to_repr, from_convention=a.from_convention,
+                             to_convention=a.to_convention, input_degrees=a.input_degrees,
+                             output_degrees=a.output_degrees)
 
     def write(self, values, result, line=None):
         if self.args.json:
@@ -261,7 +273,9 @@ class _Converter:
                 record['from_convention'] = self.from_convention
             if self.to_convention:
                 record['to_convention'] = self.to_convention
-            record['degrees'] = self.args.degrees
+            record['degrees'] = self.args.output_degrees  # the unit of 'output' (and 'input')
+            if self.args.input_degrees != self.args.output_degrees:
+                record['input_degrees'] = self.args.input_degrees
             if line is not None:
                 record['line'] = line
             record['input'] = [float(v) for v in values]
@@ -287,20 +301,13 @@ class _Converter:
 
 
 def _check_names(args):
-    """Validate names and conventions once, before any input is read."""
-    for name in (args.from_repr, args.to_repr):
-        if name not in rot_convert.REPRESENTATIONS:
-            raise _UsageError('unknown representation %r; accepted: %s'
-                              % (name, ', '.join(rot_convert.REPRESENTATIONS)))
-    for option, repr_name, value in (('--from-convention', args.from_repr, args.from_convention),
-                                     ('--to-convention', args.to_repr, args.to_convention)):
-        if value is None:
-            continue
-        rot_convert.parse_convention(value)  # raises ConversionError with the accepted spellings
-        if repr_name != 'euler':
-            raise _UsageError('%s applies only when the %s representation is euler, not %s'
-                              % (option, 'input' if option.startswith('--from') else 'output',
-                                 repr_name))
+    """Validate names and conventions once, before any input is read (as ~/convert does)."""
+    try:
+        check_request(args.from_repr, args.to_repr, args.from_convention, args.to_convention)
+    except RequestError as exc:
+        raise _UsageError(str(exc)) from None
+    args.input_degrees = args.input_degrees or args.degrees
+    args.output_degrees = args.output_degrees or args.degrees
 
 
 def _read_lines(stream):

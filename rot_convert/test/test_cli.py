@@ -222,7 +222,8 @@ def test_list_as_json():
     (['quaternion', 'euler', '0', '0', '0', '1', '--to-convention', 'xyZ'],
      "unknown Euler convention 'xyZ'"),
     (['quaternion', 'matrix', '0', '0', '0', '1', '--to-convention', 'rzyx'],
-     '--to-convention applies only when the output representation is euler'),
+     'to_convention (--to-convention) applies only when the output representation is euler, '
+     'not matrix'),
     (['euler', 'quaternion', '0', '0', '0', '--from-convention', 'nope'], 'nope'),
     (['euler'], 'FROM and TO are required'),
     ([], 'FROM and TO are required'),
@@ -359,3 +360,37 @@ def test_closed_stdout_stops_quietly_with_141(tmp_path):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+# -- input and output units apart (issue 24) ----------------------------------------------------
+
+@pytest.mark.parametrize('args, expected', [
+    # Hand-derived: yaw pi/2 rad is 90 degrees; a rotation of 90 degrees about z.
+    (['euler', 'euler', '0', '0', repr(math.pi / 2), '--output-degrees'], [0, 0, 90]),
+    (['euler', 'euler', '0', '0', '90', '--input-degrees'], [0, 0, math.pi / 2]),
+    (['euler', 'rotation_vector', '0', '0', '90', '--degrees'], [0, 0, 90]),
+    (['euler', 'rotation_vector', '0', '0', '90', '--input-degrees', '--output-degrees'],
+     [0, 0, 90]),
+    (['rotation_vector', 'axis_angle', '0', '0', repr(math.pi / 2), '--output-degrees'],
+     [0, 0, 1, 90]),
+    (['quaternion', 'euler', '0', '0', repr(S), repr(S), '--output-degrees'], [0, 0, 90]),
+    (['euler', 'quaternion', '0', '0', '90', '--input-degrees'], [0, 0, S, S]),
+])
+def test_input_and_output_units_are_separate(args, expected):
+    [row] = ok(*args, '--precision', '12')
+    assert row == pytest.approx(expected, abs=1e-9)
+
+
+def test_mixed_units_on_standard_input_match_one_at_a_time_and_json_names_both():
+    lines = ['0 0 %r' % (k * 0.7) for k in range(-4, 5)]
+    code, out, err = run('euler', 'rotation_vector', '--output-degrees', '--json',
+                         stdin='\n'.join(lines) + '\n')
+    assert (code, err) == (0, '')
+    records = [json.loads(line) for line in out.splitlines()]
+    assert all(r['degrees'] is True and r['input_degrees'] is False for r in records)
+    for line, record in zip(lines, records, strict=True):
+        yaw = float(line.split()[2])
+        [single] = ok('euler', 'rotation_vector', *line.split(), '--output-degrees',
+                      '--precision', '12')
+        assert single == pytest.approx(record['output'], abs=1e-9)
+        assert record['output'] == pytest.approx([0.0, 0.0, math.degrees(yaw)], abs=1e-9)

@@ -1,7 +1,8 @@
 """
 The node in continuous mode, and its ~/in/pose_cov input, on the wire: one real node process.
 
-Started as ``python -m rot_convert --ros-args -p continuous:=true -p degrees:=true``; the test
+Started as ``python -m rot_convert --ros-args -p continuous:=true -p input_degrees:=true -p
+output_degrees:=true``; the test
 publishes and subscribes over real DDS. Expected values are scipy's Rotation and hand-derived
 angles.
 """
@@ -28,7 +29,7 @@ TIMEOUT = 20.0
 def wire(start_module_node, module_ros):
     """Start the node process; return it with the test side's publishers and collectors."""
     process = start_module_node('-r', f'__ns:={NS}', '-p', 'continuous:=true',
-                                '-p', 'degrees:=true')
+                                '-p', 'input_degrees:=true', '-p', 'output_degrees:=true')
     ros = module_ros
     publishers = {
         'quaternion': ros.node.create_publisher(QuaternionStamped, f'{NODE}/in/quaternion', 10),

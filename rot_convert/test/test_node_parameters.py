@@ -79,7 +79,7 @@ def quaternion_in(module_ros, node):
 def restore_defaults(params):
     yield
     params.set_value('euler_convention', string_value('sxyz'))
-    params.set_value('degrees', bool_value(False))
+    params.set_value('output_degrees', bool_value(False))
 
 
 def euler_of(ros, publisher, received, rotation=ROTATION):
@@ -93,7 +93,7 @@ def euler_of(ros, publisher, received, rotation=ROTATION):
 
 
 def test_descriptors_describe_every_parameter_and_mark_inputs_outputs_read_only(params):
-    for name in ('euler_convention', 'degrees', 'inputs', 'outputs'):
+    for name in ('euler_convention', 'input_degrees', 'output_degrees', 'inputs', 'outputs'):
         descriptor = params.describe(name)
         assert descriptor.description, name
         assert descriptor.read_only is (name in ('inputs', 'outputs')), name
@@ -119,8 +119,9 @@ def test_valid_convention_applies_from_the_next_message(module_ros, params, quat
                                ROTATION.as_euler(scipy_seq), atol=1e-9)
 
 
-def test_degrees_applies_from_the_next_message(module_ros, params, quaternion_in, euler_out):
-    assert params.set_value('degrees', bool_value(True)).successful
+def test_output_degrees_applies_from_the_next_message(module_ros, params, quaternion_in,
+                                                     euler_out):
+    assert params.set_value('output_degrees', bool_value(True)).successful
     np.testing.assert_allclose(euler_of(module_ros, quaternion_in, euler_out),
                                ROTATION.as_euler('xyz', degrees=True), atol=1e-7)
 
@@ -129,7 +130,8 @@ def test_degrees_applies_from_the_next_message(module_ros, params, quaternion_in
     ('euler_convention', string_value('xyzzy'), 'accepted: sxyz'),
     ('euler_convention', string_value(''), 'accepted: sxyz'),
     ('euler_convention', bool_value(True), 'type'),
-    ('degrees', string_value('yes'), 'type'),
+    ('output_degrees', string_value('yes'), 'type'),
+    ('degrees', bool_value(True), 'set input_degrees and output_degrees instead'),
     ('inputs', ParameterValue(type=ParameterType.PARAMETER_STRING_ARRAY,
                               string_array_value=['pose']), 'read-only'),
     ('outputs', ParameterValue(type=ParameterType.PARAMETER_STRING_ARRAY,
@@ -164,7 +166,7 @@ def test_many_changes_while_messages_flow_each_output_matches_one_setting(
         convention, degrees = rng.choice(settings)
         future_a = params.set_client.call_async(SetParameters.Request(parameters=[
             Parameter(name='euler_convention', value=string_value(convention)),
-            Parameter(name='degrees', value=bool_value(degrees))]))
+            Parameter(name='output_degrees', value=bool_value(degrees))]))
         for _ in range(3):
             quaternion_in.publish(msg)
             module_ros.spin_for(0.01)

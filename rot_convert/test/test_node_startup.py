@@ -4,6 +4,7 @@ Start-up and shut-down of the converter node: parameters, params files, QoS over
 Each test starts its own node process with its own --ros-args.
 """
 
+import math
 import signal
 import textwrap
 
@@ -37,7 +38,10 @@ def convert_one(ros, in_topic, out_topic, msg_type=QuaternionStamped, timeout=15
 
 @pytest.mark.parametrize('args,words', [
     (('-p', 'euler_convention:=xyzzy'), ("'euler_convention'", "'xyzzy'", 'accepted', 'rzyx')),
-    (('-p', 'degrees:=maybe'), ("'degrees'", 'true or false')),
+    (('-p', 'input_degrees:=maybe'), ("'input_degrees'", 'true or false')),
+    (('-p', 'degrees:=true'), ("'degrees'", 'no longer exists',
+                               'set input_degrees and output_degrees instead')),
+    (('-p', 'degrees:=false'), ("'degrees'", 'no longer exists')),
     (('-p', 'inputs:=[pose, gyro]'), ("'inputs'", "'gyro'", 'accepted', 'transform')),
     (('-p', 'outputs:=[euler, matrix]'), ("'outputs'", "'matrix'", 'rotation_vector')),
     (('-p', 'inputs:=imu'), ("'inputs'", 'a list of names from')),
@@ -76,7 +80,7 @@ def test_shipped_params_file_starts_the_node_with_its_values(ros, start_node):
     node = start_node('--params-file', str(CONFIG), '-p', 'euler_convention:=rzyx')
     client = ros.node.create_client(GetParameters, '/rot_convert/get_parameters')
     ros.wait_for_service(client, node)
-    names = ['euler_convention', 'degrees', 'inputs', 'outputs']
+    names = ['euler_convention', 'input_degrees', 'inputs', 'outputs']
     response = ros.call(client, GetParameters.Request(names=names))
     assert response.values[0].string_value == 'rzyx'  # -p after the file wins
     assert response.values[1].bool_value is False
@@ -192,7 +196,8 @@ def test_clean_exit_on_signal(ros, start_node, sig, executor):
 
 
 def test_proper_euler_convention_in_degrees_on_the_topics(ros, start_node):
-    node = start_node('-p', 'euler_convention:=rzxz', '-p', 'degrees:=true')
+    node = start_node('-p', 'euler_convention:=rzxz', '-p', 'input_degrees:=true',
+                      '-p', 'output_degrees:=true')
     angles = [30.0, 60.0, -45.0]
     rotation = Rotation.from_euler('ZXZ', angles, degrees=True)
     outs = {name: ros.collect(t, f'/rot_convert/out/{name}') for name, t in (
@@ -221,3 +226,19 @@ def test_proper_euler_convention_in_degrees_on_the_topics(ros, start_node):
     np.testing.assert_allclose(vec(got['rodrigues']), rotvec / angle * np.tan(angle / 2),
                                atol=1e-12)  # dimensionless: degrees do not apply
     assert all(m.header.frame_id == 'zxz_frame' for m in got.values())
+
+
+def test_input_in_radians_output_in_degrees(ros, start_node):
+    """Issue 24: a REP 103 topic in radians shown in degrees (input_degrees false, the default)."""
+    node = start_node('-p', 'output_degrees:=true')
+    outs = {name: ros.collect(Vector3Stamped, f'/rot_convert/out/{name}')
+            for name in ('euler', 'rotation_vector')}
+    publisher = ros.node.create_publisher(Vector3Stamped, '/rot_convert/in/euler', 10)
+    msg = Vector3Stamped()
+    msg.vector.x, msg.vector.y, msg.vector.z = 0.0, 0.0, math.pi / 2  # yaw 90 degrees, radians
+    sec = stamp(msg, 'units')
+    assert ros.publish_until(
+        publisher, msg, lambda: all(with_stamp(r, sec) for r in outs.values())), node.output()
+    for name in outs:  # hand-derived: yaw 90 degrees; the rotation vector is 90 degrees about z
+        v = with_stamp(outs[name], sec)[0].vector
+        np.testing.assert_allclose([v.x, v.y, v.z], [0.0, 0.0, 90.0], atol=1e-9)

@@ -17,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import SetParameters, SetParametersAtomically
 from rclpy.qos import ReliabilityPolicy
 
 from rot_convert import convert, parse_convention
@@ -115,7 +115,8 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
     """
     count, rate = 240, 150.0
     node = _start_reliable_node(start_node, '-p', f'euler_convention:={convention}',
-                                '-p', f'degrees:={str(degrees).lower()}')
+                                '-p', f'input_degrees:={str(degrees).lower()}',
+                                '-p', f'output_degrees:={str(degrees).lower()}')
     outputs = _collect_outputs(ros)
     diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
     _wait_node_ready(ros, node)
@@ -268,8 +269,8 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
     """
     Change parameters 100 times while ~/in/quaternion and ~/in/euler flow at 250 Hz each.
 
-    SetParameters calls set euler_convention and degrees in turn, through the four settings of
-    SETTINGS_CYCLE.
+    SetParameters calls set euler_convention, and SetParametersAtomically calls input_degrees
+    and output_degrees together, in turn, through the four settings of SETTINGS_CYCLE.
 
     ~/in/quaternion carries one fixed rotation and ~/in/euler fixed numbers; each setting gives a
     different ~/out/euler for the first and a different ~/out/quaternion for the second, so every
@@ -283,7 +284,10 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
                            rm.reliable_qos(10000))
     _wait_node_ready(ros, node, ('euler', 'quaternion'))
     client = ros.node.create_client(SetParameters, f'{rm.NODE}/set_parameters')
+    atomic = ros.node.create_client(SetParametersAtomically,
+                                    f'{rm.NODE}/set_parameters_atomically')
     assert ros.spin_until(client.service_is_ready, 20.0)
+    assert ros.spin_until(atomic.service_is_ready, 20.0)
     rate, count = 250.0, 2500
     pub = start_process(child_command('publish', {
         'topics': ['quaternion', 'euler'], 'kind': 'params', 'count': count, 'rate': rate,
@@ -294,9 +298,14 @@ def test_parameters_changed_100_times_while_messages_flow(ros, start_node, start
     for k in range(100):
         nxt = (state + 1) % 4
         conv, deg = SETTINGS_CYCLE[nxt]
-        param = _param('euler_convention', conv) if k % 2 == 0 else _param('degrees', deg)
-        res = ros.call(client, SetParameters.Request(parameters=[param]))
-        assert res is not None and res.results[0].successful, res
+        if k % 2 == 0:
+            res = ros.call(client, SetParameters.Request(
+                parameters=[_param('euler_convention', conv)]))
+            assert res is not None and res.results[0].successful, res
+        else:
+            res = ros.call(atomic, SetParametersAtomically.Request(parameters=[
+                _param('input_degrees', deg), _param('output_degrees', deg)]))
+            assert res is not None and res.result.successful, res
         state = nxt
         ros.spin_for(0.03)  # a few messages per setting
     change_seconds = time.monotonic() - started

@@ -199,7 +199,7 @@ def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, co
     def yaw_of(yaw):
         rotation = Rotation.from_euler('z', yaw, degrees=True)
         outs = link.send(quaternion_msg(rotation, sec=next(sec)))
-        assert_same_rotation(outs, rotation, degrees=node.settings.degrees)
+        assert_same_rotation(outs, rotation, degrees=node.settings.output_degrees)
         return vec(outs['euler'])[2]
 
     def spin_to(yaw):
@@ -211,9 +211,9 @@ def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, co
     assert node.set_parameters([Parameter('euler_convention', value='xyz')])[0].successful
     assert yaw_of(270) == pytest.approx(-90.0, abs=1e-9)  # same convention spelled otherwise
     spin_to(270)
-    assert node.set_parameters([Parameter('degrees', value=False)])[0].successful
+    assert node.set_parameters([Parameter('output_degrees', value=False)])[0].successful
     assert yaw_of(270) == pytest.approx(-math.pi / 2, abs=1e-12)
-    assert node.set_parameters([Parameter('degrees', value=True)])[0].successful
+    assert node.set_parameters([Parameter('output_degrees', value=True)])[0].successful
     spin_to(270)
     assert node.set_parameters([Parameter('continuous', value=False)])[0].successful
     assert not node.settings.continuous

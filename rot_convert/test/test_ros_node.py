@@ -93,7 +93,7 @@ def test_a_good_message_reaches_every_output_with_its_header(ros, converter):
 
 
 def test_euler_input_in_degrees_and_a_rotating_convention(ros, converter):
-    node = converter(euler_convention='rzyx', degrees=True)
+    node = converter(euler_convention='rzyx', input_degrees=True)
     quaternions = ros.collect(QuaternionStamped, f'{NODE}/out/quaternion')
     msg = Vector3Stamped()
     msg.vector.x, msg.vector.y, msg.vector.z = 90.0, 0.0, 0.0  # yaw 90 degrees
@@ -189,8 +189,12 @@ def test_parameter_changes_swap_the_plan_or_are_refused_with_a_reason(converter)
     assert results[0].successful and node.settings.euler_convention == 'rzyx'
     results = node.set_parameters([Parameter('euler_convention', value='bogus')])
     assert not results[0].successful and 'bogus' in results[0].reason
-    results = node.set_parameters([Parameter('degrees', value=True)])
-    assert results[0].successful and node.settings.degrees is True
+    results = node.set_parameters([Parameter('output_degrees', value=True)])
+    assert results[0].successful and node.settings.output_degrees is True
+    assert node.settings.input_degrees is False
+    results = node.set_parameters([Parameter('degrees', value=True)])  # retired (issue 24)
+    assert not results[0].successful and 'input_degrees and output_degrees' in results[0].reason
+    assert node.settings.output_degrees is True
     assert node.settings.euler_convention == 'rzyx'
     results = node.set_parameters([Parameter('inputs', value=['pose'])])
     assert not results[0].successful
@@ -199,8 +203,10 @@ def test_parameter_changes_swap_the_plan_or_are_refused_with_a_reason(converter)
 def test_a_bad_start_up_value_is_a_startup_error_naming_it(converter):
     with pytest.raises(StartupError, match=r"'inputs': unknown name\(s\) 'gyro'; accepted: "):
         converter(inputs=['gyro'])
-    with pytest.raises(StartupError, match=r"parameter 'degrees' .*accepted: true or false"):
-        converter(degrees='yes')
+    with pytest.raises(StartupError, match=r"parameter 'input_degrees' .*accepted: true or "):
+        converter(input_degrees='yes')
+    with pytest.raises(StartupError, match=r"parameter 'degrees': no longer exists"):
+        converter(degrees=True)
 
 
 def test_remap_rules_that_match_nothing_are_named(converter, capfd):

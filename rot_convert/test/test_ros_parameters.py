@@ -24,13 +24,15 @@ ALL_OUT = ['quaternion', 'euler', 'rodrigues', 'rotation_vector', 'pose']
 
 
 def test_the_records_hold_the_documented_parameters():
-    assert [p.name for p in PARAMETERS] == ['euler_convention', 'degrees', 'continuous',
-                                            'inputs', 'outputs']
-    assert DEFAULTS == {'euler_convention': 'sxyz', 'degrees': False, 'continuous': False,
+    assert [p.name for p in PARAMETERS] == ['euler_convention', 'input_degrees',
+                                            'output_degrees', 'continuous', 'inputs', 'outputs']
+    assert DEFAULTS == {'euler_convention': 'sxyz', 'input_degrees': False,
+                        'output_degrees': False, 'continuous': False,
                         'inputs': ALL_IN, 'outputs': ALL_OUT}
     assert READ_ONLY == ('inputs', 'outputs')
-    assert [p.type_name for p in PARAMETERS] == ['string', 'bool', 'bool', 'string[]',
+    assert [p.type_name for p in PARAMETERS] == ['string', 'bool', 'bool', 'bool', 'string[]',
                                                  'string[]']
+    assert 'REP 103' in PARAMETER['input_degrees'].description
     d = PARAMETER['continuous'].descriptor()
     assert d.type == ParameterType.PARAMETER_BOOL and not d.read_only
     assert 'principal ranges' in d.description and d.additional_constraints == 'true or false'
@@ -42,9 +44,10 @@ def test_the_records_hold_the_documented_parameters():
 
 
 def test_settings_canonicalise_and_keep_order():
-    s = Settings.from_values({'euler_convention': 'rpy', 'degrees': True,
+    s = Settings.from_values({'euler_convention': 'rpy', 'input_degrees': True,
+                              'output_degrees': False,
                               'inputs': ['imu', 'pose', 'imu'], 'outputs': ['euler']})
-    assert s == Settings('sxyz', True, ('imu', 'pose'), ('euler',))
+    assert s == Settings('sxyz', True, False, ('imu', 'pose'), ('euler',))
     assert Settings.from_values(s.values()) == s
     assert Settings.from_values({**DEFAULTS, 'euler_convention': 'ZYX'}).euler_convention == \
         'rzyx'
@@ -55,8 +58,8 @@ def test_settings_canonicalise_and_keep_order():
     ('euler_convention', 'bogus', r"parameter 'euler_convention': .*bogus"),
     ('euler_convention', '', r'expected a non-empty string.*accepted: .*sxyz'),
     ('euler_convention', 3, r'expected a non-empty string, got 3'),
-    ('degrees', 'false', r"parameter 'degrees': expected true or false, got 'false'"),
-    ('degrees', 1, r'expected true or false, got 1'),
+    ('input_degrees', 'false', r"parameter 'input_degrees': expected true or false, got 'false'"),
+    ('output_degrees', 1, r'expected true or false, got 1'),
     ('continuous', 'true', r"parameter 'continuous': expected true or false, got 'true'"),
     ('inputs', ['gyro'], r"unknown name\(s\) 'gyro'; accepted: pose, quaternion"),
     ('inputs', 'imu', r"expected a list of strings, got 'imu'"),
@@ -70,21 +73,23 @@ def test_bad_values_are_refused_with_the_parameter_and_the_accepted_values(name,
 
 def test_run_time_changes_are_checked_like_start_up_values():
     check_change('euler_convention', 'szxz')
-    check_change('degrees', True)
+    check_change('input_degrees', True)
+    with pytest.raises(SettingsError, match="'degrees': no longer exists: .* set input_degrees"):
+        check_change('degrees', True)
     check_change('qos_overrides./x.subscription.depth', 5)  # not the node's: rclpy's business
     with pytest.raises(SettingsError, match="'inputs': read-only: restart the node"):
         check_change('inputs', ['pose'])
     with pytest.raises(SettingsError, match='expected true or false'):
-        check_change('degrees', 'yes')
+        check_change('output_degrees', 'yes')
     check_change('continuous', True)
     with pytest.raises(SettingsError, match="'continuous': expected true or false, got 1"):
         check_change('continuous', 1)
 
 
 def test_start_up_reason_names_the_parameter_and_what_it_accepts():
-    text = startup_reason('degrees', TypeError('wrong type: string'))
-    assert text == ("invalid start-up parameter 'degrees' (wrong type: string); accepted: true "
-                    'or false')
+    text = startup_reason('input_degrees', TypeError('wrong type: string'))
+    assert text == ("invalid start-up parameter 'input_degrees' (wrong type: string); accepted: "
+                    'true or false')
 
 
 @pytest.mark.parametrize('convention, scipy_seq', [('sxyz', 'xyz'), ('rzyx', 'ZYX'),
@@ -92,7 +97,7 @@ def test_start_up_reason_names_the_parameter_and_what_it_accepts():
 @pytest.mark.parametrize('degrees', [False, True])
 def test_the_plan_converts_with_its_settings(convention, scipy_seq, degrees):
     settings = Settings.from_values({**DEFAULTS, 'euler_convention': convention,
-                                     'degrees': degrees})
+                                     'input_degrees': degrees})
     plan = Plan.build(settings)
     angles = [0.3, 1.1, -0.4]
     shown = [math.degrees(a) for a in angles] if degrees else angles

@@ -40,6 +40,21 @@ class OutputStats:
         self.last_skip = None
 
 
+class RefusalStats:
+    """Refused run-time parameter changes: how many, and the latest reason (text)."""
+
+    __slots__ = ('refused', 'last_refusal')
+
+    def __init__(self):
+        self.refused = 0
+        self.last_refusal = ''
+
+    def count(self, reason):
+        """Count one refused change for `reason`."""
+        self.refused += 1
+        self.last_refusal = reason
+
+
 def _reason(exc):
     return '' if exc is None else str(exc) or repr(exc)
 
@@ -52,16 +67,19 @@ class Reporter:
     level WARN when messages were rejected or outputs skipped since the last report (the message
     says how many and the latest reason), OK otherwise. Keys: ``in/<name> received``,
     ``converted``, ``rejected`` and ``last rejection``; ``out/<name> published``, ``skipped``
-    and ``last skip`` (totals since start, reasons the latest); ``euler_convention``,
-    ``degrees``, ``continuous``.
+    and ``last skip`` (totals since start, reasons the latest); ``parameter changes refused``
+    and ``last refused change`` (a refused ``ros2 param set``: total since start, the latest
+    reason; a refusal since the last report also makes the level WARN); ``euler_convention``,
+    ``input_degrees``, ``output_degrees``, ``continuous``.
 
     """
 
-    def __init__(self, name, full_name, inputs, outputs):
+    def __init__(self, name, full_name, inputs, outputs, refusals=None):
         self._name = f'{name}: converter'
         self._full_name = full_name
         self._inputs = dict(inputs)
         self._outputs = dict(outputs)
+        self._refusals = RefusalStats() if refusals is None else refusals
         self._reported = {}  # stats object -> its rejected/skipped count at the last report
 
     def _new(self, stats, count):
@@ -94,13 +112,21 @@ class Reporter:
             if new:
                 new_skipped += new
                 latest.append(f'{s.topic}: {_reason(s.last_skip)}')
-        values += [KeyValue(key='euler_convention', value=settings.euler_convention),
-                   KeyValue(key='degrees', value=str(settings.degrees).lower()),
+        refusals = self._refusals
+        new_refused = self._new(refusals, refusals.refused)
+        if new_refused:
+            latest.append(f'parameter change refused: {refusals.last_refusal}')
+        values += [KeyValue(key='parameter changes refused', value=str(refusals.refused)),
+                   KeyValue(key='last refused change', value=refusals.last_refusal),
+                   KeyValue(key='euler_convention', value=settings.euler_convention),
+                   KeyValue(key='input_degrees', value=str(settings.input_degrees).lower()),
+                   KeyValue(key='output_degrees', value=str(settings.output_degrees).lower()),
                    KeyValue(key='continuous', value=str(settings.continuous).lower())]
         if latest:
             level = DiagnosticStatus.WARN
-            message = (f'{new_rejected} message(s) rejected, {new_skipped} output(s) skipped '
-                       f'in the last {PERIOD:g} s; latest: ' + '; '.join(latest))
+            message = (f'{new_rejected} message(s) rejected, {new_skipped} output(s) skipped'
+                       + (f', {new_refused} parameter change(s) refused' if new_refused else '')
+                       + f' in the last {PERIOD:g} s; latest: ' + '; '.join(latest))
         else:
             level, message = DiagnosticStatus.OK, 'converting'
         return DiagnosticStatus(level=level, name=self._name, hardware_id=self._full_name,

@@ -3,13 +3,18 @@ rot-convert echo: print the orientations of a live ROS topic in the form you thi
 
 Usage::
 
-    rot-convert echo TOPIC [--to REPR] [--to-convention C] [--degrees] [--once | --count N]
-                     [--json] [--field PATH] [--timeout S] [--precision N] [--rate HZ]
-                     [--from euler|rodrigues|rotation_vector] [--from-convention C]
-                     [--continuous]
+    rot-convert echo TOPIC [--to REPR] [--to-convention C] [--degrees | --output-degrees]
+                     [--once | --count N] [--json] [--field PATH] [--timeout S]
+                     [--precision N] [--rate HZ] [--from euler|rodrigues|rotation_vector]
+                     [--from-convention C] [--input-degrees] [--continuous]
 
 also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to euler in ``sxyz``
-(roll, pitch, yaw), radians unless ``--degrees``.
+(roll, pitch, yaw), radians unless ``--output-degrees`` (or ``--degrees``).
+
+- Units: ``--output-degrees`` prints angles in degrees; ``--input-degrees`` reads a ``--from
+  euler`` / ``--from rotation_vector`` vector as degrees (REP 103 topics are radians, the
+  default); ``--degrees`` is short for both, what it always meant. An orientation read from a
+  quaternion has no unit, so ``--input-degrees`` without such a ``--from`` is refused.
 
 - The topic's type comes from the ROS graph (waited for up to ``--timeout`` seconds). Every
   geometry_msgs/msg/Quaternion in the message is an orientation (found by
@@ -49,6 +54,7 @@ import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
 from rot_convert.cli import StopFlag
+from rot_convert.request import convert_units
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -107,7 +113,13 @@ def _parser():
     parser.add_argument('--to-convention', metavar='C', default=None,
                         help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
     parser.add_argument('--degrees', action='store_true',
-                        help='angles in degrees, in (--from) and out (default radians)')
+                        help='short for --input-degrees --output-degrees (the input part only '
+                             'applies with --from euler or rotation_vector)')
+    parser.add_argument('--output-degrees', action='store_true',
+                        help='print angles in degrees (default radians)')
+    parser.add_argument('--input-degrees', action='store_true',
+                        help='with --from euler or rotation_vector: the vector is in degrees '
+                             '(default radians, REP 103)')
     count = parser.add_mutually_exclusive_group()
     count.add_argument('--once', action='store_const', const=1, dest='count',
                        help='print one message, then exit 0')
@@ -188,11 +200,16 @@ def _check_options(args):
         rot_convert.parse_convention(args.from_convention)
         if args.from_repr != 'euler':
             raise EchoError('--from-convention applies only with --from euler')
+    if args.input_degrees and args.from_repr not in ('euler', 'rotation_vector'):
+        raise EchoError('--input-degrees applies only with --from euler or --from '
+                        'rotation_vector (a quaternion or Gibbs vector has no unit)')
+    args.input_degrees = args.input_degrees or args.degrees
+    args.output_degrees = args.output_degrees or args.degrees
 
 
 def output_description(args):
     """Return what the values are, for the summary on stderr (e.g. 'euler sxyz ... degrees')."""
-    unit = 'degrees' if args.degrees else 'radians'
+    unit = 'degrees' if args.output_degrees else 'radians'
     if args.to == 'euler':
         conv = rot_convert.parse_convention(args.to_convention)
         axes = conv.name[1:]
@@ -325,7 +342,7 @@ class Formatter:
                               if args.to == 'euler' else None)
         self.from_convention = args.from_convention
         self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
-        self.continuity = Continuity(args.to, self.to_convention, args.degrees) \
+        self.continuity = Continuity(args.to, self.to_convention, args.output_degrees) \
             if args.continuous else None
 
     def convert_items(self, items, from_repr, header=None):
@@ -343,10 +360,11 @@ class Formatter:
             result = lock = None
             if problem is None:
                 try:
-                    result = rot_convert.convert(list(values), from_repr, args.to,
-                                                 from_convention=self.from_convention,
-                                                 to_convention=self.to_convention,
-                                                 degrees=args.degrees)
+                    result = convert_units(list(values), from_repr, args.to,
+                                           from_convention=self.from_convention,
+                                           to_convention=self.to_convention,
+                                           input_degrees=args.input_degrees,
+                                           output_degrees=args.output_degrees)
                 except rot_convert.ConversionError as error:
                     problem = str(error)
                 else:
@@ -354,7 +372,7 @@ class Formatter:
                         result = continuity.step(label, result)
                     if self.to_convention is not None:
                         lock = rot_convert.is_gimbal_lock(result, self.to_convention,
-                                                          degrees=args.degrees)
+                                                          degrees=args.output_degrees)
             rows.append((label, result, problem, lock))
         return rows
 
@@ -385,7 +403,10 @@ class Formatter:
         record['to'] = args.to
         if self.to_convention is not None:
             record['to_convention'] = self.to_convention
-        record['degrees'] = args.degrees
+        record['degrees'] = args.output_degrees  # the unit of 'values'
+        if args.from_repr in ('euler', 'rotation_vector') \
+                and args.input_degrees != args.output_degrees:
+            record['input_degrees'] = args.input_degrees
         if self.continuity is not None:
             record['continuous'] = True
         orientations = []

@@ -27,13 +27,16 @@ from rclpy.node import Node
 
 from rot_convert import ConversionError
 from rot_convert.ros import qos, remaps
-from rot_convert.ros.diagnostics import InputStats, OutputStats, PERIOD, Reporter
+from rot_convert.ros.diagnostics import InputStats, OutputStats, PERIOD, RefusalStats, Reporter
 from rot_convert.ros.lifecycle import run, StartupError
 from rot_convert.ros.messages import MessageError, QUATERNION_NORM_TOLERANCE
 from rot_convert.ros.parameters import (
     check_change,
+    check_retired,
     DEFAULTS,
     PARAMETERS,
+    RETIRED,
+    retired_descriptor,
     RUNTIME,
     Settings,
     SettingsError,
@@ -51,35 +54,60 @@ NODE_NAME = 'rot_convert'
 WARN_PERIOD = 1.0
 
 
-class ConverterNode(Node):
-    """Converts rotations between representations on topics and through the ~/convert service."""
+class Converter:
+    """
+    The converter's behaviour, shared by ConverterNode and the managed (lifecycle) variant.
 
-    def __init__(self, **kwargs):
-        super().__init__(NODE_NAME, **kwargs)
-        try:
-            settings = self._declare_parameters()
-            self._setup(settings)
-        except Exception:
-            self.destroy_node()
-            raise
+    Mixed into an rclpy Node class: parameters (declared once, validated by
+    :mod:`~rot_convert.ros.parameters`), the entities of one set of settings (publishers,
+    service, subscriptions, the diagnostics timer; :meth:`_create_entities` /
+    :meth:`_release_entities`), the message callbacks, the service and ``/diagnostics``.
+
+    """
+
+    def _subscription_callback(self, name):
+        """Return the callback of input `name`'s subscription (the managed variant gates it)."""
+        return self.make_callback(name)
+
+    def _create_output_publisher(self, msg_type, topic, qos_profile, **kwargs):
+        """Create an output publisher (the managed variant makes lifecycle publishers)."""
+        return self.create_publisher(msg_type, topic, qos_profile, **kwargs)
 
     # -- start-up -------------------------------------------------------------------------------
 
     def _declare_parameters(self):
-        """Declare the parameters with descriptors; return validated settings or StartupError."""
-        values = {}
+        """Declare the parameters with descriptors (and the retired ones, to name them)."""
+        self._plan = None
+        self._refusals = RefusalStats()
+        self._entities = []
+        for name in RETIRED:
+            self.declare_parameter(name, None, retired_descriptor(name))
         for parameter in PARAMETERS:
             try:
-                values[parameter.name] = self.declare_parameter(
-                    parameter.name, parameter.default, parameter.descriptor()).value
+                self.declare_parameter(parameter.name, parameter.default, parameter.descriptor())
             except ParameterException as exc:
                 raise StartupError(startup_reason(parameter.name, exc)) from None
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_set_parameters)
+
+    def _read_settings(self):
+        """Return the validated settings of the parameters as they are now, or StartupError."""
         try:
-            return Settings.from_values(values)
+            check_retired({name: self.get_parameter(name).value for name in RETIRED})
+            return Settings.from_values(
+                {name: self.get_parameter(name).value for name in DEFAULTS})
         except SettingsError as exc:
             raise StartupError(f'invalid start-up {exc}') from None
 
-    def _setup(self, settings):
+    def _create_entities(self, settings):
+        """Create everything `settings` asks for; StartupError (nothing left behind) if bad."""
+        try:
+            self._create_all(settings)
+        except Exception:
+            self._release_entities()
+            raise
+
+    def _create_all(self, settings):
         logger = self.get_logger()
         self._service_logger = logger.get_child('convert')
         self._input_stats = {}
@@ -90,13 +118,16 @@ class ConverterNode(Node):
             self._input_stats[name] = InputStats(self.resolve_topic_name(INPUT[name].relative))
             self._input_warn[name] = Throttle(child, WARN_PERIOD)
             self._norm_warn[name] = Throttle(child, WARN_PERIOD)
+        keep = self._entities.append
 
         # Publishers first, subscriptions last: no message arrives before it can be answered.
         self._diagnostics = self.create_publisher(DiagnosticArray, DIAGNOSTICS, qos.QUEUE_DEPTH)
+        keep(self._diagnostics)
         outputs = []
         for name in settings.outputs:
             topic = OUTPUT[name]
             publisher = self._create('publisher', topic)
+            keep(publisher)
             resolved = publisher.topic_name
             outputs.append(Output(name, resolved, publisher, topic.msg_type(), topic.adapter,
                                   OutputStats(resolved),
@@ -105,27 +136,45 @@ class ConverterNode(Node):
         self._plan = Plan.build(settings, self._outputs)
         self._reporter = Reporter(self.get_name(), self.get_fully_qualified_name(),
                                   self._input_stats,
-                                  {o.name: o.stats for o in self._outputs})
-        self.create_service(ConvertRotation, SERVICE, self._on_convert)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._after_set_parameters)
-        self._subscriptions_by_input = {
-            name: self._create('subscription', INPUT[name], self.make_callback(name))
-            for name in settings.inputs}
-        self.create_timer(PERIOD, self._publish_diagnostics)
+                                  {o.name: o.stats for o in self._outputs}, self._refusals)
+        keep(self.create_service(ConvertRotation, SERVICE, self._on_convert))
+        self._subscriptions_by_input = {}
+        for name in settings.inputs:
+            subscription = self._create('subscription', INPUT[name],
+                                        self._subscription_callback(name))
+            keep(subscription)
+            self._subscriptions_by_input[name] = subscription
+        keep(self.create_timer(PERIOD, self._publish_diagnostics))
         logger.info(
             f'converting {", ".join(settings.inputs) or "no inputs"} -> '
             f'{", ".join(settings.outputs) or "no outputs"} '
-            f'(euler_convention {settings.euler_convention}, degrees {settings.degrees}, '
+            f'(euler_convention {settings.euler_convention}, {settings.units()}, '
             f'continuous {settings.continuous}); '
             f'service {self.resolve_service_name(SERVICE)}')
+
+    def _release_entities(self):
+        """Destroy every entity :meth:`_create_entities` made (newest first); forget the plan."""
+        entities, self._entities = self._entities, []
+        for entity in reversed(entities):
+            kind = type(entity).__name__.lower()
+            if 'timer' in kind:
+                self.destroy_timer(entity)
+            elif 'service' in kind:
+                self.destroy_service(entity)
+            elif 'subscription' in kind:
+                self.destroy_subscription(entity)
+            else:
+                self.destroy_publisher(entity)
+        self._plan = None
+        self._subscriptions_by_input = {}
 
     def _create(self, kind, topic, callback=None):
         """Create the publisher or subscription of a Topic; StartupError on a bad QoS override."""
         try:
             if kind == 'publisher':
-                return self.create_publisher(topic.msg_type, topic.relative, qos.publisher_qos(),
-                                             qos_overriding_options=qos.overriding_options())
+                return self._create_output_publisher(
+                    topic.msg_type, topic.relative, qos.publisher_qos(),
+                    qos_overriding_options=qos.overriding_options())
             return self.create_subscription(topic.msg_type, topic.relative, callback,
                                             qos.subscription_qos(),
                                             qos_overriding_options=qos.overriding_options())
@@ -219,9 +268,35 @@ class ConverterNode(Node):
                 return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
 
+    def set_parameters(self, parameter_list):
+        """Set parameters as rclpy does; log and count each change refused (with its reason)."""
+        results = super().set_parameters(parameter_list)
+        for parameter, result in zip(parameter_list, results, strict=True):
+            if not result.successful:
+                self._refused([parameter], result.reason)
+        return results
+
+    def set_parameters_atomically(self, parameter_list):
+        """Set parameters as rclpy does (``ros2 param set`` comes here); log and count refusals."""
+        try:
+            result = super().set_parameters_atomically(parameter_list)
+        except ParameterException as exc:  # e.g. not declared: the parameter service answers it
+            self._refused(parameter_list, str(exc))
+            raise
+        if not result.successful:
+            self._refused(parameter_list, result.reason)
+        return result
+
+    def _refused(self, parameters, reason):
+        """Warn about a refused parameter change and count it for /diagnostics."""
+        names = ', '.join(p.name for p in parameters)
+        text = f'{names} = {", ".join(repr(p.value) for p in parameters)}: {reason}'
+        self._refusals.count(text)
+        self.get_logger().warning(f'parameter change refused, {text}')
+
     def _after_set_parameters(self, parameters):
         """Swap in a new plan built from the parameters as they now are."""
-        if not any(p.name in RUNTIME for p in parameters):
+        if self._plan is None or not any(p.name in RUNTIME for p in parameters):
             return
         try:
             settings = Settings.from_values(
@@ -231,12 +306,12 @@ class ConverterNode(Node):
             return
         self._plan = Plan.build(settings, self._outputs)
         self.get_logger().info(f'euler_convention {settings.euler_convention}, '
-                               f'degrees {settings.degrees}, continuous {settings.continuous}')
+                               f'{settings.units()}, continuous {settings.continuous}')
 
     @property
     def settings(self):
-        """Return the settings in effect."""
-        return self._plan.settings
+        """Return the settings in effect (None while the managed variant is not configured)."""
+        return None if self._plan is None else self._plan.settings
 
     # -- the service and diagnostics ------------------------------------------------------------
 
@@ -250,6 +325,19 @@ class ConverterNode(Node):
 
     def _publish_diagnostics(self):
         self._diagnostics.publish(self.diagnostics())
+
+
+class ConverterNode(Converter, Node):
+    """Converts rotations between representations on topics and through the ~/convert service."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        try:
+            self._declare_parameters()
+            self._create_entities(self._read_settings())
+        except Exception:
+            self.destroy_node()
+            raise
 
 
 def main(args=None, *, executor=None):

@@ -81,9 +81,13 @@ PARAMETERS = (
         'is ROS roll, pitch, yaw (REP 103).',
         f'one of: {accepted_conventions()}'),
     Parameter(
-        'degrees', ParameterType.PARAMETER_BOOL, False, False,
-        'Angles of ~/in/euler, ~/out/euler, ~/in/rotation_vector and ~/out/rotation_vector in '
-        'degrees instead of radians.',
+        'input_degrees', ParameterType.PARAMETER_BOOL, False, False,
+        'Angles of ~/in/euler and ~/in/rotation_vector in degrees instead of radians (REP 103: '
+        'radians).',
+        'true or false'),
+    Parameter(
+        'output_degrees', ParameterType.PARAMETER_BOOL, False, False,
+        'Angles of ~/out/euler and ~/out/rotation_vector in degrees instead of radians.',
         'true or false'),
     Parameter(
         'continuous', ParameterType.PARAMETER_BOOL, False, False,
@@ -91,7 +95,7 @@ PARAMETERS = (
         'continuous with the previous output of the same input topic (no sign flips, no jumps '
         'at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts '
         'per input topic when the frame_id changes or the stamp goes backwards, and on any '
-        'change of euler_convention, degrees or continuous.',
+        'change of euler_convention, input_degrees, output_degrees or continuous.',
         'true or false'),
     Parameter(
         'inputs', ParameterType.PARAMETER_STRING_ARRAY, list(INPUT_NAMES), True,
@@ -114,6 +118,15 @@ READ_ONLY = tuple(p.name for p in PARAMETERS if p.read_only)
 
 #: Parameters a run-time change of which rebuilds the conversion plan.
 RUNTIME = tuple(p.name for p in PARAMETERS if not p.read_only)
+
+#: Retired parameter -> why, and what to set instead. Each is still declared (no type, no
+#: default), so that giving it at start-up stops the node with this reason (exit 2) and setting
+#: it at run time is refused with it: rclpy would otherwise ignore an undeclared start-up value
+#: without a word, and the old meaning must never change silently.
+RETIRED = {
+    'degrees': 'no longer exists: it set the input and the output angle units together; set '
+               'input_degrees and output_degrees instead (both true is what degrees:=true did)',
+}
 
 
 class SettingsError(ValueError):
@@ -171,10 +184,25 @@ def check_change(name, value):
     """
     if name == 'euler_convention':
         check_convention(value)
-    elif name in ('degrees', 'continuous'):
+    elif name in ('input_degrees', 'output_degrees', 'continuous'):
         check_bool(name, value)
+    elif name in RETIRED:
+        raise SettingsError(name, RETIRED[name])
     elif name in READ_ONLY:
         raise SettingsError(name, 'read-only: restart the node to change it')
+
+
+def check_retired(values):
+    """Raise SettingsError if a retired parameter was given (`values`: name -> value or None)."""
+    for name, reason in RETIRED.items():
+        if values.get(name) is not None:
+            raise SettingsError(name, reason)
+
+
+def retired_descriptor(name):
+    """Return the ParameterDescriptor of retired parameter `name` (any type, says why)."""
+    return ParameterDescriptor(description=f'Retired: {name} {RETIRED[name]}.',
+                               dynamic_typing=True, additional_constraints='do not set')
 
 
 def startup_reason(name, exc):
@@ -194,8 +222,9 @@ class Settings:
     euler_convention : str
         Canonical name of the Euler convention (``'sxyz'``, ``'rzyx'``, ...), as the core
         accepts it without further parsing.
-    degrees : bool
-        Euler angles and rotation-vector magnitudes in degrees (topics and service default).
+    input_degrees, output_degrees : bool
+        Euler angles and rotation-vector magnitudes of the input topics, and of the output
+        topics, in degrees (False: radians, REP 103).
     inputs, outputs : tuple of str
         Enabled topic names.
     continuous : bool
@@ -205,17 +234,24 @@ class Settings:
     """
 
     euler_convention: str
-    degrees: bool
+    input_degrees: bool
+    output_degrees: bool
     inputs: tuple
     outputs: tuple
     continuous: bool = False
+
+    def units(self):
+        """Return the units in words, as the node logs them: 'input radians, output degrees'."""
+        return (f'input {"degrees" if self.input_degrees else "radians"}, '
+                f'output {"degrees" if self.output_degrees else "radians"}')
 
     @classmethod
     def from_values(cls, values):
         """Build settings from a mapping of parameter name -> value (``continuous`` optional)."""
         return cls(
             euler_convention=check_convention(values['euler_convention']),
-            degrees=check_bool('degrees', values['degrees']),
+            input_degrees=check_bool('input_degrees', values['input_degrees']),
+            output_degrees=check_bool('output_degrees', values['output_degrees']),
             inputs=check_names('inputs', values['inputs'], INPUT_NAMES),
             outputs=check_names('outputs', values['outputs'], OUTPUT_NAMES),
             continuous=check_bool('continuous', values.get('continuous', False)),
@@ -223,6 +259,7 @@ class Settings:
 
     def values(self):
         """Return the settings as a parameter name -> value dict."""
-        return {'euler_convention': self.euler_convention, 'degrees': self.degrees,
+        return {'euler_convention': self.euler_convention,
+                'input_degrees': self.input_degrees, 'output_degrees': self.output_degrees,
                 'continuous': self.continuous, 'inputs': list(self.inputs),
                 'outputs': list(self.outputs)}

@@ -8,9 +8,10 @@ over the settings, so nothing is parsed per message.
 With ``continuous`` set, each input topic has its own :class:`Stream`: its own output rows, in
 which the quaternion, Euler and rotation-vector conversions go through one
 :class:`rot_convert.ContinuityState` each. A new plan (any change of ``euler_convention``,
-``degrees`` or ``continuous``) starts every stream afresh. ``~/out/rodrigues`` is unique for a
-rotation, and ``~/out/pose`` keeps the canonical orientation (w >= 0): a pose is compared,
-displayed and composed by its consumers, for which q and -q are the same pose.
+``input_degrees``, ``output_degrees`` or ``continuous``) starts every stream afresh.
+``~/out/rodrigues`` is unique for a rotation, and ``~/out/pose`` keeps the canonical orientation
+(w >= 0): a pose is compared, displayed and composed by its consumers, for which q and -q are the
+same pose.
 
 """
 
@@ -107,7 +108,7 @@ class Stream:
 
     def __init__(self, rows, settings):
         """Build the states and plain-tuple rows of `rows` (OutputRow) under `settings`."""
-        conv, deg = settings.euler_convention, settings.degrees
+        conv, deg = settings.euler_convention, settings.output_degrees
         self.states = {}
         loop = []
         for row in rows:
@@ -168,10 +169,12 @@ class Plan:
     @classmethod
     def build(cls, settings, outputs=()):
         """Build the plan of `settings` for the given :class:`Output` records."""
-        conv, deg = settings.euler_convention, settings.degrees
-        inputs = {name: to_q(INPUT[name].representation, conv, deg) for name in settings.inputs}
+        conv = settings.euler_convention
+        deg_in, deg_out = settings.input_degrees, settings.output_degrees
+        inputs = {name: to_q(INPUT[name].representation, conv, deg_in)
+                  for name in settings.inputs}
         rows = tuple(
-            OutputRow(from_q(OUTPUT[o.name].representation, conv, deg), o.write, o.message,
+            OutputRow(from_q(OUTPUT[o.name].representation, conv, deg_out), o.write, o.message,
                       o.publisher, o)
             for o in outputs)
         streams = {name: Stream(rows, settings) for name in inputs} if settings.continuous else {}

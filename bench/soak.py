@@ -1,0 +1,334 @@
+"""
+Soak (issue 24): 10 minutes at 80 % of the loss-free rate measured in the same run, five outputs.
+
+Not part of any test run: ``python bench/soak.py [--minutes 10] [--fraction 0.8] [--json F]``
+(``--minutes 0.5`` for a quick look). It uses bench/rosbench.py's driver and rate search:
+
+1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, queues 10 000
+   deep) is started and its highest loss-free rate is searched as rosbench does (2 s windows,
+   0.25 s grace, steps of 1.5x, then bisections).
+2. PoseStamped messages go to ~/in/pose at `fraction` of that rate for `minutes`; the driver
+   counts every output topic per message and times each message from its publication to its
+   ~/out/pose (the node's last output of a message): latency p50 / p99. The node's RSS and CPU
+   are sampled from /proc every second.
+3. From before the rate search to the end, 8 client processes each call the node's ~/convert
+   and a bare rclpy service (bench/bare_service.py) in turn, each `--call-rate` times a second,
+   waiting up to 3 s per call and not re-sending; their counts start afresh with the soak
+   (SIGUSR1), so the answered fractions of both services, reported side by side, are those of
+   the same 10 minutes under the same load (unanswered calls under load are the DDS service
+   stack's, ros2/rmw#372). The loss-free rate is thus measured with the service load on.
+
+Required (the verdict in the report): zero messages lost on every output, no process crashed
+(the node, the bare service and every client exit 0 on SIGINT, no traceback), node RSS growth
+under 1 MB from the end of the warm-up (the first minute, or a tenth of a shorter run) to the end.
+"""
+
+import argparse
+import array
+import datetime
+import json
+import os
+import pathlib
+import signal
+import statistics
+import sys
+import threading
+import time
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / 'rot_convert'))  # the source tree, ahead of an installed one
+sys.path.insert(0, str(HERE))
+
+NODE_SERVICE = '/rot_convert/convert'
+BARE_SERVICE = '/bench/bare/convert'
+CLIENTS = 8
+CALL_TIMEOUT = 3.0
+SOAK_DEPTH = 10000
+RSS_LIMIT_MB = 1.0
+
+
+# -- the client child: python bench/soak.py client RATE SERVICE... -------------------------------
+
+def run_client(rate, services):
+    """
+    Call each of `services` in turn, each at `rate` calls per second, until SIGINT.
+
+    Each call waits up to CALL_TIMEOUT s and is not re-sent. SIGUSR1 starts the counts afresh
+    (the soak window begins); SIGINT ends the loop and prints one RESULT line per service.
+    """
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    from rot_convert.testing import processes
+    from rot_convert_interfaces.srv import ConvertRotation
+
+    flags = {'stop': False, 'reset': False}
+    signal.signal(signal.SIGINT, lambda *_: flags.update(stop=True))
+    signal.signal(signal.SIGUSR1, lambda *_: flags.update(reset=True))
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('soak_client_%d' % os.getpid())
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    clients = [node.create_client(ConvertRotation, name) for name in services]
+    ready = all(processes.spin_until(executor, c.service_is_ready, 30.0, step=0.02)
+                for c in clients)
+    print('READY' if ready else 'NOT READY', flush=True)
+    request = ConvertRotation.Request(from_representation='euler', values=[0.1, 0.2, 0.3],
+                                      to_representation='quaternion')
+
+    def fresh():
+        return [{'sent': 0, 'answered': 0, 'failed_answers': 0, 'latencies': []}
+                for _ in services]
+
+    counts = fresh()
+    rounds = 0
+    start = time.monotonic()
+    while not flags['stop']:
+        if flags['reset']:
+            flags['reset'] = False
+            counts, rounds, start = fresh(), 0, time.monotonic()
+        due = start + rounds / rate
+        if due > time.monotonic():
+            time.sleep(due - time.monotonic())
+        rounds += 1
+        for client, count in zip(clients, counts, strict=True):
+            t0 = time.perf_counter()
+            future = client.call_async(request)
+            count['sent'] += 1
+            if processes.spin_until(executor, future.done, CALL_TIMEOUT, step=0.01):
+                count['latencies'].append(time.perf_counter() - t0)
+                count['answered'] += 1
+                count['failed_answers'] += not future.result().success
+            else:
+                client.remove_pending_request(future)
+    result = {}
+    for name, count in zip(services, counts, strict=True):
+        latencies = count.pop('latencies')
+        count['latency_median_ms'] = statistics.median(latencies) * 1e3 if latencies else None
+        count['latency_max_ms'] = max(latencies) * 1e3 if latencies else None
+        result[name] = count
+    print(processes.RESULT_PREFIX + json.dumps(result), flush=True)
+    executor.shutdown(timeout_sec=2.0)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+# -- the soak -------------------------------------------------------------------------------------
+
+def _percentile(sorted_values, fraction):
+    last = len(sorted_values) - 1
+    return sorted_values[min(last, int(round(fraction * last)))]
+
+
+def _crash_free(child, code):
+    return code == 0 and 'Traceback' not in child.output()
+
+
+def start_node(rosbench):
+    """Start the node: all five outputs, ~/in/pose reliable, every queue SOAK_DEPTH deep."""
+    from rot_convert.testing import processes
+
+    over = 'qos_overrides.%spose.subscription.' % rosbench.NODE_IN
+    args = ['-p', over + 'reliability:=reliable', '-p', over + 'depth:=%d' % SOAK_DEPTH]
+    for name in rosbench.ALL_OUTPUTS:
+        args += ['-p', 'qos_overrides.%s%s.publisher.depth:=%d'
+                 % (rosbench.NODE_OUT, name, SOAK_DEPTH)]
+    return processes.ChildProcess(processes.node_command(*args), rosbench.child_env('events'))
+
+
+def soak(driver, node, seconds, rate, log):
+    """Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU)."""
+    total = int(rate * seconds)
+    node.new_phase()
+    sent_at = array.array('d', bytes(8 * total))
+    latencies = array.array('d')
+    last = len(node.topics_out) - 1  # ~/out/pose: the node publishes it last
+    clock = time.perf_counter
+
+    def on_reply(index, seq):
+        if index == last and seq < total:
+            latencies.append(clock() - sent_at[seq])
+
+    sent = [0]
+
+    def sender():
+        start = clock()
+        while sent[0] < total:
+            due = min(total, int((clock() - start) * rate) + 1)
+            while sent[0] < due:
+                sent_at[sent[0]] = clock()
+                node.send(sent[0])
+                sent[0] += 1
+            time.sleep(0.0005)
+        sent.append(clock() - start)
+
+    warm_up = min(60.0, seconds / 10)
+    samples = []  # (seconds, node RSS MB, node CPU s)
+    node.on_reply = on_reply
+    thread = threading.Thread(target=sender, daemon=True)
+    t0 = time.monotonic()
+    cpu0 = node.child.cpu_seconds()
+    thread.start()
+    next_note = 30.0
+    try:
+        while thread.is_alive():
+            driver.spin_until(lambda: not thread.is_alive(), 1.0)
+            t = time.monotonic() - t0
+            samples.append((t, node.child.rss_mb(), node.child.cpu_seconds() - cpu0))
+            if t >= next_note:
+                log('  %4.0f s: sent %d, out/pose %d, node RSS %.2f MB'
+                    % (t, sent[0], node.counts[last], samples[-1][1]))
+                next_note += 30.0
+        thread.join()
+        elapsed = sent[1]
+        driver.spin_until(lambda: min(node.counts) >= total, 30.0)  # the last in flight
+        lag = time.monotonic() - t0 - elapsed
+        driver.spin_until(lambda: False, 0.5)  # duplicates, if any, would come now
+    finally:
+        node.on_reply = None
+    counts = dict(zip(node.topics_out, node.counts, strict=True))
+    node.new_phase()
+    after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
+    lat_ms = sorted(x * 1e3 for x in latencies)
+    return {
+        'rate_hz': rate, 'seconds': seconds, 'sent': total,
+        'send_rate_held_hz': total / elapsed, 'received': counts,
+        'lost': {topic: total - n for topic, n in counts.items()},
+        'latency_p50_ms': _percentile(lat_ms, 0.5) if lat_ms else None,
+        'latency_p99_ms': _percentile(lat_ms, 0.99) if lat_ms else None,
+        'latency_max_ms': lat_ms[-1] if lat_ms else None,
+        'latency_samples': len(lat_ms),
+        'last_output_after_last_input_s': round(lag, 2),
+        'warm_up_s': warm_up,
+        'node_rss_start_mb': samples[0][1], 'node_rss_after_warm_up_mb': after_warm_up,
+        'node_rss_end_mb': samples[-1][1], 'node_rss_max_mb': max(s[1] for s in samples),
+        'node_rss_growth_after_warm_up_mb': samples[-1][1] - after_warm_up,
+        'node_cpu_percent_mean': 100.0 * samples[-1][2] / samples[-1][0],
+    }
+
+
+def start_clients(rate, processes):
+    """Start the CLIENTS client processes, each calling the node's and the bare service."""
+    cmd = [sys.executable, str(pathlib.Path(__file__).resolve()), 'client', str(rate),
+           NODE_SERVICE, BARE_SERVICE]
+    return [processes.ChildProcess(cmd, processes.process_env()) for _ in range(CLIENTS)]
+
+
+def client_figures(clients):
+    """Stop the clients; return per service the answered fraction, and the crashed clients."""
+    results, crashed = [], 0
+    for child in clients:
+        code, _ = child.stop(signal.SIGINT, timeout=CALL_TIMEOUT * 2 + 10.0)
+        result = child.result()
+        if result is None or not _crash_free(child, code):
+            crashed += 1
+        else:
+            results.append(result)
+    out = {'clients': len(clients), 'clients_crashed': crashed}
+    for label, name in (('node', NODE_SERVICE), ('bare', BARE_SERVICE)):
+        rows = [r[name] for r in results]
+        sent = sum(r['sent'] for r in rows)
+        answered = sum(r['answered'] for r in rows)
+        out[label] = {
+            'service': name, 'calls_sent': sent, 'calls_answered': answered,
+            'answered_fraction': answered / sent if sent else None,
+            'failed_answers': sum(r['failed_answers'] for r in rows),
+            'latency_median_ms_per_client': [r['latency_median_ms'] for r in rows],
+            'latency_max_ms': max((r['latency_max_ms'] or 0.0) for r in rows) if rows else None}
+    return out
+
+
+def run(minutes, fraction, call_rate, log):
+    import rosbench
+    from rot_convert.testing import processes
+
+    rosbench.DEPTH = SOAK_DEPTH  # the driver's queues as deep as the node's
+    out = {'date': datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds'),
+           'minutes': minutes, 'fraction': fraction, 'clients_per_service': CLIENTS,
+           'calls_per_second_per_client': call_rate, 'cpus': os.cpu_count(),
+           'load_average_start': os.getloadavg()}
+    driver = rosbench.Driver()
+    child = start_node(rosbench)
+    bare = processes.ChildProcess([sys.executable, str(HERE / 'bare_service.py'),
+                                   '--service', BARE_SERVICE], rosbench.child_env('events'))
+    node = None
+    clients = []
+    try:
+        node = rosbench.Target(driver, 'node', child, rosbench.NODE_IN + 'pose',
+                               [rosbench.NODE_OUT + o for o in rosbench.ALL_OUTPUTS])
+        node.ready()
+        clients = start_clients(call_rate, processes)
+        for c in clients:
+            if not c.wait_output('READY', 40.0):
+                raise RuntimeError('a service client did not start:\n' + c.output())
+        log('searching the loss-free rate (service clients calling) ...')
+        search = node.max_rate(2.0, 0.25, 500, 3)
+        out['loss_free_rate_hz'] = search['max_rate_hz']
+        out['first_failing_hz'] = search['first_failing_hz']
+        out['driver_limited'] = search['driver_limited']
+        out['search_trials'] = search['trials']
+        rate = fraction * search['max_rate_hz']
+        seconds = minutes * 60.0
+        log('loss-free %.0f msg/s; soaking %.0f s at %.0f msg/s, %d clients calling ...'
+            % (search['max_rate_hz'], seconds, rate, CLIENTS))
+        for c in clients:
+            c.proc.send_signal(signal.SIGUSR1)  # the counts start with the soak
+        out['topics'] = soak(driver, node, seconds, rate, log)
+        out['services'] = client_figures(clients)
+        out['load_average_end'] = os.getloadavg()
+    finally:
+        for c in clients:
+            c.close()
+        if node is not None:
+            for sub in node.subs:
+                driver.node.destroy_subscription(sub)
+        node_code, _ = child.stop()
+        bare_code, _ = bare.stop()
+        out['node_exit'] = node_code
+        out['bare_service_exit'] = bare_code
+        out['node_crash_free'] = _crash_free(child, node_code)
+        out['bare_service_crash_free'] = _crash_free(bare, bare_code)
+        if not out['node_crash_free']:
+            out['node_output_tail'] = child.output()[-3000:]
+        child.close()
+        bare.close()
+        driver.close()
+    topics = out['topics']
+    out['verdict'] = {
+        'zero_loss': all(v == 0 for v in topics['lost'].values()),
+        'zero_crashes': (out['node_crash_free'] and out['bare_service_crash_free']
+                         and out['services']['clients_crashed'] == 0),
+        'rss_growth_under_1_mb': topics['node_rss_growth_after_warm_up_mb'] < RSS_LIMIT_MB,
+    }
+    return out
+
+
+def main(argv=None):
+    """Run the soak (or, as ``client RATE SERVICE...``, one client child); return 0 or 1."""
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ['client']:
+        return run_client(float(argv[1]), argv[2:])
+    parser = argparse.ArgumentParser(description=__doc__.split('\n', 2)[1])
+    parser.add_argument('--minutes', type=float, default=10.0)
+    parser.add_argument('--fraction', type=float, default=0.8,
+                        help='fraction of the loss-free rate to soak at (default 0.8)')
+    parser.add_argument('--call-rate', type=float, default=10.0,
+                        help='calls per second of each client to each service (default 10)')
+    parser.add_argument('--json', metavar='FILE', help='also write the report here')
+    args = parser.parse_args(argv)
+
+    def log(text):
+        print(text, file=sys.stderr, flush=True)
+
+    out = run(args.minutes, args.fraction, args.call_rate, log)
+    text = json.dumps(out, indent=1)
+    print(text)
+    if args.json:
+        pathlib.Path(args.json).write_text(text + '\n')
+    return 0 if all(out['verdict'].values()) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
