@@ -59,6 +59,7 @@ setup(
     entry_points={
         'console_scripts': [
             'converter = rot_convert.ros.lifecycle:converter',
+            'managed_converter = rot_convert.ros.lifecycle:managed_converter',
             'demo = rot_convert.ros.demo:main',
             'rot-convert = rot_convert.cli:main',
             'echo = rot_convert.ros.echo:main',

@@ -9,17 +9,42 @@ Arguments: ``namespace`` (default none), ``node_name`` (default rot_convert), ``
 argument per topic of the node's topic table (rot_convert.ros.topics), ``in_<name>`` /
 ``out_<name>`` (default empty: no remap), e.g. ``in_imu:=/imu/data`` subscribes ``~/in/imu`` to
 ``/imu/data``, ``in_pose_cov:=/amcl_pose`` ``~/in/pose_cov`` to AMCL's pose.
+
+The launch ends with the node: when the converter exits, launch shuts down, and exits non-zero
+if the converter did (e.g. 2 for a bad parameter in ``params_file``; launch itself exits 1, as
+for any error it reports). Colour codes only on a terminal: the node gets a pseudo-terminal
+(``emulate_tty``) only when launch's own stdout is one, so redirected logs are plain text.
 """
 
 import os
+import sys
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
+from launch.actions import DeclareLaunchArgument, OpaqueFunction, RegisterEventHandler, Shutdown
+from launch.event_handlers import OnProcessExit
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 from rot_convert.ros.topics import TOPICS
+
+
+class ConverterExitError(RuntimeError):
+    """The converter exited with a non-zero code; launch reports it and exits non-zero."""
+
+
+def _failed(context, reason):
+    # launch turns an exception in an action into its own non-zero exit (LaunchService.run).
+    raise ConverterExitError(reason)
+
+
+def _on_exit(event, context):
+    """End the launch with the converter: Shutdown, and a non-zero exit if it failed."""
+    reason = f'the converter exited with code {event.returncode}'
+    actions = [Shutdown(reason=reason)]
+    if event.returncode != 0:
+        actions.append(OpaqueFunction(function=_failed, args=[reason]))
+    return actions
 
 
 def _converter(context):
@@ -28,7 +53,7 @@ def _converter(context):
         target = LaunchConfiguration(topic.launch_argument).perform(context)
         if target:
             remappings.append((topic.relative, target))
-    return [Node(
+    node = Node(
         package='rot_convert',
         executable='converter',
         name=LaunchConfiguration('node_name'),
@@ -37,8 +62,9 @@ def _converter(context):
         remappings=remappings,
         arguments=['--ros-args', '--log-level', LaunchConfiguration('log_level')],
         output='screen',
-        emulate_tty=True,
-    )]
+        emulate_tty=sys.stdout.isatty(),  # colour codes only on a terminal
+    )
+    return [node, RegisterEventHandler(OnProcessExit(target_action=node, on_exit=_on_exit))]
 
 
 def generate_launch_description():

@@ -33,6 +33,7 @@ ROSDEP = {
     'nav_msgs': 'nav_msgs',
     'std_msgs': 'std_msgs',
     'diagnostic_msgs': 'diagnostic_msgs',
+    'lifecycle_msgs': 'lifecycle_msgs',
     'rot_convert_interfaces': 'rot_convert_interfaces',
     'launch': 'launch',
     'launch_ros': 'launch_ros',

@@ -520,3 +520,25 @@ def publish(spec):
 
 if __name__ == '__main__':
     publish(json.loads(sys.argv[1]))
+
+
+@pytest.mark.parametrize('options, vector, expected', [
+    # Issue 24: a REP 103 Euler vector in radians printed in degrees; hand-derived yaw 90.
+    (['--from', 'euler', '--output-degrees'], (0.0, 0.0, math.pi / 2), [0.0, 0.0, 90.0]),
+    (['--from', 'euler', '--input-degrees'], (0.0, 0.0, 90.0), [0.0, 0.0, math.pi / 2]),
+    (['--from', 'euler', '--degrees'], (0.0, 0.0, 90.0), [0.0, 0.0, 90.0]),  # both, as before
+    (['--from', 'rotation_vector', '--output-degrees', '--to', 'axis_angle'],
+     (0.0, 0.0, math.pi / 2), [0.0, 0.0, 1.0, 90.0]),
+])
+def test_input_and_output_units_are_separate(options, vector, expected):
+    args = echo._parser().parse_args(['/x', *options])
+    echo._check_options(args)
+    formatter = echo.Formatter(args, '/x')
+    [(_, values, problem, _)] = formatter.convert_items([('', vector, None)], args.from_repr)
+    assert problem is None and values == pytest.approx(expected, abs=1e-12)
+
+
+def test_input_degrees_needs_a_vector_with_angles(capsys):
+    assert echo.main(['/x', '--input-degrees']) == 2
+    assert '--input-degrees applies only with --from euler' in capsys.readouterr().err
+    assert echo.main(['/x', '--from', 'rodrigues', '--input-degrees']) == 2

@@ -177,3 +177,33 @@ def test_many_changes_while_messages_flow_each_output_matches_one_setting(
     for angles in got:
         assert any(np.allclose(angles, a, atol=1e-7) for a in allowed), angles
     assert not math.isnan(got[-1][0])
+
+
+@pytest.mark.parametrize('name,value,reason', [
+    ('euler_convention', string_value('xyzzy'), 'accepted: sxyz'),  # the node's own check
+    ('output_degrees', string_value('yes'), 'type'),  # rclpy's descriptor check
+    ('inputs', ParameterValue(type=ParameterType.PARAMETER_STRING_ARRAY,
+                              string_array_value=['pose']), 'read-only'),  # rclpy's too
+])
+def test_a_refused_change_is_logged_as_a_warning_and_counted_in_diagnostics(
+        module_ros, params, node, name, value, reason):
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    diagnostics = module_ros.collect(DiagnosticArray, '/diagnostics')
+    result = params.set_value(name, value)
+    assert not result.successful and reason in result.reason
+
+    def refusal_reported():
+        for array in diagnostics:
+            kv = {v.key: v.value for v in array.status[0].values}
+            if name in kv.get('last refused change', '') and \
+                    result.reason in kv['last refused change']:
+                return kv
+        return None
+
+    assert module_ros.spin_until(refusal_reported, 10.0), node.output()[-2000:]
+    kv = refusal_reported()
+    assert int(kv['parameter changes refused']) >= 1
+    warning = [line for line in node.output().splitlines()
+               if 'parameter change refused' in line and name in line]
+    assert warning and '[WARN]' in warning[-1] and result.reason in warning[-1], warning

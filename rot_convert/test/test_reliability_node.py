@@ -383,6 +383,12 @@ def _random_request(rng):
         rng.choice(BAD_CONVENTIONS)
     req.to_convention = rng.choice(CONVENTION_SPELLINGS) if rng.random() < 0.85 else \
         rng.choice(BAD_CONVENTIONS)
+    # A convention for a representation that is not euler is refused (issue 24): most such
+    # requests leave it empty, so that they still test the conversion.
+    if req.from_representation != 'euler' and rng.random() < 0.7:
+        req.from_convention = ''
+    if req.to_representation != 'euler' and rng.random() < 0.7:
+        req.to_convention = ''
     req.degrees = rng.random() < 0.5
     count = COUNTS.get(req.from_representation, 4)
     shape = rng.random()
@@ -405,6 +411,10 @@ def _random_request(rng):
 
 def _oracle(req, node_convention='sxyz'):
     """Return the core's answer for a request: (True, values) or (False, None)."""
+    for representation, convention in ((req.from_representation, req.from_convention),
+                                       (req.to_representation, req.to_convention)):
+        if convention and representation != 'euler':
+            return False, None  # refused, as rot-convert refuses --to-convention with it
     try:
         out = convert(list(req.values), req.from_representation, req.to_representation,
                       from_convention=req.from_convention or node_convention,

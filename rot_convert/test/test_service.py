@@ -200,3 +200,54 @@ def test_bad_request_fails_cleanly_and_the_next_good_one_succeeds(call, node, ca
     np.testing.assert_allclose(good.values, [0, 0, math.sqrt(0.5), math.sqrt(0.5)], atol=1e-15)
     assert node.proc.poll() is None
     assert 'Traceback' not in node.output()
+
+
+# -- the service refuses what the command line refuses, for the same reason (issue 24) ---------
+
+SAME_AS_CLI = [
+    # (from, values, to, from_convention, to_convention, degrees): each refused by both.
+    ('quaternion', [0.0, 0.0, 0.0, 1.0], 'matrix', '', 'rzyx', False),
+    ('rotation_vector', [0.0, 0.0, 0.5], 'euler', 'sxyz', '', False),
+    ('axis_angle', [0.0, 0.0, 1.0, 0.5], 'quaternion', 'rzyx', 'rzyx', False),
+    ('quat', [0.0, 0.0, 0.0, 1.0], 'euler', '', '', False),
+    ('euler', [0.1, 0.2, 0.3], 'eulr', '', '', False),
+    ('quaternion', [0.0, 0.0, 0.0, 1.0], 'euler', '', 'xyZ', False),
+    ('euler', [0.1, 0.2, 0.3], 'matrix', 'nope', '', False),
+    ('quaternion', [0.0, 0.0, 1.0], 'euler', '', '', False),
+    ('quaternion', [0.0, 0.0, 0.0, 0.0], 'euler', '', '', False),
+    ('axis_angle', [0.0, 0.0, 1.0, 180.0], 'rodrigues', '', '', True),
+]
+
+
+def _cli_reason(from_repr, values, to_repr, from_convention, to_convention, degrees):
+    """Run rot-convert with the same request; return its exit code and the reason it gives."""
+    import subprocess
+    import sys
+
+    from rot_convert.testing.processes import process_env
+
+    args = [from_repr, to_repr, *map(repr, values)]
+    if from_convention:
+        args += ['--from-convention', from_convention]
+    if to_convention:
+        args += ['--to-convention', to_convention]
+    if degrees:
+        args.append('--degrees')
+    done = subprocess.run([sys.executable, '-m', 'rot_convert.cli', *args], capture_output=True,
+                          text=True, env=process_env(), timeout=60)
+    last = done.stderr.strip().splitlines()[-1]
+    for prefix in ('rot-convert: ', 'error: '):
+        last = last.removeprefix(prefix)
+    return done.returncode, done.stdout, last
+
+
+@pytest.mark.parametrize('request_fields', SAME_AS_CLI, ids=lambda r: f'{r[0]}-{r[2]}')
+def test_the_service_and_the_command_line_refuse_alike_with_the_same_reason(call,
+                                                                            request_fields):
+    from_repr, values, to_repr, from_convention, to_convention, degrees = request_fields
+    response = call(from_repr, values, to_repr, from_convention=from_convention,
+                    to_convention=to_convention, degrees=degrees)
+    code, out, reason = _cli_reason(*request_fields)
+    assert (code, out) == (2, '')
+    assert response.success is False
+    assert response.message == reason

@@ -5,7 +5,8 @@ A live demo of the converter node: a rotating pose goes in, every representation
 or ``ros2 run rot_convert demo``)
 
 1. starts the converter node as a child process (``python -m rot_convert --ros-args ...``, same
-   environment, parameters ``euler_convention`` and ``degrees`` from the options);
+   environment, parameters ``euler_convention``, ``input_degrees`` and ``output_degrees`` from
+   the options);
 2. publishes, in this process, a smoothly rotating ``geometry_msgs/PoseStamped`` on
    ``/rot_convert/in/pose`` at 10 Hz (yaw turning, pitch and roll swinging), with a reliable
    publisher, which matches the node's best-effort subscription;
@@ -55,8 +56,8 @@ def _parser():
     parser.add_argument('--duration', metavar='S', type=float, default=None,
                         help='stop after S seconds of publishing (default: run until Ctrl-C)')
     parser.add_argument('--degrees', action='store_true',
-                        help="set the node's degrees parameter: Euler angles and rotation "
-                             'vector in degrees')
+                        help="set the node's input_degrees and output_degrees parameters: "
+                             'Euler angles and rotation vector in degrees, in and out')
     parser.add_argument('--convention', metavar='C', default='sxyz',
                         help="the node's euler_convention parameter (default sxyz = roll, pitch, "
                              'yaw)')
@@ -180,9 +181,10 @@ class Demo:
 
 
 def _start_node(args):
+    unit = 'true' if args.degrees else 'false'
     cmd = [sys.executable, '-m', 'rot_convert', '--ros-args',
            '-p', 'euler_convention:=%s' % args.convention,
-           '-p', 'degrees:=%s' % ('true' if args.degrees else 'false')]
+           '-p', 'input_degrees:=%s' % unit, '-p', 'output_degrees:=%s' % unit]
     return subprocess.Popen(cmd, env=dict(os.environ), stdin=subprocess.DEVNULL,
                             preexec_fn=_die_with_parent)
 

@@ -79,6 +79,19 @@ def converter():
     return main()
 
 
+def managed_converter():
+    """
+    Run the managed (lifecycle) converter node (the ``managed_converter`` executable).
+
+    As :func:`converter`: the stop handlers first, the node's modules after them.
+
+    """
+    STOP.install()
+    from rot_convert.ros.managed import main
+
+    return main()
+
+
 def run(make_node, *, args=None, executor=None, name='node', after_start=None):
     """
     Run the node `make_node()` builds until SIGINT or SIGTERM; return the exit code.

@@ -73,6 +73,9 @@ class Converter:
         """Create an output publisher (the managed variant makes lifecycle publishers)."""
         return self.create_publisher(msg_type, topic, qos_profile, **kwargs)
 
+    def _destroy_publisher(self, publisher):
+        self.destroy_publisher(publisher)
+
     # -- start-up -------------------------------------------------------------------------------
 
     def _declare_parameters(self):
@@ -164,7 +167,7 @@ class Converter:
             elif 'subscription' in kind:
                 self.destroy_subscription(entity)
             else:
-                self.destroy_publisher(entity)
+                self._destroy_publisher(entity)
         self._plan = None
         self._subscriptions_by_input = {}
 
