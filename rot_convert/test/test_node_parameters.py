@@ -119,8 +119,8 @@ def test_valid_convention_applies_from_the_next_message(module_ros, params, quat
                                ROTATION.as_euler(scipy_seq), atol=1e-9)
 
 
-def test_output_degrees_applies_from_the_next_message(module_ros, params, quaternion_in,
-                                                     euler_out):
+def test_output_degrees_applies_from_the_next_message(
+        module_ros, params, quaternion_in, euler_out):
     assert params.set_value('output_degrees', bool_value(True)).successful
     np.testing.assert_allclose(euler_of(module_ros, quaternion_in, euler_out),
                                ROTATION.as_euler('xyz', degrees=True), atol=1e-7)

@@ -111,8 +111,8 @@ def assert_same_rotation(outs, rotation, degrees):
 
 
 def test_yaw_spinning_past_180_keeps_growing_and_quaternion_signs_stay(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['quaternion', 'euler',
-                                                             'rotation_vector', 'pose'])
+    node = converter(continuous=True, output_degrees=True,
+                     outputs=['quaternion', 'euler', 'rotation_vector', 'pose'])
     link = Link(ros, node, 'quaternion', ('quaternion', 'euler', 'rotation_vector', 'pose'))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     signs = random.Random(15)
@@ -136,7 +136,7 @@ def test_yaw_spinning_past_180_keeps_growing_and_quaternion_signs_stay(ros, conv
 
 
 def test_a_frame_change_or_a_stamp_going_back_starts_afresh(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler', 'rotation_vector'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler', 'rotation_vector'])
     link = Link(ros, node, 'quaternion', ('euler', 'rotation_vector'))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
 
@@ -159,7 +159,7 @@ def test_a_frame_change_or_a_stamp_going_back_starts_afresh(ros, converter):
 
 
 def test_each_input_topic_has_its_own_state(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     received = {'euler': ros.collect(Vector3Stamped, f'{NODE}/out/euler', 100)}
     quaternion_link = Link(ros, node, 'quaternion', (), received)
     pose_link = Link(ros, node, 'pose', (), received)
@@ -179,7 +179,7 @@ def test_each_input_topic_has_its_own_state(ros, converter):
 
 
 def test_pitch_goes_on_past_the_lock_instead_of_folding_back(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     link = Link(ros, node, 'quaternion', ('euler',))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     for i in range(30):  # pitch 80.35 .. 100.65 degrees, never exactly at the lock
@@ -191,7 +191,7 @@ def test_pitch_goes_on_past_the_lock_instead_of_folding_back(ros, converter):
 
 
 def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     link = Link(ros, node, 'quaternion', ('euler',))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     sec = iter(range(2, 1000))

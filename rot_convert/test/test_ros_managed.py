@@ -55,7 +55,7 @@ class Lifecycle:
         assert response is not None, self.process.output()
         return {t.transition.id for t in response.available_transitions}
 
-    def set(self, transition_id):
+    def change_to(self, transition_id):
         response = self.ros.call(self.change, ChangeState.Request(
             transition=Transition(id=transition_id)))
         assert response is not None, self.process.output()
@@ -118,11 +118,11 @@ def test_transitions_nav2_sends_configure_activate_deactivate_cleanup_shutdown(r
     assert graph() == (0, 0, False)  # unconfigured: only the parameters exist
 
     # nav2's lifecycle manager, start-up: configure, then activate.
-    assert life.set(Transition.TRANSITION_CONFIGURE)
+    assert life.change_to(Transition.TRANSITION_CONFIGURE)
     assert life.state() == State.PRIMARY_STATE_INACTIVE
     assert ros.spin_until(lambda: graph() == (1, 1, True), 10.0), process.output()
     assert stays_silent(ros, publisher, euler), 'inactive, yet converted'
-    assert life.set(Transition.TRANSITION_ACTIVATE)
+    assert life.change_to(Transition.TRANSITION_ACTIVATE)
     assert life.state() == State.PRIMARY_STATE_ACTIVE
     out = converts(ros, publisher, euler)
     assert out is not None, process.output()
@@ -130,13 +130,13 @@ def test_transitions_nav2_sends_configure_activate_deactivate_cleanup_shutdown(r
                                                                        abs=1e-12)
 
     # nav2's lifecycle manager, shut-down: deactivate, cleanup, then shutdown.
-    assert life.set(Transition.TRANSITION_DEACTIVATE)
+    assert life.change_to(Transition.TRANSITION_DEACTIVATE)
     assert life.state() == State.PRIMARY_STATE_INACTIVE
     assert stays_silent(ros, publisher, euler), 'deactivated, yet converted'
-    assert life.set(Transition.TRANSITION_CLEANUP)
+    assert life.change_to(Transition.TRANSITION_CLEANUP)
     assert life.state() == State.PRIMARY_STATE_UNCONFIGURED
     assert ros.spin_until(lambda: graph() == (0, 0, False), 10.0), process.output()
-    assert life.set(Transition.TRANSITION_UNCONFIGURED_SHUTDOWN)
+    assert life.change_to(Transition.TRANSITION_UNCONFIGURED_SHUTDOWN)
     assert life.state() == State.PRIMARY_STATE_FINALIZED
     assert life.transitions() == set()
     code, _ = process.stop()
@@ -161,32 +161,35 @@ def test_deactivate_keeps_the_settings_and_cleanup_configure_starts_over(ros, ma
     assert set_parameter('output_degrees', bool_value(True)).successful
     refused = set_parameter('euler_convention', string_value('xyzzy'))
     assert not refused.successful and 'accepted: sxyz' in refused.reason
-    assert life.set(Transition.TRANSITION_CONFIGURE) and life.set(Transition.TRANSITION_ACTIVATE)
+    assert life.change_to(Transition.TRANSITION_CONFIGURE)
+    assert life.change_to(Transition.TRANSITION_ACTIVATE)
     out = converts(ros, publisher, euler)
     assert out is not None and out.vector.z == pytest.approx(90.0, abs=1e-9), process.output()
 
     assert set_parameter('euler_convention', string_value('rzyx')).successful  # while active
-    assert life.set(Transition.TRANSITION_DEACTIVATE)
+    assert life.change_to(Transition.TRANSITION_DEACTIVATE)
     # Inactive: the service still answers, with the settings in force.
     response = ros.call(convert, ConvertRotation.Request(
         from_representation='quaternion', values=[0.0, 0.0, S, S], to_representation='euler',
         degrees=True))
     assert response.success and list(response.values) == pytest.approx([90, 0, 0], abs=1e-9)
-    assert life.set(Transition.TRANSITION_ACTIVATE)
+    assert life.change_to(Transition.TRANSITION_ACTIVATE)
     out = converts(ros, publisher, euler)  # rzyx in degrees: yaw first
     assert out is not None, process.output()
     assert [out.vector.x, out.vector.y, out.vector.z] == pytest.approx([90, 0, 0], abs=1e-9)
 
     # cleanup releases, a new configure reads the parameters again (they stayed).
-    assert life.set(Transition.TRANSITION_DEACTIVATE) and life.set(Transition.TRANSITION_CLEANUP)
+    assert life.change_to(Transition.TRANSITION_DEACTIVATE)
+    assert life.change_to(Transition.TRANSITION_CLEANUP)
     values = ros.call(getter, GetParameters.Request(
         names=['euler_convention', 'output_degrees'])).values
     assert (values[0].string_value, values[1].bool_value) == ('rzyx', True)
-    assert life.set(Transition.TRANSITION_CONFIGURE) and life.set(Transition.TRANSITION_ACTIVATE)
+    assert life.change_to(Transition.TRANSITION_CONFIGURE)
+    assert life.change_to(Transition.TRANSITION_ACTIVATE)
     out = converts(ros, publisher, euler)
     assert out is not None and out.vector.x == pytest.approx(90.0, abs=1e-9), process.output()
     # Shutdown straight from active (also a transition a manager may send).
-    assert life.set(Transition.TRANSITION_ACTIVE_SHUTDOWN)
+    assert life.change_to(Transition.TRANSITION_ACTIVE_SHUTDOWN)
     assert life.state() == State.PRIMARY_STATE_FINALIZED
     code, _ = process.stop()
     assert code == 0 and 'Traceback' not in process.output(), process.output()
@@ -196,7 +199,7 @@ def test_a_bad_parameter_fails_configure_with_the_reason_and_the_node_stays_unco
         ros, start_process):
     process = start_process(managed_command('-p', 'outputs:=[euler, matrix]'), process_env())
     life = Lifecycle(ros, process)
-    assert not life.set(Transition.TRANSITION_CONFIGURE)
+    assert not life.change_to(Transition.TRANSITION_CONFIGURE)
     assert life.state() == State.PRIMARY_STATE_UNCONFIGURED
     assert process.wait_output("unknown name(s) 'matrix'", 5.0), process.output()
     assert process.running()
@@ -205,7 +208,7 @@ def test_a_bad_parameter_fails_configure_with_the_reason_and_the_node_stays_unco
 def test_diagnostics_while_configured(ros, managed):
     process, life = managed
     diagnostics = ros.collect(DiagnosticArray, '/diagnostics')
-    assert life.set(Transition.TRANSITION_CONFIGURE)
+    assert life.change_to(Transition.TRANSITION_CONFIGURE)
     assert ros.spin_until(lambda: diagnostics, 10.0), process.output()
     keys = {v.key for v in diagnostics[-1].status[0].values}
     assert {'in/quaternion received', 'out/euler published', 'input_degrees',

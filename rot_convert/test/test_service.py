@@ -105,12 +105,14 @@ def test_euler_to_euler_between_two_conventions_in_degrees(call):
 @pytest.mark.parametrize('to_repr', ['euler', 'rotation_vector', 'axis_angle', 'matrix'])
 def test_degrees_in_and_out(call, to_repr):
     rotation = Rotation.from_euler('ZXZ', [30.0, 60.0, -45.0], degrees=True)
+    convention = 'rzxz' if to_repr == 'euler' else ''  # only for euler (as rot-convert)
     response = call('euler', [30.0, 60.0, -45.0], to_repr, from_convention='rzxz',
-                    to_convention='rzxz', degrees=True)
+                    to_convention=convention, degrees=True)
     assert response.success, response.message
     want = oracle(rotation, to_repr, seq='ZXZ', degrees=True)
     np.testing.assert_allclose(response.values, want, atol=1e-7)
-    back = call(to_repr, response.values, 'quaternion', from_convention='rzxz', degrees=True)
+    back = call(to_repr, response.values, 'quaternion', from_convention=convention,
+                degrees=True)
     np.testing.assert_allclose(back.values, oracle(rotation, 'quaternion'), atol=1e-12)
 
 

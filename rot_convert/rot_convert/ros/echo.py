@@ -54,7 +54,6 @@ import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
 from rot_convert.cli import StopFlag
-from rot_convert.request import convert_units
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -64,6 +63,7 @@ from rot_convert.orientations import (
     rclpy_fields_of,
     read_quaternions,
 )
+from rot_convert.request import convert_units
 
 PROG = 'rot-convert echo'
 #: Exit code for a usage error or a topic that cannot be echoed (as argparse uses).
