@@ -138,9 +138,36 @@ def start_node(rosbench):
     return processes.ChildProcess(processes.node_command(*args), rosbench.child_env('events'))
 
 
+class NodeCounters:
+    """The node's own counts of ~/in/pose, from its /diagnostics: where a loss happened."""
+
+    def __init__(self, driver):
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        self.values = {}
+        self.sub = driver.node.create_subscription(DiagnosticArray, '/diagnostics',
+                                                   self._on_diagnostics, 10)
+
+    def _on_diagnostics(self, array):
+        for status in array.status:
+            if status.name.endswith(': converter'):
+                self.values = {v.key: v.value for v in status.values}
+
+    def snapshot(self):
+        """Return (received, converted) of ~/in/pose and published per output, as ints."""
+        kv = self.values
+        published = {k.split()[0][4:]: int(v) for k, v in kv.items()
+                     if k.startswith('out/') and k.endswith(' published')}
+        return {'received': int(kv.get('in/pose received', -1)),
+                'converted': int(kv.get('in/pose converted', -1)), 'published': published}
+
+
 def soak(driver, node, seconds, rate, log):
     """Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU)."""
     total = int(rate * seconds)
+    counters = NodeCounters(driver)
+    driver.spin_until(lambda: counters.values, 5.0)
+    before = counters.snapshot()
     node.new_phase()
     sent_at = array.array('d', bytes(8 * total))
     latencies = array.array('d')
@@ -185,9 +212,11 @@ def soak(driver, node, seconds, rate, log):
         elapsed = sent[1]
         driver.spin_until(lambda: min(node.counts) >= total, 30.0)  # the last in flight
         lag = time.monotonic() - t0 - elapsed
-        driver.spin_until(lambda: False, 0.5)  # duplicates, if any, would come now
+        driver.spin_until(lambda: False, 1.5)  # duplicates would come now; and a last report
     finally:
         node.on_reply = None
+    after = counters.snapshot()
+    driver.node.destroy_subscription(counters.sub)
     counts = dict(zip(node.topics_out, node.counts, strict=True))
     node.new_phase()
     after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
@@ -206,6 +235,13 @@ def soak(driver, node, seconds, rate, log):
         'node_rss_end_mb': samples[-1][1], 'node_rss_max_mb': max(s[1] for s in samples),
         'node_rss_growth_after_warm_up_mb': samples[-1][1] - after_warm_up,
         'node_cpu_percent_mean': 100.0 * samples[-1][2] / samples[-1][0],
+        # The node's own counts over the soak (its /diagnostics): what reached it and what it
+        # published; a loss between these and `received` above is the driver's side.
+        'node_received': after['received'] - before['received'],
+        'node_converted': after['converted'] - before['converted'],
+        'node_published': {k: v - before['published'].get(k, 0)
+                           for k, v in after['published'].items()},
+        'node_rss_every_30_s_mb': [round(rss, 2) for t, rss, _ in samples[29::30]],
     }
 
 
