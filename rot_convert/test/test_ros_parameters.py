@@ -108,3 +108,22 @@ def test_the_plan_converts_with_its_settings(convention, scipy_seq, degrees):
     rotvec = rotation.as_rotvec(degrees=degrees)
     assert plan.to_q['rotation_vector'](list(rotvec)) == pytest.approx(q, abs=1e-12)
     assert set(plan.to_q) == set(ALL_IN) and plan.outputs == ()
+
+
+@pytest.mark.parametrize('input_degrees, output_degrees', [(False, True), (True, False)])
+def test_the_plan_reads_inputs_and_writes_outputs_each_in_its_own_unit(input_degrees,
+                                                                       output_degrees):
+    """Issue 24: yaw 90 degrees in one unit comes out in the other (hand-derived values)."""
+    from rot_convert.ros.plan import from_q
+
+    settings = Settings.from_values({**DEFAULTS, 'input_degrees': input_degrees,
+                                     'output_degrees': output_degrees})
+    plan = Plan.build(settings)
+    yaw_in = 90.0 if input_degrees else math.pi / 2
+    q = plan.to_q['euler']([0.0, 0.0, yaw_in])
+    assert q == pytest.approx([0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5)], abs=1e-15)
+    yaw_out = 90.0 if output_degrees else math.pi / 2
+    to_euler = from_q('euler', settings.euler_convention, settings.output_degrees)
+    assert to_euler(q) == pytest.approx([0.0, 0.0, yaw_out], abs=1e-12)
+    assert settings.units() == (f'input {"degrees" if input_degrees else "radians"}, '
+                                f'output {"degrees" if output_degrees else "radians"}')
