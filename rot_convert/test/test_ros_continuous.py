@@ -111,8 +111,8 @@ def assert_same_rotation(outs, rotation, degrees):
 
 
 def test_yaw_spinning_past_180_keeps_growing_and_quaternion_signs_stay(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['quaternion', 'euler',
-                                                             'rotation_vector', 'pose'])
+    node = converter(continuous=True, output_degrees=True,
+                     outputs=['quaternion', 'euler', 'rotation_vector', 'pose'])
     link = Link(ros, node, 'quaternion', ('quaternion', 'euler', 'rotation_vector', 'pose'))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     signs = random.Random(15)
@@ -136,7 +136,7 @@ def test_yaw_spinning_past_180_keeps_growing_and_quaternion_signs_stay(ros, conv
 
 
 def test_a_frame_change_or_a_stamp_going_back_starts_afresh(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler', 'rotation_vector'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler', 'rotation_vector'])
     link = Link(ros, node, 'quaternion', ('euler', 'rotation_vector'))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
 
@@ -159,7 +159,7 @@ def test_a_frame_change_or_a_stamp_going_back_starts_afresh(ros, converter):
 
 
 def test_each_input_topic_has_its_own_state(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     received = {'euler': ros.collect(Vector3Stamped, f'{NODE}/out/euler', 100)}
     quaternion_link = Link(ros, node, 'quaternion', (), received)
     pose_link = Link(ros, node, 'pose', (), received)
@@ -179,7 +179,7 @@ def test_each_input_topic_has_its_own_state(ros, converter):
 
 
 def test_pitch_goes_on_past_the_lock_instead_of_folding_back(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     link = Link(ros, node, 'quaternion', ('euler',))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     for i in range(30):  # pitch 80.35 .. 100.65 degrees, never exactly at the lock
@@ -191,7 +191,7 @@ def test_pitch_goes_on_past_the_lock_instead_of_folding_back(ros, converter):
 
 
 def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, converter):
-    node = converter(continuous=True, degrees=True, outputs=['euler'])
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
     link = Link(ros, node, 'quaternion', ('euler',))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
     sec = iter(range(2, 1000))
@@ -199,7 +199,7 @@ def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, co
     def yaw_of(yaw):
         rotation = Rotation.from_euler('z', yaw, degrees=True)
         outs = link.send(quaternion_msg(rotation, sec=next(sec)))
-        assert_same_rotation(outs, rotation, degrees=node.settings.degrees)
+        assert_same_rotation(outs, rotation, degrees=node.settings.output_degrees)
         return vec(outs['euler'])[2]
 
     def spin_to(yaw):
@@ -211,9 +211,9 @@ def test_parameter_changes_start_afresh_and_false_gives_principal_values(ros, co
     assert node.set_parameters([Parameter('euler_convention', value='xyz')])[0].successful
     assert yaw_of(270) == pytest.approx(-90.0, abs=1e-9)  # same convention spelled otherwise
     spin_to(270)
-    assert node.set_parameters([Parameter('degrees', value=False)])[0].successful
+    assert node.set_parameters([Parameter('output_degrees', value=False)])[0].successful
     assert yaw_of(270) == pytest.approx(-math.pi / 2, abs=1e-12)
-    assert node.set_parameters([Parameter('degrees', value=True)])[0].successful
+    assert node.set_parameters([Parameter('output_degrees', value=True)])[0].successful
     spin_to(270)
     assert node.set_parameters([Parameter('continuous', value=False)])[0].successful
     assert not node.settings.continuous
