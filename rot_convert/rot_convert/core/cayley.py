@@ -65,7 +65,7 @@ def cayley_from_skew(skew):
         c, si = math.cos(angle), math.sin(angle)
         return np.array([[c, -si], [si, c]])
     if n == 3:  # S is the cross-product matrix of the Gibbs vector g
-        q = normalize(s[2, 1], s[0, 2], s[1, 0], 1.0, 'skew')
+        q = normalize(float(s[2, 1]), float(s[0, 2]), float(s[1, 0]), 1.0, 'skew')
         return np.reshape(matrix_module.from_unit_quaternion(q, None, False), (3, 3))
     eye = np.eye(n)
     with np.errstate(all='ignore'):

@@ -168,6 +168,8 @@ def _convert_careful(values, from_repr, to_repr, cin, cout, degrees):
     if _is_batch(values, from_repr):
         return _convert_rows(values, from_repr, to_repr, cin, cout, degrees)
     vals = clean(values, _COUNT[from_repr], from_repr)
+    if from_repr == 'quaternion' and to_repr == 'euler':  # the fused route, as the fast path
+        return FROM_RAW_QUATERNION[cout.index](vals, cout, degrees)
     return _FROM_UNIT[to_repr](_TO_UNIT[from_repr](vals, cin, degrees), cout, degrees)
 
 
@@ -190,6 +192,8 @@ def _is_batch(values, rep):
 
 def _convert_rows(values, from_repr, to_repr, cin, cout, degrees):
     arr = rows(values, _COUNT[from_repr], from_repr)
+    if from_repr == 'quaternion' and to_repr == 'euler':  # fused, as the one-rotation route
+        return euler.from_quaternion_rows(arr, cout, degrees)
     to_rows = _MODULES[from_repr][1].to_unit_quaternion_rows
     from_rows = _MODULES[to_repr][1].from_unit_quaternion_rows
     count = len(arr)

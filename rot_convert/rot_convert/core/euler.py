@@ -34,9 +34,14 @@ import numpy as np
 from rot_convert.core.angles import D2R, R2D, radians, radians_rows
 from rot_convert.core.conventions import parse_convention
 from rot_convert.core.errors import ConversionError, describe
-from rot_convert.core.euler_generated import EXACT_LOCK, FROM_UNIT_QUATERNION
+from rot_convert.core.euler_generated import (
+    EXACT_LOCK,
+    FROM_UNIT_QUATERNION,
+    LOCK_RATIO,
+    LOCK_TAN,
+)
 from rot_convert.core.inputs import clean, flag
-from rot_convert.core.quaternion import canonical, canonical_rows
+from rot_convert.core.quaternion import canonical, canonical_rows, normalize_rows
 
 _atan2 = math.atan2
 _sin = math.sin
@@ -69,27 +74,29 @@ def to_unit_quaternion(values, conv, degrees):
     if extrinsic:
         a, c = c, a
     q = [0.0, 0.0, 0.0, 0.0]
+    # sin and cos of each half angle (halving is exact, and libm reduces any finite angle
+    # exactly), combined by the angle-addition products: exact for angles of any size.
+    ha = 0.5 * a
+    hb = 0.5 * b
+    hc = 0.5 * c
+    ca = _cos(ha)
+    sa = _sin(ha)
+    cb = _cos(hb)
+    sb = _sin(hb)
+    cc = _cos(hc)
+    sc = _sin(hc)
     if proper:
-        hb = 0.5 * b
-        cb = _cos(hb)
-        sb = _sin(hb)
-        # Halve first: 0.5 * (a + c) would overflow for |a|, |c| near 1e308.
-        s = 0.5 * a + 0.5 * c
-        d = 0.5 * a - 0.5 * c
-        w = cb * _cos(s)
-        q[i] = cb * _sin(s)
-        q[j] = sb * _cos(d)
-        q[m] = e * sb * _sin(d)
+        # cos(A + C), sin(A + C), cos(A - C), sin(A - C), never A + C itself (whose rounding
+        # is an ulp of |a| + |c|: 0.3 rad at 1e20).
+        cacc = ca * cc
+        sasc = sa * sc
+        sacc = sa * cc
+        casc = ca * sc
+        w = cb * (cacc - sasc)
+        q[i] = cb * (sacc + casc)
+        q[j] = sb * (cacc + sasc)
+        q[m] = e * sb * (sacc - casc)
     else:
-        ha = 0.5 * a
-        hb = 0.5 * b
-        hc = 0.5 * c
-        ca = _cos(ha)
-        sa = _sin(ha)
-        cb = _cos(hb)
-        sb = _sin(hb)
-        cc = _cos(hc)
-        sc = _sin(hc)
         cacb = ca * cb
         sasb = e * sa * sb
         casb = ca * sb
@@ -179,26 +186,25 @@ def to_unit_quaternion_rows(arr, conv, degrees):
     proper, _, i, j, m, e = conv.parts
     q = np.empty((arr.shape[0], 4))
     # The expressions of to_unit_quaternion(), vectorised.
+    ha = 0.5 * a
+    hb = 0.5 * b
+    hc = 0.5 * c
+    ca = np.cos(ha)
+    sa = np.sin(ha)
+    cb = np.cos(hb)
+    sb = np.sin(hb)
+    cc = np.cos(hc)
+    sc = np.sin(hc)
     if proper:
-        hb = 0.5 * b
-        cb = np.cos(hb)
-        sb = np.sin(hb)
-        s = 0.5 * a + 0.5 * c
-        d = 0.5 * a - 0.5 * c
-        q[:, 3] = cb * np.cos(s)
-        q[:, i] = cb * np.sin(s)
-        q[:, j] = sb * np.cos(d)
-        q[:, m] = e * sb * np.sin(d)
+        cacc = ca * cc
+        sasc = sa * sc
+        sacc = sa * cc
+        casc = ca * sc
+        q[:, 3] = cb * (cacc - sasc)
+        q[:, i] = cb * (sacc + casc)
+        q[:, j] = sb * (cacc + sasc)
+        q[:, m] = e * sb * (sacc - casc)
     else:
-        ha = 0.5 * a
-        hb = 0.5 * b
-        hc = 0.5 * c
-        ca = np.cos(ha)
-        sa = np.sin(ha)
-        cb = np.cos(hb)
-        sb = np.sin(hb)
-        cc = np.cos(hc)
-        sc = np.sin(hc)
         cacb = ca * cb
         sasb = e * sa * sb
         casb = ca * sb
@@ -211,50 +217,129 @@ def to_unit_quaternion_rows(arr, conv, degrees):
 
 
 def from_unit_quaternion_rows(q, conv, degrees):
-    """Convert (N, 4) unit quaternions to (N, 3) Euler angles in range (generated equations)."""
+    """Convert (N, 4) canonical unit quaternions to (N, 3) Euler angles in range."""
+    out = np.empty((q.shape[0], 3))
+    for start in range(0, q.shape[0], ROWS_CHUNK):
+        stop = start + ROWS_CHUNK
+        _angles_rows(q[start:stop].T, conv, degrees, out[start:stop])
+    return out
+
+
+def from_quaternion_rows(arr, conv, degrees):
+    """
+    Convert (N, 4) finite quaternions of any norm to (N, 3) Euler angles in range.
+
+    The array form of the generated ``_raw_<name>`` functions: the equations are homogeneous
+    in q, so rows are only given their canonical sign, not normalised; rows whose squared norm
+    is outside the generated functions' range take the careful route (normalised first), as
+    there. Raise ConversionError for a zero row.
+    """
+    out = np.empty((arr.shape[0], 3))
+    qt = np.empty((4, min(arr.shape[0], ROWS_CHUNK)))
+    with np.errstate(over='ignore', invalid='ignore'):  # extreme rows are redone below
+        for start in range(0, arr.shape[0], ROWS_CHUNK):
+            stop = start + ROWS_CHUNK
+            chunk = arr[start:stop]
+            w = chunk[:, 3]
+            sign = np.copysign(1.0, w)
+            cols = np.multiply(chunk.T, sign, out=qt[:, :len(chunk)])  # canonical sign, columns
+            zero = w == 0.0
+            if zero.any():  # the w = 0 rule of canonical(), signed zeros included
+                cols[:, zero] = canonical_rows(chunk[zero]).T
+            bad = _angles_rows(cols, conv, degrees, out[start:stop], check=True)
+            if bad is not None:  # the careful route, for rows of extreme norm
+                sub = chunk[bad]
+                zero = ~(np.abs(sub).max(axis=1) > 0.0)
+                if zero.any():
+                    raise ConversionError('zero quaternion (norm 0) in row %d does not describe a '
+                                          'rotation' % (start + bad[np.flatnonzero(zero)[0]]))
+                out[start + bad] = from_unit_quaternion_rows(normalize_rows(sub), conv, degrees)
+    return out
+
+
+#: Rows per pass of the quaternion -> Euler array code (its temporaries stay in the CPU cache).
+ROWS_CHUNK = 4096
+
+
+def _angles_rows(cols, conv, degrees, out, check=False):
+    """
+    Write the Euler angles of quaternion columns (4, n) into out (n, 3): the generated equations.
+
+    ``cols`` holds x, y, z, w as rows, with the canonical sign. With ``check``, return the
+    indices of rows outside the raw functions' norm range (their ``out`` rows are to be
+    replaced), or None when there are none.
+    """
     proper, extrinsic, i, j, m, e = conv.parts
-    w = q[:, 3]
-    qi = q[:, i]
-    qj = q[:, j]
-    qm = q[:, m] if e > 0 else -q[:, m]
+    n = cols.shape[1]
+    # legs[0] = cosine legs, legs[1] = sine legs, each (plus, minus): atan2(legs[1], legs[0])
+    # gives A + C and A - C (C' for Tait-Bryan) in one call.
+    legs = np.empty((2, 2, n))
     if proper:
-        hp = np.sqrt(w * w + qi * qi)
-        hm = np.sqrt(qj * qj + qm * qm)
-        t = np.arctan(np.minimum(hm, hp) / np.maximum(hm, hp))
-        b = np.where(hm <= hp, 2.0 * t, 2.0 * (HALF_PI - t))
-        plus = np.arctan2(qi, w)
-        minus = np.arctan2(qm, qj)
+        legs[0, 0] = cols[3]
+        legs[0, 1] = cols[j]
+        legs[1, 0] = cols[i]
+        if e > 0:
+            legs[1, 1] = cols[m]
+        else:
+            np.negative(cols[m], out=legs[1, 1])
+    else:
+        np.add(cols[3], cols[j], out=legs[0, 0])
+        np.subtract(cols[3], cols[j], out=legs[0, 1])
+        (np.add if e > 0 else np.subtract)(cols[i], cols[m], out=legs[1, 0])
+        (np.subtract if e > 0 else np.add)(cols[i], cols[m], out=legs[1, 1])
+    sq = legs * legs
+    h = np.add(sq[0], sq[1], out=sq[0])  # (hp^2, hm^2)
+    bad = None
+    if check:
+        total = h[0] + h[1]
+        if not (total.min(initial=1.0) > 2e-200 and total.max(initial=1.0) < 2e200):
+            bad = np.flatnonzero(~((total > 2e-200) & (total < 2e200)))
+    np.sqrt(h, out=h)
+    hp, hm = h[0], h[1]
+    angles = np.arctan2(legs[1], legs[0])  # (plus, minus)
+    plus, minus = angles[0], angles[1]
+    res = np.empty((3, n))  # a, b, c: contiguous rows, copied into out at the end
+    b = res[1]
+    if proper:
+        small = hm <= hp
+        t = np.divide(np.minimum(hm, hp), np.maximum(hm, hp))
+        lock = t.min(initial=1.0) <= LOCK_RATIO
+        if lock:
+            lock_m = (t <= LOCK_RATIO) & small
+            lock_p = (t <= LOCK_RATIO) & ~small
+        np.arctan(t, out=t)
+        np.subtract(HALF_PI, t, out=t, where=~small)
         locked_b = (0.0, PI)
     else:
-        pr, pi_, mr, mi = w + qj, qi + qm, w - qj, qi - qm
-        hp = np.sqrt(pr * pr + pi_ * pi_)
-        hm = np.sqrt(mr * mr + mi * mi)
-        b = 2.0 * np.arctan((hp - hm) / (hp + hm))
-        plus = np.arctan2(pi_, pr)
-        minus = np.arctan2(mi, mr)
+        t = np.subtract(hp, hm)
+        t /= np.add(hp, hm)
+        lock = t.max(initial=0.0) >= LOCK_TAN or t.min(initial=0.0) <= -LOCK_TAN
+        if lock:
+            lock_m = t >= LOCK_TAN
+            lock_p = t <= -LOCK_TAN
+        np.arctan(t, out=t)
         locked_b = (HALF_PI, -HALF_PI)
-    if (np.minimum(hp, hm) <= EXACT_LOCK).any():  # rare: exact locks present
-        lock_m = hm <= EXACT_LOCK
-        lock_p = (hp <= EXACT_LOCK) & ~lock_m
+    np.multiply(t, 2.0, out=b)
+    if lock:  # rare: exact locks present; the third angle is set to 0 (as generated)
         sgn = -1.0 if extrinsic else 1.0
-        minus = np.where(lock_m, sgn * plus, minus)
-        plus = np.where(lock_p, sgn * minus, plus)
-        b = np.where(lock_m, locked_b[0], np.where(lock_p, locked_b[1], b))
-    out = np.empty((q.shape[0], 3))
-    first, third = (out[:, 2], out[:, 0]) if extrinsic else (out[:, 0], out[:, 2])
+        np.multiply(plus, sgn, out=minus, where=lock_m)
+        np.multiply(minus, sgn, out=plus, where=lock_p)
+        b[lock_m] = locked_b[0]
+        b[lock_p] = locked_b[1]
+    first, third = (res[2], res[0]) if extrinsic else (res[0], res[2])
     np.add(plus, minus, out=first)
-    np.subtract(plus, minus, out=third)
-    if not proper and e < 0:
-        np.negative(third, out=third)
-    for angle in (out[:, 0], out[:, 2]):
-        np.subtract(angle, TAU, out=angle, where=angle > PI)
-        np.add(angle, TAU, out=angle, where=angle <= -PI)
-    out[:, 1] = b
+    if proper or e > 0:
+        np.subtract(plus, minus, out=third)
+    else:
+        np.subtract(minus, plus, out=third)
+    ends = res[0::2]
+    np.subtract(ends, TAU, out=ends, where=ends > PI)
+    np.add(ends, TAU, out=ends, where=ends <= -PI)
     if degrees:
-        out *= R2D
-        ends = out[:, 0::2]
-        ends[ends == -180.0] = 180.0
-    return out
+        res *= R2D
+        np.copyto(ends, 180.0, where=ends == -180.0)
+    out[...] = res.T
+    return bad
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,3 +1,4 @@
+
 """
 Quaternion -> Euler angles, one function per convention (GENERATED: do not edit).
 
@@ -7,51 +8,62 @@ differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
 - ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
-  calls every route alike); anything unusual (not four plain floats, a norm outside
-  (1e-300, 1e300), zero, nan, inf) goes through
-  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
-  ConversionError.
+  hub's fast path checks it), of any norm: the equations are homogeneous in q, so the
+  quaternion is only given its canonical sign, not normalised (``conv`` is unused, it is there
+  so that the hub calls every route alike); values that are not plain floats are cleaned
+  (:func:`rot_convert.core.inputs.clean`) first; a squared norm outside (1e-200, 1e200) (zero,
+  nan, inf included) goes through :func:`rot_convert.core.quaternion.to_unit_quaternion`, which
+  normalises carefully or raises ConversionError.
 
-:data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold them in
-:attr:`Convention.index` order.
+The array path (:func:`rot_convert.core.euler.from_quaternion_rows`) evaluates the same
+expressions in the same order. :data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold
+them in :attr:`Convention.index` order.
 
 """
 
 import math
 
 from rot_convert.core.angles import R2D
+from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
 _atan2 = math.atan2
-_hypot = math.hypot
 _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
 
-#: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact: 4 ulp of
-#: 1, so b within about 1.8e-15 rad of the lock.
+#: Unit-quaternion half-angle hypot at or below which a lock counts as exact: 4 ulp of 1.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
+#: Tait-Bryan: t = tan(b / 2) at or beyond which (|t| >= LOCK_TAN) the lock is exact. 1 - t is
+#: the distance d of b from +-pi/2 (to first order), and the unit hypot is d / sqrt(2), so
+#: this is the EXACT_LOCK rule, b within about 1.26e-15 rad of the lock, on any norm.
+LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
+#: Proper Euler: the ratio r = min(hp, hm) / max(hp, hm) at or below which the lock is exact
+#: (r = tan(b / 2) or its inverse, about half the distance; b within about 1.8e-15 rad).
+LOCK_RATIO = EXACT_LOCK
 
 
 def _unit_sxyz(q, degrees):
     """Return [a, b, c] (sxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
-    pi_ = z - x
     mr = w - y
+    pi_ = z - x
     mi = z + x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -82,29 +94,27 @@ def _raw_sxyz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
-    pi_ = z - x
     mr = w - y
+    pi_ = z - x
     mi = z + x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -132,18 +142,21 @@ def _unit_rxyz(q, degrees):
     """Return [a, b, c] (rxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
-    pi_ = x + z
     mr = w - y
+    pi_ = x + z
     mi = x - z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -174,29 +187,27 @@ def _raw_rxyz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
-    pi_ = x + z
     mr = w - y
+    pi_ = x + z
     mi = x - z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -224,18 +235,21 @@ def _unit_sxzy(q, degrees):
     """Return [a, b, c] (sxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
-    pi_ = y + x
     mr = w - z
+    pi_ = y + x
     mi = y - x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -266,29 +280,27 @@ def _raw_sxzy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
-    pi_ = y + x
     mr = w - z
+    pi_ = y + x
     mi = y - x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -316,18 +328,21 @@ def _unit_rxzy(q, degrees):
     """Return [a, b, c] (rxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
-    pi_ = x - y
     mr = w - z
+    pi_ = x - y
     mi = x + y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -358,29 +373,27 @@ def _raw_rxzy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
-    pi_ = x - y
     mr = w - z
+    pi_ = x - y
     mi = x + y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -408,18 +421,21 @@ def _unit_syxz(q, degrees):
     """Return [a, b, c] (syxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
-    pi_ = z + y
     mr = w - x
+    pi_ = z + y
     mi = z - y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -450,29 +466,27 @@ def _raw_syxz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
-    pi_ = z + y
     mr = w - x
+    pi_ = z + y
     mi = z - y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -500,18 +514,21 @@ def _unit_ryxz(q, degrees):
     """Return [a, b, c] (ryxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
-    pi_ = y - z
     mr = w - x
+    pi_ = y - z
     mi = y + z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -542,29 +559,27 @@ def _raw_ryxz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
-    pi_ = y - z
     mr = w - x
+    pi_ = y - z
     mi = y + z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -592,18 +607,21 @@ def _unit_syzx(q, degrees):
     """Return [a, b, c] (syzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
-    pi_ = x - y
     mr = w - z
+    pi_ = x - y
     mi = x + y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -634,29 +652,27 @@ def _raw_syzx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
-    pi_ = x - y
     mr = w - z
+    pi_ = x - y
     mi = x + y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -684,18 +700,21 @@ def _unit_ryzx(q, degrees):
     """Return [a, b, c] (ryzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
-    pi_ = y + x
     mr = w - z
+    pi_ = y + x
     mi = y - x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -726,29 +745,27 @@ def _raw_ryzx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
-    pi_ = y + x
     mr = w - z
+    pi_ = y + x
     mi = y - x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -776,18 +793,21 @@ def _unit_szxy(q, degrees):
     """Return [a, b, c] (szxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
-    pi_ = y - z
     mr = w - x
+    pi_ = y - z
     mi = y + z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -818,29 +838,27 @@ def _raw_szxy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
-    pi_ = y - z
     mr = w - x
+    pi_ = y - z
     mi = y + z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -868,18 +886,21 @@ def _unit_rzxy(q, degrees):
     """Return [a, b, c] (rzxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
-    pi_ = z + y
     mr = w - x
+    pi_ = z + y
     mi = z - y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -910,29 +931,27 @@ def _raw_rzxy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
-    pi_ = z + y
     mr = w - x
+    pi_ = z + y
     mi = z - y
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -960,18 +979,21 @@ def _unit_szyx(q, degrees):
     """Return [a, b, c] (szyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
-    pi_ = x + z
     mr = w - y
+    pi_ = x + z
     mi = x - z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -1002,29 +1024,27 @@ def _raw_szyx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
-    pi_ = x + z
     mr = w - y
+    pi_ = x + z
     mi = x - z
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
@@ -1052,18 +1072,21 @@ def _unit_rzyx(q, degrees):
     """Return [a, b, c] (rzyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
-    pi_ = z - x
     mr = w - y
+    pi_ = z - x
     mi = z + x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -1094,29 +1117,27 @@ def _raw_rzyx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
-    pi_ = z - x
     mr = w - y
+    pi_ = z - x
     mi = z + x
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
@@ -1144,20 +1165,25 @@ def _unit_sxyx(q, degrees):
     """Return [a, b, c] (sxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = y * y + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1186,31 +1212,31 @@ def _raw_sxyx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = y * y + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1236,20 +1262,25 @@ def _unit_rxyx(q, degrees):
     """Return [a, b, c] (rxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = y * y + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1278,31 +1309,31 @@ def _raw_rxyx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = y * y + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1328,20 +1359,25 @@ def _unit_sxzx(q, degrees):
     """Return [a, b, c] (sxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = z * z + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1370,31 +1406,31 @@ def _raw_sxzx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = z * z + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1420,20 +1456,25 @@ def _unit_rxzx(q, degrees):
     """Return [a, b, c] (rxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = z * z + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1462,31 +1503,31 @@ def _raw_rxzx(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
-    hp = _sqrt(w * w + x * x)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + x * x
+    hm2 = z * z + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(x, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1512,20 +1553,25 @@ def _unit_syxy(q, degrees):
     """Return [a, b, c] (syxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = x * x + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1554,31 +1600,31 @@ def _raw_syxy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = x * x + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1604,20 +1650,25 @@ def _unit_ryxy(q, degrees):
     """Return [a, b, c] (ryxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = x * x + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1646,31 +1697,31 @@ def _raw_ryxy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = x * x + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1696,20 +1747,25 @@ def _unit_syzy(q, degrees):
     """Return [a, b, c] (syzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = z * z + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1738,31 +1794,31 @@ def _raw_syzy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = z * z + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1788,20 +1844,25 @@ def _unit_ryzy(q, degrees):
     """Return [a, b, c] (ryzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = z * z + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1830,31 +1891,31 @@ def _raw_ryzy(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
-    hp = _sqrt(w * w + y * y)
-    hm = _sqrt(z * z + qm * qm)
+    hp2 = w * w + y * y
+    hm2 = z * z + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(y, w)
     minus = _atan2(qm, z)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -1880,20 +1941,25 @@ def _unit_szxz(q, degrees):
     """Return [a, b, c] (szxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = x * x + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1922,31 +1988,31 @@ def _raw_szxz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = x * x + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -1972,20 +2038,25 @@ def _unit_rzxz(q, degrees):
     """Return [a, b, c] (rzxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = x * x + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -2014,31 +2085,31 @@ def _raw_rzxz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(x * x + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = x * x + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, x)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -2064,20 +2135,25 @@ def _unit_szyz(q, degrees):
     """Return [a, b, c] (szyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = y * y + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -2106,31 +2182,31 @@ def _raw_szyz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = y * y + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = -plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = -minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = -plus
+            b = 0.0
+        else:
+            plus = -minus
+            b = _PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
@@ -2156,20 +2232,25 @@ def _unit_rzyz(q, degrees):
     """Return [a, b, c] (rzyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = y * y + qm * qm
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
@@ -2198,31 +2279,31 @@ def _raw_rzyz(q, conv, degrees):
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
-    hp = _sqrt(w * w + z * z)
-    hm = _sqrt(y * y + qm * qm)
+    hp2 = w * w + z * z
+    hm2 = y * y + qm * qm
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2(z, w)
     minus = _atan2(qm, y)
-    if hm <= EXACT_LOCK:
-        minus = plus
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = minus
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = plus
+            b = 0.0
+        else:
+            plus = minus
+            b = _PI
     a = plus + minus
     c = plus - minus
     if a > _PI:

@@ -19,7 +19,8 @@ from rot_convert.core.conventions import RECORDS
 
 TARGET = pathlib.Path(__file__).with_name('euler_generated.py')
 
-_HEADER = '''"""
+_HEADER = '''
+"""
 Quaternion -> Euler angles, one function per convention (GENERATED: do not edit).
 
 Written by :mod:`rot_convert.core.euler_generator` from the equations in
@@ -28,33 +29,41 @@ differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
 - ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), normalised here (``conv`` is unused, it is there so that the hub
-  calls every route alike); anything unusual (not four plain floats, a norm outside
-  (1e-300, 1e300), zero, nan, inf) goes through
-  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
-  ConversionError.
+  hub's fast path checks it), of any norm: the equations are homogeneous in q, so the
+  quaternion is only given its canonical sign, not normalised (``conv`` is unused, it is there
+  so that the hub calls every route alike); values that are not plain floats are cleaned
+  (:func:`rot_convert.core.inputs.clean`) first; a squared norm outside (1e-200, 1e200) (zero,
+  nan, inf included) goes through :func:`rot_convert.core.quaternion.to_unit_quaternion`, which
+  normalises carefully or raises ConversionError.
 
-:data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold them in
-:attr:`Convention.index` order.
+The array path (:func:`rot_convert.core.euler.from_quaternion_rows`) evaluates the same
+expressions in the same order. :data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold
+them in :attr:`Convention.index` order.
 
 """
 
 import math
 
 from rot_convert.core.angles import R2D
+from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
 _atan2 = math.atan2
-_hypot = math.hypot
 _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
 
-#: Half-angle hypot (unit quaternion scale) at or below which a lock counts as exact: 4 ulp of
-#: 1, so b within about 1.8e-15 rad of the lock.
+#: Unit-quaternion half-angle hypot at or below which a lock counts as exact: 4 ulp of 1.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
+#: Tait-Bryan: t = tan(b / 2) at or beyond which (|t| >= LOCK_TAN) the lock is exact. 1 - t is
+#: the distance d of b from +-pi/2 (to first order), and the unit hypot is d / sqrt(2), so
+#: this is the EXACT_LOCK rule, b within about 1.26e-15 rad of the lock, on any norm.
+LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
+#: Proper Euler: the ratio r = min(hp, hm) / max(hp, hm) at or below which the lock is exact
+#: (r = tan(b / 2) or its inverse, about half the distance; b within about 1.8e-15 rad).
+LOCK_RATIO = EXACT_LOCK
 '''
 
 _RAW_PROLOGUE = """\
@@ -63,16 +72,16 @@ _RAW_PROLOGUE = """\
     except (TypeError, ValueError):
         y = None
     if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
-        return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
-    x = x / n
-    y = y / n
-    z = z / n
-    w = w / n
+        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
+"""
+
+# The norm check of raw input: hp^2 + hm^2 is |q|^2 (proper) or 2 |q|^2 (Tait-Bryan); outside
+# this range (or nan, inf) the input takes the careful route.
+_RAW_CHECK = """\
+    if not 2e-200 < hp2 + hm2 < 2e200:
+        return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
 """
 
 _UNIT_PROLOGUE = """\
@@ -82,41 +91,53 @@ _UNIT_PROLOGUE = """\
 # Proper Euler (k = i): w = cos B cos(A+C), q_i = cos B sin(A+C), q_j = sin B cos(A-C),
 # eps q_m = sin B sin(A-C); B = b/2 from the ratio of the two hypots (atan, not atan2: the
 # smaller over the larger, so the argument is <= 1).
-_PROPER = """\
+_PROPER_HEAD = """\
     qm = {qm}
-    hp = _sqrt(w * w + {qi} * {qi})
-    hm = _sqrt({qj} * {qj} + qm * qm)
+    hp2 = w * w + {qi} * {qi}
+    hm2 = {qj} * {qj} + qm * qm
+"""
+_PROPER = """\
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
     if hm <= hp:
-        b = 2.0 * _atan(hm / hp)
+        r = hm / hp
+        b = 2.0 * _atan(r)
     else:
-        b = 2.0 * (_HALF_PI - _atan(hp / hm))
+        r = hp / hm
+        b = 2.0 * (_HALF_PI - _atan(r))
     plus = _atan2({qi}, w)
     minus = _atan2(qm, {qj})
-    if hm <= EXACT_LOCK:
-        minus = {lock_minus}
-        b = 0.0
-    elif hp <= EXACT_LOCK:
-        plus = {lock_plus}
-        b = _PI
+    if r <= LOCK_RATIO:
+        if hm <= hp:
+            minus = {lock_minus}
+            b = 0.0
+        else:
+            plus = {lock_plus}
+            b = _PI
 """
 
 # Tait-Bryan: with C' = eps C, w + q_j = (cos B + sin B) cos(A+C'),
 # q_i + eps q_k = (cos B + sin B) sin(A+C'), w - q_j = (cos B - sin B) cos(A-C'),
 # q_i - eps q_k = (cos B - sin B) sin(A-C'); tan B = (hp - hm) / (hp + hm) (denominator >= 1).
-_TAIT_BRYAN = """\
+_TAIT_BRYAN_HEAD = """\
     pr = w + {qj}
-    pi_ = {qi} {add} {qk}
     mr = w - {qj}
+    pi_ = {qi} {add} {qk}
     mi = {qi} {sub} {qk}
-    hp = _sqrt(pr * pr + pi_ * pi_)
-    hm = _sqrt(mr * mr + mi * mi)
-    b = 2.0 * _atan((hp - hm) / (hp + hm))
+    hp2 = pr * pr + pi_ * pi_
+    hm2 = mr * mr + mi * mi
+"""
+_TAIT_BRYAN = """\
+    hp = _sqrt(hp2)
+    hm = _sqrt(hm2)
+    t = (hp - hm) / (hp + hm)
+    b = 2.0 * _atan(t)
     plus = _atan2(pi_, pr)
     minus = _atan2(mi, mr)
-    if hm <= EXACT_LOCK:
+    if t >= LOCK_TAN:
         minus = {lock_minus}
         b = _HALF_PI
-    elif hp <= EXACT_LOCK:
+    elif t <= -LOCK_TAN:
         plus = {lock_plus}
         b = -_HALF_PI
 """
@@ -143,7 +164,7 @@ _EPILOGUE = """\
 """
 
 
-def _body(conv):
+def _body(conv, kind):
     """Return the convention-specific middle part (from q's components to a, b, c)."""
     names = 'xyz'
     qi, qj, qk = names[conv.i], names[conv.j], names[conv.m]
@@ -158,12 +179,15 @@ def _body(conv):
         combine = '    a = plus + minus\n    c = %s' % third
     locks = {'lock_minus': '-plus' if conv.extrinsic else 'plus',
              'lock_plus': '-minus' if conv.extrinsic else 'minus'}
+    check = _RAW_CHECK.format(name=conv.name) if kind == 'raw' else ''
     if conv.proper:
-        core = _PROPER.format(qi=qi, qj=qj, qm=qk if positive else '-' + qk, **locks)
+        core = (_PROPER_HEAD.format(qi=qi, qj=qj, qm=qk if positive else '-' + qk) + check
+                + _PROPER.format(qi=qi, qj=qj, **locks))
     else:
         # eps q_k enters only as q_i +- eps q_k: the sign is folded into the operator.
-        core = _TAIT_BRYAN.format(qi=qi, qj=qj, qk=qk, add='+' if positive else '-',
-                                  sub='-' if positive else '+', **locks)
+        core = (_TAIT_BRYAN_HEAD.format(qi=qi, qj=qj, qk=qk, add='+' if positive else '-',
+                                        sub='-' if positive else '+') + check
+                + _TAIT_BRYAN.format(**locks))
     return core + _EPILOGUE.format(combine=combine)
 
 
@@ -173,7 +197,7 @@ def _function(kind, conv):
     args = 'q, conv, degrees' if kind == 'raw' else 'q, degrees'
     return ('\n\ndef _%s_%s(%s):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
             % (kind, conv.name, args, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
-               prologue.format(name=conv.name), _body(conv)))
+               prologue.format(name=conv.name), _body(conv, kind)))
 
 
 def source():

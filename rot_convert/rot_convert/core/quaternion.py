@@ -22,7 +22,6 @@ from rot_convert.core.errors import ConversionError
 from rot_convert.core.inputs import clean
 
 _sqrt = math.sqrt
-_hypot = math.hypot
 
 
 def canonical(x, y, z, w):
@@ -47,26 +46,36 @@ def normalize(x, y, z, w, what='quaternion'):
     """
     Return the canonical unit quaternion along (x, y, z, w); inputs must be finite floats.
 
-    Overflow- and underflow-safe: a norm outside (1e-300, 1e300) is rescaled by the largest
-    component first. Raise ConversionError for a zero quaternion.
+    Overflow- and underflow-safe: a squared norm outside (1e-300, 1e300) is rescaled by the
+    largest component first. Raise ConversionError for a zero quaternion. The norm is
+    sqrt(((x^2 + y^2) + z^2) + w^2), the expression and order of :func:`normalize_rows` (not
+    ``math.hypot``, which numpy has no equal of), so one row and a batch round alike.
 
     >>> normalize(0.0, 0.0, 3.0, 4.0)
     (0.0, 0.0, 0.6, 0.8)
 
     """
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
+    n2 = x * x + y * y + z * z + w * w
+    if not 1e-300 < n2 < 1e300:
         big = max(abs(x), abs(y), abs(z), abs(w))
         if big == 0.0:
             raise ConversionError('zero %s (norm 0) does not describe a rotation' % what)
         x, y, z, w = x / big, y / big, z / big, w / big
-        n = _hypot(x, y, z, w)
+        n2 = x * x + y * y + z * z + w * w
+    n = _sqrt(n2)
     return canonical(x / n, y / n, z / n, w / n)
+
+
+#: 2^600 and 2^-600: exact scale factors for vectors whose squares would underflow.
+_UP = 2.0 ** 600
+_DOWN = 2.0 ** -600
 
 
 def sin_half(x, y, z):
     """
     Return |(x, y, z)| of a unit quaternion, sin(theta / 2), without underflow.
+
+    Tiny vectors are scaled by 2^600 (exactly) before squaring, as :func:`sin_half_rows` does.
 
     >>> sin_half(0.0, 0.6, 0.8)
     1.0
@@ -74,7 +83,8 @@ def sin_half(x, y, z):
     """
     s2 = x * x + y * y + z * z
     if s2 < 1e-300:
-        return _hypot(x, y, z)
+        x, y, z = x * _UP, y * _UP, z * _UP
+        return _sqrt(x * x + y * y + z * z) * _DOWN
     return _sqrt(s2)
 
 
@@ -87,11 +97,14 @@ def to_unit_quaternion(values, conv, degrees):
     if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
             and w.__class__ is float):
         x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
-    n = _hypot(x, y, z, w)
-    if 1e-300 < n < 1e300:
-        if w > 0.0:
-            if n == 1.0:  # already unit, e.g. from to_quaternion()
+    n2 = x * x + y * y + z * z + w * w  # the expression of normalize() and normalize_rows()
+    if 1e-300 < n2 < 1e300:
+        if n2 == 1.0:  # already unit (to rounding), e.g. from to_quaternion(): sqrt(1) is 1
+            if w > 0.0:
                 return (x, y, z, w)
+            return canonical(x, y, z, w)
+        n = _sqrt(n2)
+        if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
     x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
@@ -164,8 +177,7 @@ def sin_half_rows(q):
     s = np.sqrt(s2)
     tiny = s2 < 1e-300
     if tiny.any():
-        sub = xyz[tiny]
-        s[tiny] = np.hypot(np.hypot(sub[:, 0], sub[:, 1]), sub[:, 2])
+        s[tiny] = np.sqrt(sumsq_rows(xyz[tiny] * _UP)) * _DOWN
     return s
 
 
