@@ -1,7 +1,10 @@
 """
 Modified Rodrigues parameters: p = n tan(theta / 4) = (x, y, z) / (1 + w), dimensionless.
 
-Output (from a canonical quaternion, w >= 0) has |p| <= 1. Input of any size is accepted: when
+Output (from a canonical quaternion, w >= 0) has |p| <= 1, for the exact norm: within about
+4e-15 of a half turn (w < :data:`NEAR_HALF_TURN_W`, where |p| is 1 to a few ulp) p is moved by an
+ulp or two towards 0 where needed (:func:`rot_convert.core.quaternion.within_norm`), on both
+paths. Input of any size is accepted: when
 |p| > 1 the shadow set -p / |p|^2 (the same rotation) is used, which also keeps |p|^2 from
 overflowing. Inverse: w = (1 - |p|^2) / (1 + |p|^2), xyz = 2 p / (1 + |p|^2).
 
@@ -12,9 +15,11 @@ import math
 import numpy as np
 
 from rot_convert.core.inputs import clean
-from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows
+from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows, within_norm
 
 _sqrt = math.sqrt
+#: w below which the exact norm of the result is checked against 1.
+NEAR_HALF_TURN_W = 4e-15
 
 
 def _shadow(x, y, z):
@@ -47,6 +52,8 @@ def to_unit_quaternion(values, conv, degrees):
 def from_unit_quaternion(q, conv, degrees):
     """Convert a canonical unit quaternion to [px, py, pz] with |p| <= 1."""
     d = 1.0 + q[3]
+    if q[3] < NEAR_HALF_TURN_W:  # |p| is 1 to a few ulp: keep its exact norm <= 1
+        return list(within_norm(q[0] / d, q[1] / d, q[2] / d, 1.0))
     return [q[0] / d, q[1] / d, q[2] / d]
 
 
@@ -73,4 +80,7 @@ def to_unit_quaternion_rows(arr, conv, degrees):
 
 def from_unit_quaternion_rows(q, conv, degrees):
     """Convert (N, 4) canonical unit quaternions to (N, 3) MRPs."""
-    return q[:, :3] / (1.0 + q[:, 3])[:, None]
+    out = q[:, :3] / (1.0 + q[:, 3])[:, None]
+    for row in np.flatnonzero(q[:, 3] < NEAR_HALF_TURN_W):  # as from_unit_quaternion()
+        out[row] = within_norm(*out[row].tolist(), 1.0)
+    return out

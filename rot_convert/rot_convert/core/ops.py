@@ -13,7 +13,7 @@ import numpy as np
 from rot_convert.core.angles import R2D
 from rot_convert.core.errors import ConversionError, describe
 from rot_convert.core.inputs import clean, flag, float_array, is_real_number
-from rot_convert.core.quaternion import canonical, normalize
+from rot_convert.core.quaternion import canonical, normalize, sin_half
 
 _hypot = math.hypot
 _atan2 = math.atan2
@@ -111,8 +111,11 @@ def quaternion_slerp(q0, q1, t):
     Spherical linear interpolation from q0 (t = 0) to q1 (t = 1) along the shorter arc.
 
     Any finite t is accepted (outside [0, 1] extrapolates). Return a canonical unit
-    [x, y, z, w]. The arc angle is 2 atan2(|q0 - q1|, |q0 + q1|) (accurate at small angles);
-    below 1e-12 rad plain normalised linear interpolation is used.
+    [x, y, z, w]. Computed as q0 d^t with d = q0^-1 q1 (sign chosen so that its w >= 0, the
+    shorter arc): d^t = (sin(t W) n, cos(t W)) with W = atan2(|d_xyz|, d_w) and n the unit
+    axis of d, so nothing cancels at small arcs, equal rotations give q0 for every t, and a
+    large t is reduced exactly by libm's sin and cos. Raise ConversionError only when t W is
+    beyond the float range (|t| above about 1e308).
 
     >>> [round(v, 12) for v in quaternion_slerp([0, 0, 0, 1], [0, 0, 1, 0], 0.5)]
     [0.0, 0.0, 0.707106781187, 0.707106781187]
@@ -128,17 +131,18 @@ def quaternion_slerp(q0, q1, t):
         raise ConversionError('t must be a finite number, got %s' % describe(t)) from None
     if not math.isfinite(t):
         raise ConversionError('t must be finite, got %r' % t)
-    if sum(p * r for p, r in zip(a, b, strict=True)) < 0.0:
-        b = tuple(-v for v in b)
-    diff = _hypot(*(p - r for p, r in zip(a, b, strict=True)))
-    summ = _hypot(*(p + r for p, r in zip(a, b, strict=True)))
-    omega = 2.0 * _atan2(diff, summ)
-    if omega < 1e-12:
-        ka, kb = 1.0 - t, t
-    else:
-        s = math.sin(omega)
-        ka, kb = math.sin((1.0 - t) * omega) / s, math.sin(t * omega) / s
-    x, y, z, w = (ka * p + kb * r for p, r in zip(a, b, strict=True))
+    ax, ay, az, aw = a
+    dx, dy, dz, dw = _mul((-ax, -ay, -az, aw), b)
+    if dw < 0.0:
+        dx, dy, dz, dw = -dx, -dy, -dz, -dw
+    s = sin_half(dx, dy, dz)
+    if s == 0.0:  # the same rotation: every t gives q0
+        return list(a)
+    half = _atan2(s, dw) * t
+    if not math.isfinite(half):
+        raise ConversionError('t * arc angle is beyond the float range (t = %r)' % t)
+    k = math.sin(half) / s
+    x, y, z, w = _mul(a, (dx * k, dy * k, dz * k, math.cos(half)))
     return list(normalize(x, y, z, w))
 
 

@@ -14,6 +14,7 @@ hooks: :func:`to_unit_quaternion` and :func:`from_unit_quaternion` for one rotat
 
 """
 
+from fractions import Fraction
 import math
 
 import numpy as np
@@ -86,6 +87,25 @@ def sin_half(x, y, z):
         x, y, z = x * _UP, y * _UP, z * _UP
         return _sqrt(x * x + y * y + z * z) * _DOWN
     return _sqrt(s2)
+
+
+def within_norm(x, y, z, limit):
+    """
+    Return (x, y, z), each moved one ulp towards 0 as often as needed for |(x, y, z)| <= limit.
+
+    The norm is compared exactly (rational arithmetic), so the closed output ranges (rotation
+    vector norm <= float(pi) or 180, MRP norm <= 1) hold for the exact norm, whatever a norm
+    computed in floating point rounds to. Called only for vectors within a few ulp of the
+    limit; each step changes the vector by one ulp (about 1e-16 relative).
+
+    >>> within_norm(1.0, 0.0, 2.2250738585072014e-308, 1.0)[0] < 1.0
+    True
+
+    """
+    bound = Fraction(limit) ** 2
+    while Fraction(x) ** 2 + Fraction(y) ** 2 + Fraction(z) ** 2 > bound:
+        x, y, z = (math.nextafter(x, 0.0), math.nextafter(y, 0.0), math.nextafter(z, 0.0))
+    return x, y, z
 
 
 def to_unit_quaternion(values, conv, degrees):

@@ -12,7 +12,10 @@ theta = 2 atan2(|xyz|, w), accurate at every angle including near 0 and 180 degr
 w >= 0, atan2(|xyz|, w) is at most pi / 2, but a faithfully rounded atan2 (numpy's SIMD one on
 AVX-512, for example) may return the float one ulp above float(pi / 2), as pi / 2 lies between the
 two: both paths clamp it to float(pi / 2), so theta <= float(pi) (180.0 in degrees). The norm of
-the returned vector is the rounded norm of its components, within an ulp or two of theta.
+the returned vector is within an ulp or two of theta; within about 2e-15 rad of a half turn
+(:data:`NEAR_HALF_TURN`) the vector is also moved by an ulp or two towards 0 where needed
+(:func:`rot_convert.core.quaternion.within_norm`), so that its exact norm is <= float(pi) (180.0
+in degrees), on both paths.
 
 """
 
@@ -28,6 +31,7 @@ from rot_convert.core.quaternion import (
     sin_half,
     sin_half_rows,
     sumsq_rows,
+    within_norm,
 )
 
 _sqrt = math.sqrt
@@ -37,6 +41,9 @@ _cos = math.cos
 _atan2 = math.atan2
 HALF_PI = 0.5 * math.pi
 SERIES_BELOW = 1e-4
+#: Half angle (rad) above which the exact norm of the result is checked against its limit.
+NEAR_HALF_TURN = HALF_PI * (1.0 - 16 * 2.0 ** -53)
+_LIMIT = {False: math.pi, True: 180.0}
 
 
 def _reduce_degrees(x, y, z):
@@ -95,6 +102,8 @@ def from_unit_quaternion(q, conv, degrees):
     f = 2.0 * half / s
     if degrees:
         f *= R2D
+    if half > NEAR_HALF_TURN:  # keep the exact norm within float(pi) or 180
+        return list(within_norm(x * f, y * f, z * f, _LIMIT[degrees]))
     return [x * f, y * f, z * f]
 
 
@@ -146,4 +155,7 @@ def from_unit_quaternion_rows(q, conv, degrees):
         f = np.where(s == 0.0, 0.0, 2.0 * half / s)
     if degrees:
         f = f * R2D
-    return q[:, :3] * f[:, None]
+    out = q[:, :3] * f[:, None]
+    for row in np.flatnonzero(half > NEAR_HALF_TURN):  # as from_unit_quaternion()
+        out[row] = within_norm(*out[row].tolist(), _LIMIT[degrees])
+    return out

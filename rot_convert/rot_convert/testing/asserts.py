@@ -6,11 +6,15 @@ are compared with oracles from :mod:`rot_convert.testing.oracles`, never with ro
 Only numpy is imported here; scipy is loaded by the oracle functions when first used.
 
 The numeric contract between the two paths of ``convert()``: row i of a batch and row i converted
-alone agree within :data:`ROWS_MATCH_ULP` ulp of the row's largest component, counting a
-component of size below one unit (1 rad, 1 degree's worth ``180 / pi`` when degrees are asked
-for, 1 for unitless values) as one unit. It is not bit for bit: the array path uses numpy's
-``arctan2``, ``arctan`` and ``hypot``, which on CPUs with AVX-512 are numpy's own SIMD code and
-differ from libm by one ulp on a few percent of arguments.
+alone agree within :data:`ROWS_MATCH_ULP` ulp of max(the row's largest |component|, unit), where
+the unit is pi for angles in radians (Euler angles, a rotation vector, the axis-angle angle), 180
+when degrees are asked for, and 1 for unitless values (quaternion, matrix, Gibbs vector, MRP,
+the axis). It holds for every finite input, near gimbal lock too, with no dependence on
+conditioning: both paths evaluate the same expressions in the same order (the normalisation
+too: sqrt of the ordered sum of squares, never ``hypot``), and the only functions whose results
+may differ between them, numpy's ``arctan2`` and ``arctan`` (numpy's own SIMD code on AVX-512
+CPUs, one ulp off libm on a few percent of arguments), act on the last step only, where an ulp of
+an angle stays an ulp. Where numpy uses libm (CPUs without AVX-512), the paths agree bit for bit.
 """
 
 import math
@@ -157,8 +161,8 @@ def rows_mismatch_ulp(batch, rows, rep, degrees=False):
         diff[:, 0::2] = np.minimum(diff[:, 0::2], np.abs(diff[:, 0::2] - turn))
     ratio = np.zeros(len(rows))
     for start, stop in _groups(rep):
-        unit = 180.0 / math.pi if degrees and rep in ANGULAR and (
-            rep != 'axis_angle' or start == 3) else 1.0
+        angular = rep in ANGULAR and (rep != 'axis_angle' or start == 3)
+        unit = (180.0 if degrees else math.pi) if angular else 1.0
         scale = np.maximum(np.abs(rows[:, start:stop]).max(axis=1, initial=0.0), unit)
         ratio = np.maximum(ratio, diff[:, start:stop].max(axis=1, initial=0.0)
                            / np.spacing(scale))
