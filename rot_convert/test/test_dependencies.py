@@ -42,6 +42,7 @@ ROSDEP = {
     'numpy': 'python3-numpy',
     'pytest': 'python3-pytest',
     'hypothesis': 'python3-hypothesis',
+    'mpmath': 'python3-mpmath',
     'scipy': 'python3-scipy',
     'transforms3d': 'python3-transforms3d',
     'psutil': 'python3-psutil',

@@ -34,7 +34,7 @@ ROS_FIXTURES = {'ros', 'module_ros', 'rclpy_context', 'start_node', 'start_modul
 # The subprocesses below run pytest on their own; options of this run (colcon's) stay out.
 CLEAN_ENV = {k: v for k, v in os.environ.items() if k != 'PYTEST_ADDOPTS'}
 PY312_MODULES = {'numpy', 'scipy', 'pytest', '_pytest', 'hypothesis', 'transforms3d',
-                 'transformations', 'psutil', 'yaml'}
+                 'transformations', 'psutil', 'yaml', 'mpmath'}
 
 
 def _ros_free_patterns(config):
