@@ -32,7 +32,7 @@ mpmath.mp.dps = 60
 
 
 def _mp_axis_quaternion(axis, angle):
-    """The quaternion (x, y, z, w) of a rotation by `angle` (an exact float, rad) about an axis."""
+    """Return the quaternion (x, y, z, w) of a rotation by `angle` (exact float, rad)."""
     half = mpmath.mpf(angle) / 2
     q = [mpmath.mpf(0)] * 4
     q['xyz'.index(axis)] = mpmath.sin(half)
@@ -48,7 +48,7 @@ def _mp_multiply(a, b):
 
 
 def mp_euler_quaternion(angles, spelling, degrees=False):
-    """The exact quaternion of Euler angles (exact floats), from the definition (rotations.md)."""
+    """Return the exact quaternion of Euler angles (floats), by definition (rotations.md)."""
     if degrees:  # exact: the float modulo 360 is exact, then converted in 60 digits
         angles = [mpmath.mpf(math.fmod(v, 360.0)) * mpmath.pi / 180 for v in angles]
     frame, seq = spelling[0], spelling[1:]
@@ -59,7 +59,7 @@ def mp_euler_quaternion(angles, spelling, degrees=False):
 
 
 def rotation_angle(q, ref):
-    """The angle (rad, float) of the rotation taking the exact `ref` to float quaternion `q`."""
+    """Return the angle (rad) of the rotation taking the exact `ref` to float quaternion q."""
     q = [mpmath.mpf(v) for v in q]
     norm = mpmath.sqrt(sum(v * v for v in q))
     q = [v / norm for v in q]

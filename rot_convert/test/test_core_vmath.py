@@ -204,3 +204,42 @@ def test_single_path_clamps_a_high_atan2(monkeypatch, range_samples, degrees):
     assert max(row[3] for row in (convert(q, 'quaternion', 'axis_angle', degrees=degrees)
                                   for q in range_samples.tolist())) == half
     assert quaternion_angle([0, 0, 0, 1], [1, 0, 0, 0], degrees=degrees) == half
+
+
+# ---------------------------------------------------------------------------------------------
+# What the mode stands in for: the only CPU-dependent numpy functions of the array path.
+
+#: The core modules behind convert()'s array path.
+ARRAY_PATH_MODULES = ('angles', 'axis_angle', 'conversion', 'euler', 'inputs', 'matrix', 'mrp',
+                      'quaternion', 'rodrigues', 'rotation_vector')
+#: numpy names whose float64 results are the same on every CPU: exact or correctly rounded
+#: operations, array handling, and sin/cos (libm for float64; test below).
+CPU_INDEPENDENT = {
+    'abs', 'add', 'any', 'array', 'asarray', 'ascontiguousarray', 'bool_', 'copysign', 'copyto',
+    'cos', 'divide', 'dtype', 'empty', 'errstate', 'flatnonzero', 'float64', 'fmod', 'isfinite',
+    'max', 'maximum', 'minimum', 'multiply', 'ndarray', 'negative', 'nextafter', 'sin', 'sqrt',
+    'subtract', 'where', 'zeros', 'ones', 'integer', 'floating', 'number', 'object_',
+    'result_type', 'can_cast', 'atleast_1d', 'atleast_2d', 'shape', 'ndim', 'asanyarray',
+    'isinf', 'isnan', 'False_', 'True_'}
+
+
+def test_the_array_path_uses_no_other_cpu_dependent_numpy_function():
+    import pathlib
+    import re
+
+    import rot_convert.core as core
+
+    folder = pathlib.Path(core.__file__).parent
+    for name in ARRAY_PATH_MODULES:
+        used = set(re.findall(r'\bnp\.(\w+)', (folder / ('%s.py' % name)).read_text()))
+        unexpected = used - CPU_INDEPENDENT - set(vmath.WRAPPED)
+        assert not unexpected, (name, sorted(unexpected))
+
+
+def test_numpy_float64_sin_and_cos_are_libm():
+    # The assumption above: if a numpy version vectorised float64 sin/cos, the perturbation
+    # mode would have to wrap them too.
+    x = np.random.default_rng(8).uniform(-40.0, 40.0, 20000)
+    x = np.concatenate([x, x * 1e10, [1e300, -1e16, 5e-324, 0.0, -0.0]])
+    assert np.array_equal(np.sin(x), [math.sin(v) for v in x])
+    assert np.array_equal(np.cos(x), [math.cos(v) for v in x])

@@ -15,13 +15,16 @@ A, B, C and e_i e_j = eps e_m:
   q_i + eps q_k = (cos B + sin B) sin(A+C'), w - q_j = (cos B - sin B) cos(A-C'),
   q_i - eps q_k = (cos B - sin B) sin(A-C').
 
-So b comes from the two hypots (never asin): Tait-Bryan tan(B) = (h+ - h-) / (h+ + h-), whose
-denominator is >= sqrt(2); proper tan(B) = h- / h+, taken as the ratio of the smaller to the
-larger (atan is about 3x cheaper than atan2 on arrays). A +- C come from two atan2 calls; all
-are well conditioned. At gimbal lock one of the two hypots vanishes and only A + C or A - C is
-defined. Only at an *exact* lock (the vanishing hypot <= :data:`EXACT_LOCK`, i.e. b within about
-1e-15 rad of the lock) the undefined half is chosen so that the third angle is 0 and the whole
-angle goes into the first; anywhere else nothing is snapped: the angles are computed as they
+Every equation is homogeneous in q, so a quaternion of any norm is converted without being
+normalised (one rounding fewer). b comes from the two hypots (never asin): Tait-Bryan
+tan(B) = (h+ - h-) / (h+ + h-), whose denominator is >= sqrt(2); proper tan(B) = h- / h+, taken
+as the ratio of the smaller to the larger (atan is about 3x cheaper than atan2 on arrays).
+A +- C come from two atan2 calls; all are well conditioned. At gimbal lock one of the two hypots
+vanishes and only A + C or A - C is defined. Only at an *exact* lock (the vanishing hypot of the
+unit quaternion <= EXACT_LOCK, tested as tan(B) within 1 - LOCK_TAN of +-1 (Tait-Bryan) or the
+hypot ratio <= LOCK_RATIO (proper), so on any norm: b within about 1.3e-15 or 1.8e-15 rad of
+the lock) the undefined half is chosen so that the third angle is 0 and the whole angle goes
+into the first; anywhere else nothing is snapped: the angles are computed as they
 are and reproduce the rotation to rounding error.
 
 """
@@ -35,7 +38,6 @@ from rot_convert.core.angles import D2R, R2D, radians, radians_rows
 from rot_convert.core.conventions import parse_convention
 from rot_convert.core.errors import ConversionError, describe
 from rot_convert.core.euler_generated import (
-    EXACT_LOCK,
     FROM_UNIT_QUATERNION,
     LOCK_RATIO,
     LOCK_TAN,
@@ -141,21 +143,26 @@ def reference_euler(q, conv):
         plus = math.atan2(v[i], w)  # A + C
         minus = math.atan2(eps * v[m], v[j])  # A - C
         locked_b = (0.0, math.pi)
+        lock_m = hm <= LOCK_RATIO * hp
+        lock_p = hp <= LOCK_RATIO * hm
     else:
         # With C' = eps C: w + q_j = (cos B + sin B) cos(A + C'),
         # q_i + eps q_k = (cos B + sin B) sin(A + C'), w - q_j = (cos B - sin B) cos(A - C'),
         # q_i - eps q_k = (cos B - sin B) sin(A - C').
         hp = math.hypot(w + v[j], v[i] + eps * v[m])  # cos B + sin B
         hm = math.hypot(w - v[j], v[i] - eps * v[m])  # cos B - sin B
-        b = 2.0 * math.atan((hp - hm) / (hp + hm))  # tan B = (hp - hm) / (hp + hm)
+        t = (hp - hm) / (hp + hm)  # tan B
+        b = 2.0 * math.atan(t)
         plus = math.atan2(v[i] + eps * v[m], w + v[j])  # A + C'
         minus = math.atan2(v[i] - eps * v[m], w - v[j])  # A - C'
         locked_b = (HALF_PI, -HALF_PI)
+        lock_m = t >= LOCK_TAN
+        lock_p = t <= -LOCK_TAN
     # At an exact lock only one of A + C, A - C is defined: the third named angle is set to 0.
     sign = -1.0 if conv.extrinsic else 1.0
-    if hm <= EXACT_LOCK:
+    if lock_m:
         minus, b = sign * plus, locked_b[0]
-    elif hp <= EXACT_LOCK:
+    elif lock_p:
         plus, b = sign * minus, locked_b[1]
     first = plus + minus
     third = plus - minus if conv.proper else eps * (plus - minus)

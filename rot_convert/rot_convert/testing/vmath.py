@@ -10,6 +10,16 @@ uses libm, and the core's array path and one-rotation path round alike. This mod
 machine behave like the first kind, so the tests of the batch-versus-single bound and of accuracy
 prove something on every CPU.
 
+These three are everything that can differ between the two paths: the core's array code calls no
+other numpy function whose float64 result depends on the CPU (``test_core_vmath.py`` checks its
+source against a list: arithmetic, comparisons, ``sqrt`` (correctly rounded), ``fmod`` and
+``copysign`` (exact), and ``sin``/``cos``, which numpy computes with libm for float64, as
+``math`` does, also checked there), and it evaluates the same expressions in the same order as
+the one-rotation code: normalisation as sqrt of the left-to-right sum of squares on both paths
+(``math.hypot``, which numpy has no equal of, is no longer used by either), the same pivots,
+clamps and range checks. So on a CPU whose numpy uses libm the paths agree bit for bit, and this
+mode stands in for any other CPU. (``hypot`` stays wrapped for code that may use it again.)
+
 :class:`Perturbation` wraps the three functions where the core looks them up: the ``np`` global
 of every loaded ``rot_convert`` module (except ``rot_convert.testing``) is replaced by a proxy of
 numpy whose three attributes are wrapped; functions bound by name (``_arctan2 = np.arctan2``) are
