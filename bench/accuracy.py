@@ -1,12 +1,18 @@
 """
-rot_convert accuracy: worst-case matrix error over 1e6 random rotations and hard sets.
+rot_convert accuracy: worst rotation error over 1e6 random rotations and hard sets.
 
-    python bench/accuracy.py [--n 1000000] [--seed 0]
+    python bench/accuracy.py [--n 1000000] [--seed 0] [--json bench/accuracy_results.json]
+
+The full run (the defaults) writes bench/accuracy_results.json, committed: every figure of
+README's Accuracy section and of docs/core.md's comes from it (``--markdown`` prints the table
+they hold), and test_docs_accuracy.py checks that they still match it.
 
 Reference matrices are computed in extended precision (numpy longdouble, 64-bit mantissa on
 x86-64) from the exact float64 inputs, so the reference error (~1e-19) is far below what is
-measured. Every figure is the largest Frobenius norm ||R - R_ref|| over the set, after a round
-trip through the representation (input -> representation -> matrix), rot_convert's array path.
+measured. Every figure is the largest rotation angle (rad) of R_ref^T R over the set (the
+measure of issue 22; the Frobenius norm ||R - R_ref|| of earlier runs is about sqrt(2) times
+it), after a round trip through the representation (input -> representation -> matrix),
+rot_convert's array path unless said otherwise.
 
 The hard sets are run through scipy's Rotation and transforms3d too (same inputs, their public
 API), so the figures sit side by side:
@@ -17,12 +23,17 @@ API), so the figures sit side by side:
   distances, both sides, both locks, random first and third angles), built in longdouble and
   rounded once, so distances below the float spacing of pi/2 exist; quaternion -> Euler ->
   matrix through the single and the array path (issue 12, the band where angles are snapped);
-- tiny: rotations by 1e-9 and 1e-12 rad (Euler angles of that size, and rotation vectors);
+- large: Euler triples whose three angles are all about 1e3, 1e6, 1e16 or 1e300 rad, and
+  triples uniform in (-4 pi, 4 pi), all 24 conventions (e -> q -> R);
+- tiny: rotations by 1e-9 and 1e-12 rad (and Euler triples of three angles uniform in
+  (-1e-9, 1e-9), proper conventions included, whose negative middle angle comes back as
+  (about pi, |b|, about pi));
 - half turn: rotations within 0, 1e-12, 1e-9, 1e-6 rad of 180 degrees about random axes.
 """
 
 import argparse
 import datetime
+import json
 import math
 import pathlib
 import sys
@@ -84,8 +95,18 @@ def ref_matrix_from_euler(angles, spelling):
 
 
 def err(m, ref):
-    d = m.reshape(-1, 3, 3).astype(LD) - ref
-    return float(np.sqrt((d * d).sum(axis=(1, 2))).max())
+    """
+    Return the worst rotation angle (rad) of R_ref^T R over the rows, in longdouble.
+
+    The angle of M = R_ref^T R is atan2(|v|, (trace M - 1) / 2) with v the axial vector of
+    (M - M^T) / 2, sin(angle) times the axis; what is left of M (its symmetric part) is how far
+    R is from orthonormal, not how far it rotates.
+    """
+    mm = np.swapaxes(ref, 1, 2) @ m.reshape(-1, 3, 3).astype(LD)
+    v = np.stack([mm[:, 2, 1] - mm[:, 1, 2], mm[:, 0, 2] - mm[:, 2, 0],
+                  mm[:, 1, 0] - mm[:, 0, 1]], axis=1) / 2
+    cos = (mm[:, 0, 0] + mm[:, 1, 1] + mm[:, 2, 2] - 1) / 2
+    return float(np.arctan2(np.sqrt((v * v).sum(axis=1)), cos).max())
 
 
 # --------------------------------------------------------------------------- the three libraries
@@ -112,6 +133,23 @@ def t3d_euler_round_trip(angles, spelling):
         q = t3e.euler2quat(a, b, c, spelling)
         out.append(t3e.euler2mat(*t3e.quat2euler(q, spelling), spelling))
     return np.array(out)
+
+
+def ours_euler_to_matrix(angles, spelling):
+    """Euler angles -> quaternion -> matrix (the first leg alone: inputs of any size)."""
+    q = convert(angles, 'euler', 'quaternion', from_convention=spelling)
+    return convert(q, 'quaternion', 'matrix')
+
+
+def scipy_euler_to_matrix(angles, spelling):
+    from scipy.spatial.transform import Rotation
+    return Rotation.from_euler(parse_convention(spelling).scipy, angles).as_matrix()
+
+
+def t3d_euler_to_matrix(angles, spelling):
+    import transforms3d.euler as t3e
+    import transforms3d.quaternions as t3q
+    return np.array([t3q.quat2mat(t3e.euler2quat(a, b, c, spelling)) for a, b, c in angles])
 
 
 def ours_rep_round_trip(q, rep):
@@ -232,7 +270,14 @@ def t3d_sweep_round_trip(q, spelling):
                      for x, y, z, w in q])
 
 
-def half_turn_set(rng, per=200):
+def large_set(rng, per=8, sizes=(1e3, 1e6, 1e16, 1e300)):
+    """Euler triples whose three angles are all about each size (rad), random signs."""
+    parts = [size * rng.uniform(1.0, 1.7, (per, 3)) * rng.choice([-1.0, 1.0], (per, 3))
+             for size in sizes]
+    return np.vstack(parts)
+
+
+def half_turn_set(rng, per=2000):
     """Rotations by pi - 0, 1e-12, 1e-9, 1e-6 rad about random axes."""
     return samples.near_half_turn_quaternions(per, rng, samples.NEAR_HALF_TURN)
 
@@ -256,6 +301,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--n', type=int, default=1_000_000, help='random rotations')
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--json', help='write every figure to this file (the docs quote '
+                        'bench/accuracy_results.json)')
     args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     start = time.perf_counter()
@@ -275,11 +322,34 @@ def main(argv=None):
                      None))
     angles = rng.uniform(-math.pi, math.pi, (args.n, 3))
     worst = 0.0
-    for spelling in TF_SPELLINGS:
-        part = angles[: max(1, args.n // 24)]
+    for k, spelling in enumerate(TF_SPELLINGS):
+        part = angles[k * (args.n // 24): (k + 1) * (args.n // 24)]
         worst = max(worst, err(ours_euler_round_trip(part, spelling),
                                ref_matrix_from_euler(part, spelling)))
     rows.append(('random %.0e' % args.n, 'euler, all 24 (e->q->e->R)', worst, None, None))
+
+    # 1b. Euler angles beyond pi and of any size, all 24 conventions (e -> q -> R)
+    wide = rng.uniform(-4 * math.pi, 4 * math.pi, (args.n, 3))
+    big = large_set(rng)
+    for name, sets in (('random %.0e, angles in (-4 pi, 4 pi)' % args.n, wide),
+                       ('angles ~1e3, 1e6, 1e16, 1e300 rad', big)):
+        worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
+        for k, spelling in enumerate(TF_SPELLINGS):
+            part = sets[k * (len(sets) // 24): (k + 1) * (len(sets) // 24)] \
+                if sets is wide else sets
+            ref_e = ref_matrix_from_euler(part, spelling)
+            worst['ours'] = max(worst['ours'], err(ours_euler_to_matrix(part, spelling), ref_e),
+                                err(np.array([convert(convert(list(a), 'euler', 'quaternion',
+                                                              from_convention=spelling),
+                                                      'quaternion', 'matrix')
+                                              for a in part[:2000].tolist()]), ref_e[:2000]))
+            if sets is big:
+                worst['scipy'] = max(worst['scipy'], err(scipy_euler_to_matrix(part, spelling),
+                                                         ref_e))
+                worst['t3d'] = max(worst['t3d'], err(t3d_euler_to_matrix(part, spelling), ref_e))
+        rows.append((name, 'euler, all 24 (e->q->R), single and array path', worst['ours'],
+                     worst['scipy'] if sets is big else None,
+                     worst['t3d'] if sets is big else None))
 
     # 2. gimbal lock, all 24 conventions
     worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
@@ -322,12 +392,10 @@ def main(argv=None):
                          None if t3d is None else err(t3d, ref_h)))
         tiny_angles = None
         if name.startswith('tiny'):
-            tiny_angles = rng.uniform(-1e-9, 1e-9, (400, 3))
+            tiny_angles = rng.uniform(-1e-9, 1e-9, (2000, 3))
             worst = {'ours': 0.0, 'scipy': 0.0, 't3d': 0.0}
             for spelling in TF_SPELLINGS:
                 a = tiny_angles.copy()
-                if parse_convention(spelling).proper:
-                    a[:, 1] += 1.0  # keep proper-Euler sets off their lock
                 ref_e = ref_matrix_from_euler(a, spelling)
                 worst['ours'] = max(worst['ours'], err(ours_euler_round_trip(a, spelling), ref_e))
                 worst['scipy'] = max(worst['scipy'],
@@ -336,9 +404,9 @@ def main(argv=None):
             rows.append(('tiny angles ~1e-9', 'euler, all 24', worst['ours'], worst['scipy'],
                          worst['t3d']))
 
-    print('rot_convert accuracy, %s, worst ||R - R_ref||_F (reference in longdouble), seed %d'
-          % (datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds'),
-             args.seed))
+    stamp = datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')
+    print('rot_convert accuracy, %s, worst angle of R_ref^T R in rad (reference in longdouble), seed %d'
+          % (stamp, args.seed))
     header = ('set', 'representation (round trip)', 'rot_convert', 'scipy', 'transforms3d')
     widths = [max(len(str(r[k])) if k < 2 else 9 for r in rows + [header]) for k in range(5)]
     print('  '.join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
@@ -347,7 +415,83 @@ def main(argv=None):
         cells = [row[0], row[1]] + [fmt(v) for v in row[2:]]
         print('  '.join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
     overall = max(r[2] for r in rows)
-    print('worst rot_convert figure: %.2e   (%.1f s)' % (overall, time.perf_counter() - start))
+    seconds = time.perf_counter() - start
+    print('worst rot_convert figure: %.2e   (%.1f s)' % (overall, seconds))
+    results = {'date': stamp, 'seed': args.seed, 'n': args.n, 'seconds': round(seconds, 1),
+               'machine': _machine(), 'worst': overall,
+               'rows': [dict(zip(('set', 'what', 'rot_convert', 'scipy', 'transforms3d'), row,
+                                 strict=True)) for row in rows],
+               'summary': summary(rows, args.n)}
+    print()
+    print(markdown(results))
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(results, indent=1) + '\n')
+        print('wrote %s' % args.json)
+
+
+#: The docs' table (README's Accuracy section, docs/core.md): label, and which rows it is the
+#: worst of (prefixes of the set names above).
+SUMMARY = (
+    ('{n} random rotations, each representation (euler = `rzxz`)', ('random %.0e',), 'rep'),
+    ('{n} random Euler triples in (−π, π), all 24 conventions (e → q → e → R)',
+     ('random %.0e',), 'euler'),
+    ('{n} random Euler triples in (−4π, 4π), all 24 conventions (e → q → R)',
+     ('random %.0e, angles in',), None),
+    ('Euler angles all about 1e3, 1e6, 1e16 or 1e300 rad, all 24 conventions (e → q → R)',
+     ('angles ~1e3',), None),
+    ('0 and 1e-3 … 1e-12 rad from gimbal lock, all 24 conventions', ('lock 0',), None),
+    ('middle angle 1e-17 … 1e-11 rad from the lock (the snapped band), all 24 conventions, '
+     'q → e → R, single and array path', ('lock sweep',), None),
+    ('rotations by 1e-9 and 1e-12 rad, each representation', ('tiny 1e-9',), None),
+    ('Euler angles in (−1e-9, 1e-9) rad, all 24 conventions', ('tiny angles',), None),
+    ('within 0 … 1e-6 rad of 180 degrees, each representation', ('180 deg',), None),
+)
+
+
+def summary(rows, n):
+    """Return the docs' table: [label, rot_convert, scipy, transforms3d] (worst of its rows)."""
+    out = []
+    for label, prefixes, kind in SUMMARY:
+        names = [p % n if '%' in p else p for p in prefixes]
+        chosen = [r for r in rows if any(r[0] == name or (r[0].startswith(name) and
+                                                          name != 'random %.0e' % n)
+                                         for name in names)]
+        if kind == 'rep':
+            chosen = [r for r in chosen if r[0] == names[0] and not r[1].startswith('euler,')]
+        elif kind == 'euler':
+            chosen = [r for r in chosen if r[0] == names[0] and r[1].startswith('euler,')]
+        cells = [max((r[k] for r in chosen if r[k] is not None), default=None)
+                 for k in (2, 3, 4)]
+        out.append([label.format(n='%.0e' % n)] + cells)
+    return out
+
+
+def markdown(results):
+    """Return the docs' Markdown table of a results dict (``--json``'s content)."""
+    lines = ['| set | rot_convert | scipy | transforms3d |', '| --- | --- | --- | --- |']
+    for label, *cells in results['summary']:
+        lines.append('| %s | %s |' % (label, ' | '.join('—' if v is None else '%.2e' % v
+                                                        for v in cells)))
+    return '\n'.join(lines)
+
+
+def _machine():
+    import platform
+
+    import scipy
+    import transforms3d
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                cpu = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {'cpu': cpu, 'python': platform.python_version(), 'numpy': np.__version__,
+            'scipy': scipy.__version__, 'transforms3d': transforms3d.__version__,
+            'NPY_DISABLE_CPU_FEATURES': __import__('os').environ.get('NPY_DISABLE_CPU_FEATURES',
+                                                                     '')}
 
 
 if __name__ == '__main__':

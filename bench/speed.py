@@ -11,7 +11,10 @@ Sections (every number is the median of repeats measured in this one run):
    ``transformations``, lists for transforms3d; wxyz order where the library wants it); that
    reordering is done once, outside the timing. Repeats are interleaved library by library so a
    noisy neighbour hits every library alike.
-2. arrays, ns per rotation at 1e3, 1e5 and 1e6 rotations: rot_convert against scipy.
+2. arrays, ns per rotation at 1e3, 1e5 and 1e6 rotations: rot_convert against scipy, under
+   both settings of numpy's SIMD dispatch in one run: as the CPU offers it, and again in a child
+   process with ``NPY_DISABLE_CPU_FEATURES`` switching numpy's AVX-512 code off (a CPU without
+   AVX-512, where numpy's arctan2 is libm's); ``--settings`` picks them.
 3. the node against the bare rclpy relays (``bench/relay.py``), its floors: the node with the
    Euler output against the one-output relay, and with all five outputs against the five-output
    relay (five precomputed messages, header copied); separate processes with the same executor
@@ -19,6 +22,10 @@ Sections (every number is the median of repeats measured in this one run):
    within the window (reliable QoS, deep queues). Also the node's CPU time per message (/proc)
    for good and for rejected (NaN) QuaternionStamped, same run.
 4. the node's resident memory (psutil RSS) at start and after 100k messages.
+
+``--baseline REV`` also times the single calls of rot_convert at git revision REV (its source
+tree, loaded into this process beside the current one), interleaved with the current code: the
+before/after of a change in one run.
 
 ``--quick`` shrinks every size so a smoke test finishes in well under a minute; its figures are
 not meant to be quoted.
@@ -51,6 +58,14 @@ SECTIONS = ('single', 'arrays', 'node', 'memory')
 SINGLE_VS_SCIPY = 10.0      # rot_convert at least this many times faster than scipy
 SINGLE_VS_TRANSFORMATIONS = 1.2   # quaternion -> euler: at most this many times transformations
 ARRAY_VS_SCIPY = 3.0        # at 1e6 rotations
+# Issue 22: quaternion -> euler without AVX-512 (numpy's arctan2 is libm's: ~23 ns per call on
+# the AMD EPYC of the issue, three per rotation), at 1e6 and at 1e3 rotations.
+EULER_NO_AVX512_VS_SCIPY = 2.0
+EULER_NO_AVX512_SMALL_VS_SCIPY = 1.0
+SINGLE_VS_BASELINE = 1.05   # --baseline: single calls at most 5 % slower than REV
+#: What switches numpy's AVX-512 code off (numpy 2.x feature names).
+NO_AVX512 = 'X86_V4 AVX512_ICL AVX512_SPR'
+SETTINGS = ('normal', 'no-avx512')
 LATENCY_VS_RELAY = 1.1     # node median latency against its floor (the relay with its outputs)
 RATE_VS_RELAY = 0.9        # node loss-free rate against its floor
 REJECTED_VS_GOOD = 1.0     # node CPU per rejected NaN message against a converted one (issue 13)
@@ -163,7 +178,37 @@ REFERENCES = ('scipy', 'transforms3d', 'transformations')
 AS_LIST = {'rot_convert': True, 'scipy': False, 'transforms3d': True, 'transformations': False}
 
 
-def bench_single(quick):
+def load_baseline(rev):
+    """
+    Return convert() of rot_convert at git revision `rev`, loaded beside the current package.
+
+    The revision's source tree is extracted to a temporary folder and imported with the
+    current package's modules set aside, then they are put back: the baseline's functions keep
+    their own module globals, so both versions run in this one process.
+    """
+    import subprocess
+    import tempfile
+
+    folder = tempfile.mkdtemp(prefix='rot_convert_baseline_')
+    archive = subprocess.run(['git', '-C', str(REPO), 'archive', rev, 'rot_convert/rot_convert'],
+                             check=True, capture_output=True).stdout
+    subprocess.run(['tar', '-x', '-C', folder], input=archive, check=True)
+    ours = {k: v for k, v in sys.modules.items() if k.split('.')[0] == 'rot_convert'}
+    for name in ours:
+        del sys.modules[name]
+    sys.path.insert(0, str(pathlib.Path(folder) / 'rot_convert'))
+    try:
+        import rot_convert as baseline
+        convert = baseline.convert
+    finally:
+        sys.path.pop(0)
+        for name in [k for k in sys.modules if k.split('.')[0] == 'rot_convert']:
+            del sys.modules[name]
+        sys.modules.update(ours)
+    return convert
+
+
+def bench_single(quick, baseline=None):
     from scipy.spatial.transform import Rotation
     import transformations
     import transforms3d.euler
@@ -175,6 +220,7 @@ def bench_single(quick):
     data = inputs(n)
     namespace = {'convert': convert, 'R': Rotation, 'tr': transformations, 'math': math,
                  't3e': transforms3d.euler, 't3q': transforms3d.quaternions}
+    base_convert = load_baseline(baseline) if baseline else None
     repeats, min_batch = (3, 0.002) if quick else (9, 0.05)
     rows = []
     for name, (rc_stmt, rc_key), refs in SINGLE_CASES:
@@ -188,9 +234,14 @@ def bench_single(quick):
             xs = [row.tolist() for row in arr] if as_list else list(arr)
             timers[lib] = (timeit.Timer('for x in X:\n    ' + stmt.replace('; ', '\n    '),
                                         globals={**namespace, 'X': xs}), len(xs))
+        if base_convert is not None:
+            xs = [row.tolist() for row in data[rc_key]]
+            timers['baseline'] = (timeit.Timer('for x in X:\n    ' + rc_stmt,
+                                               globals={'convert': base_convert, 'X': xs}),
+                                  len(xs))
         samples = interleaved(timers, repeats, min_batch)
         us = {lib: statistics.median(s) * 1e6 for lib, s in samples.items()}
-        rows.append({'case': name, 'us_per_call': us,
+        rows.append({'case': name, 'us_per_call': us, 'baseline': baseline,
                      'na': [lib for lib in REFERENCES if refs.get(lib) is None],
                      'max_abs_diff_vs_scipy': _agree(name, rc_stmt, rc_key, refs, data,
                                                      namespace)})
@@ -230,7 +281,35 @@ ARRAY_CASES = [
 ]
 
 
-def bench_arrays(quick):
+def bench_arrays(quick, settings=SETTINGS):
+    """Run the array cases under each setting (the second in a child process); return rows."""
+    rows = []
+    for setting in settings:
+        if setting == 'normal':
+            part = _bench_arrays(quick)
+        else:
+            part = _arrays_child(quick)
+        for row in part:
+            row['setting'] = setting
+        rows.extend(part)
+    return rows
+
+
+def _arrays_child(quick):
+    """Run section 2 in a child process with numpy's AVX-512 code switched off."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        out = pathlib.Path(folder) / 'arrays.json'
+        command = [sys.executable, str(pathlib.Path(__file__).resolve()), '--only', 'arrays',
+                   '--settings', 'normal', '--json', str(out)] + (['--quick'] if quick else [])
+        env = {**os.environ, 'NPY_DISABLE_CPU_FEATURES': NO_AVX512}
+        subprocess.run(command, check=True, env=env, stdout=subprocess.DEVNULL)
+        return json.loads(out.read_text())['arrays']
+
+
+def _bench_arrays(quick):
     from scipy.spatial.transform import Rotation
 
     from rot_convert import convert
@@ -291,22 +370,36 @@ def table_rows(results):
         rows.append(_row(section='1 single', what=r['case'], unit='us/call', values=vals,
                          ratio='scipy/rc %sx' % _fmt(speedup), target='>= 10x vs scipy',
                          met=speedup >= SINGLE_VS_SCIPY))
+        if 'baseline' in us:
+            rel = rc / us['baseline']
+            rows.append(_row(section='1 single', what='%s vs git %s (%s us)'
+                             % (r['case'], r['baseline'], _fmt(us['baseline'])),
+                             unit='us/call', values={'rot_convert': rc},
+                             ratio='rc/baseline %sx' % _fmt(rel),
+                             target='<= %sx baseline' % _fmt(SINGLE_VS_BASELINE),
+                             met=rel <= SINGLE_VS_BASELINE))
         if r['case'].startswith('quaternion -> euler'):
             rel = rc / us['transformations']
             rows.append(_row(section='1 single', what=r['case'], unit='us/call', values={},
                              ratio='rc/transformations %sx' % _fmt(rel),
                              target='<= 1.2x transformations',
                              met=rel <= SINGLE_VS_TRANSFORMATIONS))
+    has_avx512 = results.get('meta', {}).get('avx512', True)
     for r in results.get('arrays', []):
         ns = r['ns_per_rotation']
         speedup = ns['scipy'] / ns['rot_convert']
-        is_top = r['n'] == max(x['n'] for x in results['arrays'])
-        rows.append(_row(section='2 arrays', what='%s  N=%s' % (r['case'], _count(r['n'])),
+        setting = r.get('setting', 'normal')
+        top = max(x['n'] for x in results['arrays'])
+        smallest = min(x['n'] for x in results['arrays'])
+        goal = _array_goal(r['case'], r['n'], setting, top, smallest, has_avx512)
+        tag = ' [no AVX-512]' if setting == 'no-avx512' else ''
+        rows.append(_row(section='2 arrays', what='%s  N=%s%s' % (r['case'], _count(r['n']),
+                                                                   tag),
                          unit='ns/rot', values={'rot_convert': ns['rot_convert'],
                                                 'scipy': ns['scipy']},
                          ratio='scipy/rc %sx' % _fmt(speedup),
-                         target='>= 3x vs scipy' if is_top else '-',
-                         met=(speedup >= ARRAY_VS_SCIPY) if is_top else None))
+                         target='>= %sx vs scipy' % _fmt(goal) if goal else '-',
+                         met=(speedup >= goal) if goal else None))
     for r in results.get('node', []):
         floor = '%d-output relay' % r.get('relay_outputs', 1)
         tag = '[%s] %s vs %s%s' % (r['executor'], r['outputs'], floor,
@@ -366,6 +459,18 @@ def table_rows(results):
     return rows
 
 
+def _array_goal(case, n, setting, top, smallest, has_avx512):
+    """Return the scipy/rot_convert target of an array row (issue 22), or None."""
+    euler = case.startswith('quaternion -> euler')
+    if euler and setting == 'no-avx512':
+        if n == top:
+            return EULER_NO_AVX512_VS_SCIPY
+        return EULER_NO_AVX512_SMALL_VS_SCIPY if n == smallest else None
+    if n != top or (euler and not has_avx512):  # without AVX-512 'normal' is the row above
+        return None
+    return ARRAY_VS_SCIPY
+
+
 def _count(n):
     return '%de%d' % (n / 10 ** int(math.log10(n)), int(math.log10(n))) if n >= 1000 else str(n)
 
@@ -417,7 +522,16 @@ def machine():
         'transforms3d': transforms3d.__version__, 'transformations': transformations.__version__,
         'git': _git(),
         'openblas_env': {k: v for k, v in os.environ.items() if k.startswith('OPENBLAS')},
+        'avx512': _has_avx512(),
     }
+
+
+def _has_avx512():
+    """Tell whether the CPU has AVX-512 (its flags in /proc/cpuinfo; True if unknown)."""
+    try:
+        return ' avx512f' in pathlib.Path('/proc/cpuinfo').read_text()
+    except OSError:
+        return True
 
 
 def _git():
@@ -451,6 +565,12 @@ def main(argv=None):
     parser.add_argument('--from-json', help='print the table of an earlier --json run, no run')
     parser.add_argument('--only', default=','.join(SECTIONS),
                         help='comma-separated sections to run (default: all)')
+    parser.add_argument('--settings', default=','.join(SETTINGS),
+                        help="numpy dispatch settings for section 2: 'normal' and/or "
+                        "'no-avx512' (a child process with NPY_DISABLE_CPU_FEATURES='%s')"
+                        % NO_AVX512)
+    parser.add_argument('--baseline', metavar='REV',
+                        help='also time the single calls of rot_convert at git revision REV')
     parser.add_argument('--executors', default='events,single',
                         help="executors for section 3: 'events' (EventsExecutor, the node's "
                         "default) and/or 'single' (SingleThreadedExecutor)")
@@ -470,9 +590,12 @@ def main(argv=None):
     results = {'meta': {**machine(), 'quick': args.quick,
                         'command': ' '.join(['python', 'bench/speed.py'] + sys.argv[1:])}}
     if 'single' in only:
-        results['single'] = bench_single(args.quick)
+        results['single'] = bench_single(args.quick, args.baseline)
     if 'arrays' in only:
-        results['arrays'] = bench_arrays(args.quick)
+        settings = [s.strip() for s in args.settings.split(',') if s.strip()]
+        if set(settings) - set(SETTINGS):
+            parser.error('unknown setting(s): %s' % args.settings)
+        results['arrays'] = bench_arrays(args.quick, settings)
     if 'node' in only or 'memory' in only:
         import rosbench
 

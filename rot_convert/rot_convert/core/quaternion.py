@@ -23,6 +23,11 @@ from rot_convert.core.errors import ConversionError
 from rot_convert.core.inputs import clean
 
 _sqrt = math.sqrt
+#: A squared norm in [UNIT_LOW, UNIT_HIGH] (1 - 2^-52 and 1 + 2^-52: within rounding of 1) counts
+#: as 1: the quaternion is taken as it is, undivided (dividing by its norm, 1 to half an ulp,
+#: would change each component by at most the rounding of the division itself). Both paths.
+UNIT_LOW = 1.0 - 2.0 ** -52
+UNIT_HIGH = 1.0 + 2.0 ** -52
 
 
 def canonical(x, y, z, w):
@@ -63,6 +68,8 @@ def normalize(x, y, z, w, what='quaternion'):
             raise ConversionError('zero %s (norm 0) does not describe a rotation' % what)
         x, y, z, w = x / big, y / big, z / big, w / big
         n2 = x * x + y * y + z * z + w * w
+    if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding (see UNIT_LOW): as it is
+        return canonical(x, y, z, w)
     n = _sqrt(n2)
     return canonical(x / n, y / n, z / n, w / n)
 
@@ -118,11 +125,11 @@ def to_unit_quaternion(values, conv, degrees):
             and w.__class__ is float):
         x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
     n2 = x * x + y * y + z * z + w * w  # the expression of normalize() and normalize_rows()
+    if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding, e.g. from to_quaternion(): as it is
+        if w > 0.0:
+            return (x, y, z, w)
+        return canonical(x, y, z, w)
     if 1e-300 < n2 < 1e300:
-        if n2 == 1.0:  # already unit (to rounding), e.g. from to_quaternion(): sqrt(1) is 1
-            if w > 0.0:
-                return (x, y, z, w)
-            return canonical(x, y, z, w)
         n = _sqrt(n2)
         if w > 0.0:
             return (x / n, y / n, z / n, w / n)
@@ -171,6 +178,7 @@ def normalize_rows(q, what='quaternion'):
         q[bad] /= big[:, None]
         n2 = sumsq_rows(q)
     n = np.sqrt(n2)
+    n[(n2 >= UNIT_LOW) & (n2 <= UNIT_HIGH)] = 1.0  # unit to rounding: as normalize()
     w = q[:, 3]
     # Divide by the norm carrying w's sign: x / -n == -(x / n) exactly, which is what
     # canonical(x / n, ...) gives. Rows with w == 0 follow the full rule separately.
