@@ -405,8 +405,8 @@ def main(argv=None):
                          worst['t3d']))
 
     stamp = datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')
-    print('rot_convert accuracy, %s, worst angle of R_ref^T R in rad (reference in longdouble), seed %d'
-          % (stamp, args.seed))
+    print('rot_convert accuracy, %s, worst angle of R_ref^T R in rad (reference in '
+          'longdouble), seed %d' % (stamp, args.seed))
     header = ('set', 'representation (round trip)', 'rot_convert', 'scipy', 'transforms3d')
     widths = [max(len(str(r[k])) if k < 2 else 9 for r in rows + [header]) for k in range(5)]
     print('  '.join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
