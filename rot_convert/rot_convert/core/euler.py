@@ -248,11 +248,14 @@ def from_quaternion_rows(arr, conv, degrees):
             stop = start + ROWS_CHUNK
             chunk = arr[start:stop]
             w = chunk[:, 3]
-            sign = np.copysign(1.0, w)
-            cols = np.multiply(chunk.T, sign, out=qt[:, :len(chunk)])  # canonical sign, columns
-            zero = w == 0.0
-            if zero.any():  # the w = 0 rule of canonical(), signed zeros included
-                cols[:, zero] = canonical_rows(chunk[zero]).T
+            if w.min(initial=1.0) > 0.0:  # canonical already (the common case): as they are
+                cols = chunk.T
+            else:
+                sign = np.copysign(1.0, w)
+                cols = np.multiply(chunk.T, sign, out=qt[:, :len(chunk)])  # canonical sign
+                zero = w == 0.0
+                if zero.any():  # the w = 0 rule of canonical(), signed zeros included
+                    cols[:, zero] = canonical_rows(chunk[zero]).T
             bad = _angles_rows(cols, conv, degrees, out[start:stop], check=True)
             if bad is not None:  # the careful route, for rows of extreme norm
                 sub = chunk[bad]
@@ -265,7 +268,7 @@ def from_quaternion_rows(arr, conv, degrees):
 
 
 #: Rows per pass of the quaternion -> Euler array code (its temporaries stay in the CPU cache).
-ROWS_CHUNK = 4096
+ROWS_CHUNK = 8192
 
 
 def _angles_rows(cols, conv, degrees, out, check=False):
@@ -345,7 +348,8 @@ def _angles_rows(cols, conv, degrees, out, check=False):
     if degrees:
         res *= R2D
         np.copyto(ends, 180.0, where=ends == -180.0)
-    out[...] = res.T
+    for k in range(3):  # column by column: much faster than one transposing copy
+        out[:, k] = res[k]
     return bad
 
 
