@@ -462,8 +462,14 @@ def summary(rows, n):
             chosen = [r for r in chosen if r[0] == names[0] and r[1].startswith('euler,')]
         cells = [max((r[k] for r in chosen if r[k] is not None), default=None)
                  for k in (2, 3, 4)]
-        out.append([label.format(n='%.0e' % n)] + cells)
+        out.append([label.format(n=_count(n))] + cells)
     return out
+
+
+def _count(n):
+    """Return 1e6 for 1000000 (a power of ten), else the number."""
+    exponent = round(math.log10(n)) if n > 0 else 0
+    return '1e%d' % exponent if 10 ** exponent == n else str(n)
 
 
 def markdown(results):

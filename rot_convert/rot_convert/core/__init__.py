@@ -15,9 +15,10 @@ Representations (:data:`REPRESENTATIONS`): ``quaternion`` [x, y, z, w]; ``matrix
 ``euler`` [a, b, c] in the order the convention names them; ``rodrigues`` n tan(theta/2);
 ``rotation_vector`` n theta; ``mrp`` n tan(theta/4); ``axis_angle`` [ax, ay, az, angle].
 
-One rotation and a batch agree within 4 ulp of the row's largest component (about 1e-15
-absolute for unit quantities), not bit for bit: numpy's vectorised ``arctan2``, ``arctan`` and
-``hypot`` may differ from libm's by an ulp, and one rotation is normalised with ``math.hypot``.
+One rotation and a batch evaluate the same expressions in the same order, so they agree bit for
+bit where numpy's ``arctan2`` and ``arctan`` are libm's, and within 4 ulp of max(the row's
+largest |component|, pi) (180 in degrees, 1 for unitless values) where they are numpy's own SIMD
+code (AVX-512 CPUs, one ulp off on some arguments); near gimbal lock too.
 
 Naming scheme (followed by every module of this package):
 

@@ -5,8 +5,9 @@ Every conversion is ``from_unit_quaternion(to_unit_quaternion(values))`` of the 
 representation modules (the hooks, see :mod:`rot_convert.core`). One rotation (a flat sequence)
 takes pure :mod:`math` code and returns a list of floats; an (N, k) array-like takes the
 numpy-vectorised ``*_rows`` hooks and returns an (N, m) array whose row i agrees with
-converting row i alone within 4 ulp of the row's largest component (numpy's vectorised
-``arctan2``, ``arctan`` and ``hypot`` may differ from libm's by an ulp).
+converting row i alone within 4 ulp of max(the row's largest |component|, pi) (180 in degrees,
+1 for unitless values), bit for bit where numpy's ``arctan2`` and ``arctan`` are libm's (see
+:mod:`rot_convert.testing.asserts`).
 
 There is one fast path, for one rotation given as a list or tuple whose first value is a plain
 float: one dict lookup of the four names gives the function to call (the two hooks, composed).
@@ -14,7 +15,9 @@ Each hook checks that all its values are plain finite floats (``value.__class__ 
 about twice as fast as ``type(value) is float``) and cleans anything else itself
 (:func:`rot_convert.core.inputs.clean`), so the fast path gives exactly what the careful path
 gives, including its errors. For quaternion -> Euler, the commonest pair, that function is the
-generated one that fuses the normalisation. Everything else takes :func:`_convert_careful`.
+generated one, which needs no normalisation (its equations are homogeneous in q); batches of that
+pair take its array form, :func:`rot_convert.core.euler.from_quaternion_rows`. Everything else
+takes :func:`_convert_careful`.
 
 """
 
