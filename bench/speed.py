@@ -393,8 +393,8 @@ def table_rows(results):
         smallest = min(x['n'] for x in results['arrays'])
         goal = _array_goal(r['case'], r['n'], setting, top, smallest, has_avx512)
         tag = ' [no AVX-512]' if setting == 'no-avx512' else ''
-        rows.append(_row(section='2 arrays', what='%s  N=%s%s' % (r['case'], _count(r['n']),
-                                                                   tag),
+        what = '%s  N=%s%s' % (r['case'], _count(r['n']), tag)
+        rows.append(_row(section='2 arrays', what=what,
                          unit='ns/rot', values={'rot_convert': ns['rot_convert'],
                                                 'scipy': ns['scipy']},
                          ratio='scipy/rc %sx' % _fmt(speedup),
