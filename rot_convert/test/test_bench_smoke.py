@@ -61,6 +61,7 @@ def test_arrays_every_case_at_three_sizes(report):
     assert len(sizes) == 3
     assert {(r['case'], r['n']) for r in data['arrays']} == {
         (case, n) for case in ARRAY_CASES for n in sizes}
+    assert {r['setting'] for r in data['arrays']} == {'normal', 'no-avx512'}  # both, one run
     for row in data['arrays']:
         assert _positive(row['ns_per_rotation']['rot_convert'])
         assert _positive(row['ns_per_rotation']['scipy'])

@@ -242,7 +242,6 @@ def from_quaternion_rows(arr, conv, degrees):
     there. Raise ConversionError for a zero row.
     """
     out = np.empty((arr.shape[0], 3))
-    qt = np.empty((4, min(arr.shape[0], ROWS_CHUNK)))
     with np.errstate(over='ignore', invalid='ignore'):  # extreme rows are redone below
         for start in range(0, arr.shape[0], ROWS_CHUNK):
             stop = start + ROWS_CHUNK
@@ -252,7 +251,7 @@ def from_quaternion_rows(arr, conv, degrees):
                 cols = chunk.T
             else:
                 sign = np.copysign(1.0, w)
-                cols = np.multiply(chunk.T, sign, out=qt[:, :len(chunk)])  # canonical sign
+                cols = np.multiply(chunk.T, sign)  # (4, n): the canonical sign, as columns
                 zero = w == 0.0
                 if zero.any():  # the w = 0 rule of canonical(), signed zeros included
                     cols[:, zero] = canonical_rows(chunk[zero]).T
