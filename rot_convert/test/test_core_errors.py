@@ -733,6 +733,10 @@ def _stream(representation, convention, degrees, steps):
     return np.concatenate(outs) if outs else np.zeros(0)
 
 
+SLERP_ARGS = (st.one_of(QUAT, st.just([0, 0, 0, 1.0])),
+              st.one_of(QUAT, st.sampled_from([[0, 0, 0, 1.0], [0, 0, 0.9, 0.1]])),
+              st.one_of(ANY, st.sampled_from([1e17, 1.7e308, -1e308, 1e300])))
+
 PUBLIC_CALLS = {
     'to_quaternion': (lambda v, r, c, d: to_quaternion(v, r, convention=c, degrees=d),
                       (VEC, st.sampled_from(REPRESENTATIONS), SPELLING, FLAG)),
@@ -747,11 +751,7 @@ PUBLIC_CALLS = {
     'quaternion_inverse': (rc.quaternion_inverse, (QUAT,)),
     'quaternion_apply': (rc.quaternion_apply, (QUAT, VEC)),
     # issue 22: equal quaternions with a huge t, and a t whose product with the arc overflows
-    'quaternion_slerp': (rc.quaternion_slerp, (st.one_of(QUAT, st.just([0, 0, 0, 1.0])),
-                                             st.one_of(QUAT, st.sampled_from(
-                                                 [[0, 0, 0, 1.0], [0, 0, 0.9, 0.1]])),
-                                             st.one_of(ANY, st.sampled_from(
-                                                 [1e17, 1.7e308, -1e308, 1e300])))),
+    'quaternion_slerp': (rc.quaternion_slerp, SLERP_ARGS),
     'quaternion_angle': (lambda a, b, d: rc.quaternion_angle(a, b, degrees=d), (QUAT, QUAT, FLAG)),
     'matrix_nearest_rotation': (rc.matrix_nearest_rotation, (MAT,)),
     'transform_from_rt': (rc.transform_from_rt, (MAT, VEC)),
