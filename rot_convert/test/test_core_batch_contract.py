@@ -75,3 +75,14 @@ TOTAL = []
 def test_at_least_a_million_rows():
     # Counted over the runs above (pytest runs this file in order: it is last).
     assert sum(TOTAL) >= 1_000_000 or len(TOTAL) < 2 * len(PAIRS)
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+def test_issue_22_near_lock_row(degrees):
+    # 42 ulp apart on a CPU without AVX-512 before issue 22 (the normalisation differed).
+    q = [-42.58387876541031, -9.283101082885933, -9.549351099912393, 42.85812956463646]
+    for spelling in TF_SPELLINGS:
+        batch = convert(np.array([q]), 'quaternion', 'euler', to_convention=spelling,
+                        degrees=degrees)
+        single = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+        assert_rows_match_single(batch, [single], 'euler', degrees)

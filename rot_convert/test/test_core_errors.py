@@ -733,6 +733,7 @@ def _stream(representation, convention, degrees, steps):
     return np.concatenate(outs) if outs else np.zeros(0)
 
 
+# issue 22: equal quaternions with a huge t, and t whose product with the arc overflows
 SLERP_ARGS = (st.one_of(QUAT, st.just([0, 0, 0, 1.0])),
               st.one_of(QUAT, st.sampled_from([[0, 0, 0, 1.0], [0, 0, 0.9, 0.1]])),
               st.one_of(ANY, st.sampled_from([1e17, 1.7e308, -1e308, 1e300])))
@@ -750,7 +751,6 @@ PUBLIC_CALLS = {
     'quaternion_multiply': (rc.quaternion_multiply, (QUAT, QUAT)),
     'quaternion_inverse': (rc.quaternion_inverse, (QUAT,)),
     'quaternion_apply': (rc.quaternion_apply, (QUAT, VEC)),
-    # issue 22: equal quaternions with a huge t, and a t whose product with the arc overflows
     'quaternion_slerp': (rc.quaternion_slerp, SLERP_ARGS),
     'quaternion_angle': (lambda a, b, d: rc.quaternion_angle(a, b, degrees=d), (QUAT, QUAT, FLAG)),
     'matrix_nearest_rotation': (rc.matrix_nearest_rotation, (MAT,)),
