@@ -14,7 +14,6 @@ hooks: :func:`to_unit_quaternion` and :func:`from_unit_quaternion` for one rotat
 
 """
 
-from fractions import Fraction
 import math
 
 import numpy as np
@@ -109,6 +108,8 @@ def within_norm(x, y, z, limit):
     True
 
     """
+    from fractions import Fraction  # only here: rare, and fractions imports decimal
+
     bound = Fraction(limit) ** 2
     while Fraction(x) ** 2 + Fraction(y) ** 2 + Fraction(z) ** 2 > bound:
         x, y, z = (math.nextafter(x, 0.0), math.nextafter(y, 0.0), math.nextafter(z, 0.0))
