@@ -5,8 +5,10 @@ Not part of any test run: ``python bench/soak.py [--minutes 10] [--fraction 0.8]
 (``--minutes 0.5`` for a quick look). It uses bench/rosbench.py's driver and rate search:
 
 1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, queues 10 000
-   deep) is started and its highest loss-free rate is searched as rosbench does (2 s windows,
-   0.25 s grace, steps of 1.5x, then bisections).
+   deep) is started and its highest loss-free rate is searched as rosbench does (steps of 1.5x,
+   then bisections), but in windows of ``--search-window`` s (default 10, grace 0.5 s): with
+   queues 10 000 deep a 2 s window measures what the queues absorb, not a rate the node and the
+   driver sustain (a 2 s search gave 2287 msg/s, and 80 % of it lost half the messages).
 2. PoseStamped messages go to ~/in/pose at `fraction` of that rate for `minutes`; the driver
    counts every output topic per message and times each message from its publication to its
    ~/out/pose (the node's last output of a message): latency p50 / p99. The node's RSS and CPU
@@ -276,7 +278,7 @@ def client_figures(clients):
     return out
 
 
-def run(minutes, fraction, call_rate, log):
+def run(minutes, fraction, call_rate, log, search_window=10.0):
     import rosbench
     from rot_convert.testing import processes
 
@@ -300,7 +302,8 @@ def run(minutes, fraction, call_rate, log):
             if not c.wait_output('READY', 40.0):
                 raise RuntimeError('a service client did not start:\n' + c.output())
         log('searching the loss-free rate (service clients calling) ...')
-        search = node.max_rate(2.0, 0.25, 500, 3)
+        search = node.max_rate(search_window, 0.5, 500, 3)
+        out['search_window_s'] = search_window
         out['loss_free_rate_hz'] = search['max_rate_hz']
         out['first_failing_hz'] = search['first_failing_hz']
         out['driver_limited'] = search['driver_limited']
@@ -352,13 +355,15 @@ def main(argv=None):
                         help='fraction of the loss-free rate to soak at (default 0.8)')
     parser.add_argument('--call-rate', type=float, default=10.0,
                         help='calls per second of each client to each service (default 10)')
+    parser.add_argument('--search-window', type=float, default=10.0,
+                        help='seconds per trial of the loss-free rate search (default 10)')
     parser.add_argument('--json', metavar='FILE', help='also write the report here')
     args = parser.parse_args(argv)
 
     def log(text):
         print(text, file=sys.stderr, flush=True)
 
-    out = run(args.minutes, args.fraction, args.call_rate, log)
+    out = run(args.minutes, args.fraction, args.call_rate, log, args.search_window)
     text = json.dumps(out, indent=1)
     print(text)
     if args.json:
