@@ -39,7 +39,6 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
-  <test_depend>std_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
   <test_depend>python3-hypothesis</test_depend>

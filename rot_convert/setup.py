@@ -1,43 +1,23 @@
 from glob import glob
+import importlib.util
 import os
 
 from setuptools import find_packages, setup
-from setuptools.command import easy_install
 
 package_name = 'rot_convert'
 
-#: The console scripts that ``setup.py install`` / ``develop`` (colcon) write to lib/rot_convert.
-#: setuptools' own template imports importlib.metadata and looks the entry point up first (35 to
-#: 85 ms on a loaded machine), a window in which Ctrl-C ends in a traceback; this one imports the
-#: entry point directly, as pip's scripts do, so the tools install their handlers sooner.
-SCRIPT_TEMPLATE = """\
-# -*- coding: utf-8 -*-
-# rot_convert console script: imports its entry point directly (no importlib.metadata look-up).
-import sys
 
-from {module} import {function}
-
-if __name__ == '__main__':
-    sys.exit({function}())
-"""
+def _startup():
+    """Return rot_convert/startup.py loaded by its path (the package is not installed yet)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), package_name, 'startup.py')
+    spec = importlib.util.spec_from_file_location('rot_convert_startup', path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-class DirectScriptWriter(easy_install.ScriptWriter):
-    """Write console scripts that import their entry point directly."""
-
-    @classmethod
-    def get_args(cls, dist, header=None):
-        """Yield (name, text) of each console script, as setuptools' ScriptWriter does."""
-        header = cls.get_header() if header is None else header
-        for name, entry_point in dist.get_entry_map('console_scripts').items():
-            cls._ensure_safe_name(name)
-            text = SCRIPT_TEMPLATE.format(module=entry_point.module_name,
-                                          function='.'.join(entry_point.attrs))
-            yield from cls._get_script_args('console', name, header, text)
-
-
-# install_scripts and develop look the writer up in easy_install's namespace when they run.
-easy_install.ScriptWriter = DirectScriptWriter
+# Console scripts that import their entry point directly (start-up signal safety, see there).
+_startup().install_script_writer()
 
 setup(
     name=package_name,
@@ -58,11 +38,11 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'converter = rot_convert.ros.lifecycle:converter',
-            'managed_converter = rot_convert.ros.lifecycle:managed_converter',
+            'converter = rot_convert.ros.entry_points:converter',
+            'managed_converter = rot_convert.ros.entry_points:managed_converter',
             'demo = rot_convert.ros.demo:main',
             'rot-convert = rot_convert.cli:main',
-            'echo = rot_convert.ros.echo:main',
+            'echo = rot_convert.commands.echo:main',
             'bag = rot_convert.bag.command:main',
         ],
     },

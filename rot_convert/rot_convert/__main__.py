@@ -2,6 +2,6 @@
 
 import sys
 
-from rot_convert.ros.lifecycle import converter
+from rot_convert.ros.entry_points import converter
 
 sys.exit(converter())

@@ -148,19 +148,6 @@ def orientation_problem(msg, path, quaternion):
     return None
 
 
-def header_of(msg):
-    """
-    Return ``(stamp_seconds, frame_id)`` of a message's ``header`` field, or ``(None, None)``.
-
-    ``stamp_seconds`` is ``sec + nanosec * 1e-9`` as a float.
-    """
-    header = getattr(msg, 'header', None)
-    stamp = getattr(header, 'stamp', None)
-    if stamp is None or not hasattr(stamp, 'sec'):
-        return None, None
-    return stamp.sec + stamp.nanosec * 1e-9, str(header.frame_id)
-
-
 def _element_type(field_type):
     """Return (element type, is_sequence) of an rclpy field type string."""
     match = _SEQUENCE.match(field_type)

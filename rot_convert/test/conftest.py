@@ -17,6 +17,7 @@ import pytest
 
 from rot_convert.testing import processes
 from rot_convert.testing.processes import (  # noqa: F401 - fixtures, found by pytest by name
+    converter,
     module_ros,
     process_env,
     rclpy_context,

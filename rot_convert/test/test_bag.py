@@ -582,7 +582,7 @@ def test_blocks_span_many_messages(tmp_path, builder, capsys, monkeypatch):
 def test_usage_errors(mixed_bag, capsys):
     path, _ = mixed_bag
     code, _, err = run([path, '--to', 'matrix', '--to-convention', 'rzyx'], capsys)
-    assert code == 2 and '--to-convention applies only to --to euler' in err
+    assert code == 2 and 'applies only when the output representation is euler, not matrix' in err
     code, _, err = run([path, '--to-convention', 'xyzzy'], capsys)
     assert code == 2 and 'xyzzy' in err
     code, _, err = run([path, '--write', path.parent / 'w', '--outputs', 'pose'], capsys)

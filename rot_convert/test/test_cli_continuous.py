@@ -19,6 +19,7 @@ import sys
 import numpy as np
 import pytest
 from rot_convert import cli
+from rot_convert.commands import convert
 from rot_convert.testing import samples
 from rot_convert.testing.asserts import assert_same_rotation
 from scipy.spatial.transform import Rotation
@@ -30,7 +31,7 @@ def run(monkeypatch, capsys, argv, lines, block=None):
     """Run rot-convert in this process with ``lines`` on stdin; return (code, stdout, stderr)."""
     monkeypatch.setattr(sys, 'stdin', io.StringIO(''.join(line + '\n' for line in lines)))
     if block is not None:
-        monkeypatch.setattr(cli, 'BLOCK_LINES', block)
+        monkeypatch.setattr(convert, 'BLOCK_LINES', block)
     code = cli.main(argv)
     out, err = capsys.readouterr()
     return code, out, err

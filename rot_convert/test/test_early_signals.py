@@ -2,9 +2,10 @@
 A Ctrl-C in the first moments of ``rot-convert echo`` and of the node: never numpy's traceback.
 
 Both entry points install their SIGINT/SIGTERM handlers before numpy (and rclpy) are imported:
-``import rot_convert`` loads the core only on first use (PEP 562), ``rot_convert.ros.echo`` and
-``rot_convert.cli`` reach the core through attributes, and the node's ``converter()`` installs
-its handlers before importing the node. Real processes, SIGINT sent:
+``import rot_convert`` loads the core only on first use (PEP 562), ``rot_convert.commands.echo``
+and ``rot_convert.cli`` reach the core through attributes, and the node's ``converter()``
+installs its handlers before importing the node (all of it: rot_convert/startup.py). Real
+processes, SIGINT sent:
 
 - at the moment the child maps numpy's extension module, in the middle of numpy's import (the
   window this was written for): exit 0, nothing else accepted;
@@ -45,7 +46,7 @@ _LATE = ('/numpy/', '/rclpy/', '/rot_convert/core/')
 
 def _echo_command(index):
     # A topic nobody publishes, waited for long enough that only the signal ends the run.
-    return processes.module_command('rot_convert.ros.echo', f'/early_signal/absent_{index}',
+    return processes.module_command('rot_convert.commands.echo', f'/early_signal/absent_{index}',
                                     '--timeout', '60')
 
 

@@ -19,7 +19,7 @@ import time
 import numpy as np
 import pytest
 
-from rot_convert.ros import echo
+from rot_convert.commands import echo
 from rot_convert.testing import oracles, processes, samples
 
 pytestmark = pytest.mark.ros
@@ -402,7 +402,8 @@ def test_text_format_has_no_negative_zero_and_marks_reasons():
 
 def test_option_errors_exit_2_before_ros(capsys):
     assert echo.main(['/x', '--to', 'quaternion', '--to-convention', 'rzyx']) == 2
-    assert '--to-convention applies only with --to euler' in capsys.readouterr().err
+    assert ('to_convention (--to-convention) applies only when the output representation is '
+            'euler, not quaternion') in capsys.readouterr().err
     assert echo.main(['/x', '--to-convention', 'nope']) == 2
     assert 'sxyz' in capsys.readouterr().err  # the accepted spellings are listed
     with pytest.raises(SystemExit) as exit_info:

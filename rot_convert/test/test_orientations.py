@@ -10,7 +10,6 @@ from rot_convert import orientations
 from rot_convert.orientations import (
     Field,
     FieldPath,
-    header_of,
     orientation_problem,
     quaternion_paths,
     QUATERNION_TYPE,
@@ -65,13 +64,6 @@ def test_problems_named():
     assert orientation_problem(imu, path, (0.0, 0.0, 0.0, 1.0)) is None
     assert orientation_problem(imu, path, (0.0, 0.0, 0.0, 0.0)) == 'zero quaternion'
     assert 'non-finite' in orientation_problem(imu, path, (math.nan, 0.0, 0.0, 1.0))
-
-
-def test_header_of():
-    stamp = SimpleNamespace(sec=12, nanosec=500_000_000)
-    msg = SimpleNamespace(header=SimpleNamespace(stamp=stamp, frame_id='imu_link'))
-    assert header_of(msg) == (12.5, 'imu_link')
-    assert header_of(SimpleNamespace()) == (None, None)
 
 
 def test_too_deep_is_refused():

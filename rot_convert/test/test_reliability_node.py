@@ -50,11 +50,6 @@ def _wait_node_ready(ros, node, names=rm.OUTPUT_NAMES):
     ros.spin_for(0.5)
 
 
-def _start_child(start_process, mode, spec, ready_timeout=30.0):
-    child = start_process(child_command(mode, spec))
-    return child
-
-
 def _orientation(name, msg):
     if name == 'quaternion':
         q = msg.quaternion

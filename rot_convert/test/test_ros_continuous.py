@@ -18,7 +18,6 @@ from geometry_msgs.msg import (
 )
 import pytest
 from rclpy.parameter import Parameter
-from rot_convert.ros.node import ConverterNode
 from scipy.spatial.transform import Rotation
 
 NS = '/inproc_continuous'
@@ -26,22 +25,6 @@ NODE = f'{NS}/rot_convert'
 CONTINUOUS = ('quaternion', 'euler', 'rotation_vector')
 TYPES = {'quaternion': QuaternionStamped, 'euler': Vector3Stamped,
          'rotation_vector': Vector3Stamped, 'pose': PoseStamped}
-
-
-@pytest.fixture
-def converter(rclpy_context):
-    """Build ConverterNodes in the test process; destroyed at teardown."""
-    made = []
-
-    def make(**parameters):
-        overrides = [Parameter(k, value=v) for k, v in parameters.items()]
-        node = ConverterNode(context=rclpy_context, namespace=NS, parameter_overrides=overrides)
-        made.append(node)
-        return node
-
-    yield make
-    for node in made:
-        node.destroy_node()
 
 
 class Link:

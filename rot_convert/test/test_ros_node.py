@@ -14,7 +14,6 @@ from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 import pytest
 from rclpy.parameter import Parameter
 from rot_convert.ros.lifecycle import StartupError
-from rot_convert.ros.node import ConverterNode
 from rot_convert.ros.throttle import Throttle
 from rot_convert_interfaces.srv import ConvertRotation
 from scipy.spatial.transform import Rotation
@@ -22,22 +21,6 @@ from scipy.spatial.transform import Rotation
 NS = '/inproc'
 NODE = f'{NS}/rot_convert'
 ROTATION = Rotation.from_euler('xyz', [0.3, -0.5, 1.2])
-
-
-@pytest.fixture
-def converter(rclpy_context):
-    """Build ConverterNodes in the test process (namespace /inproc); destroyed at teardown."""
-    made = []
-
-    def make(**parameters):
-        overrides = [Parameter(k, value=v) for k, v in parameters.items()]
-        node = ConverterNode(context=rclpy_context, namespace=NS, parameter_overrides=overrides)
-        made.append(node)
-        return node
-
-    yield make
-    for node in made:
-        node.destroy_node()
 
 
 def _quaternion_msg(q, sec=7, frame='inproc_frame'):

@@ -29,7 +29,8 @@ PACKAGE = TEST_DIR.parent
 REPO = PACKAGE.parent
 TESTING = PACKAGE / 'rot_convert' / 'testing'
 
-ROS_FIXTURES = {'ros', 'module_ros', 'rclpy_context', 'start_node', 'start_module_node'}
+ROS_FIXTURES = {'ros', 'module_ros', 'rclpy_context', 'start_node', 'start_module_node',
+                'converter'}
 # Top-level modules of requirements/ubuntu-24.04.txt (the packages' import names).
 # The subprocesses below run pytest on their own; options of this run (colcon's) stay out.
 CLEAN_ENV = {k: v for k, v in os.environ.items() if k != 'PYTEST_ADDOPTS'}

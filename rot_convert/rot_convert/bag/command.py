@@ -44,11 +44,15 @@ from rot_convert.bag.blocks import (
 )
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
+from rot_convert.commands.toolkit import (
+    EXIT_BAD_INPUT,
+    EXIT_DAMAGED,
+    EXIT_INTERRUPTED,
+    guarded,
+    precision,
+)
+from rot_convert.request import check_request, RequestError
 
-EXIT_BAD_INPUT = 2
-EXIT_DAMAGED = 3
-EXIT_INTERRUPTED = 130
-EXIT_BROKEN_PIPE = 141
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
 EXIT_CODES = {
     0: 'done',
@@ -129,7 +133,7 @@ def _parser():
                         'rotation_vector',
                         help='outputs added by --write, comma-separated (default: '
                              'quaternion,euler,rodrigues,rotation_vector)')
-    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+    parser.add_argument('--precision', metavar='N', type=precision, default=None,
                         help='decimals of the values in CSV and JSON (0-17; default full '
                              'precision, the shortest text that reads back exactly)')
     parser.add_argument('--quiet', action='store_true',
@@ -144,16 +148,6 @@ def _frame_pattern(text):
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     return text
-
-
-def _precision(text):
-    try:
-        digits = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {text!r}') from None
-    if not 0 <= digits <= 17:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {digits}')
-    return digits
 
 
 class _Progress:
@@ -390,10 +384,7 @@ class _Run:
 
 
 def _run(args, out, err):
-    if args.to_convention is not None:
-        parse_convention(args.to_convention)  # ConversionError names the accepted spellings
-        if args.to != 'euler':
-            raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
+    check_request('quaternion', args.to, None, args.to_convention)  # as rot-convert's check
     run = _Run(args, out, err)
     run.check_outputs()  # before anything is read or written
     damage = None
@@ -544,20 +535,18 @@ def main(argv=None):
 
 def _main(args):
     out, err = sys.stdout, sys.stderr
+    return guarded(lambda: _checked(args, out, err), on_interrupt=lambda: err.write(
+        'rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n'))
+
+
+def _checked(args, out, err):
     try:
         return _run(args, out, err)
-    except (BagError, ConversionError, OutputError, _StopError) as exc:
+    except (BagError, ConversionError, OutputError, RequestError, _StopError) as exc:
         err.write(f'rot-convert bag: {exc}\n')
         if isinstance(exc.__cause__, KeyboardInterrupt):
             return EXIT_INTERRUPTED
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
-        return EXIT_INTERRUPTED
-    except BrokenPipeError:
-        # The reader went away (e.g. `| head`): stop quietly, as cat does.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_BROKEN_PIPE
 
 
 if __name__ == '__main__':

@@ -4,12 +4,13 @@ The executor that runs the node, and how it is spun; shared with bench/relay.py.
 ``make_executor(name)`` builds one of :data:`EXECUTORS`; ``spin(executor)`` runs it until its
 context shuts down (SIGINT/SIGTERM through rclpy's handlers, or ``rclpy.shutdown()``).
 
-- ``'events'`` (the default): rclpy's experimental ``EventsExecutor``. In the side-by-side
-  speed benchmark (docs/speed.md) it has 0.65x the latency of ``SingleThreadedExecutor`` and
-  2.76x its loss-free rate.
+- ``'events'`` (the default): rclpy's experimental ``EventsExecutor``, the faster of the two
+  in the side-by-side speed benchmark (the figures: docs/speed.md, "EventsExecutor").
 - ``'single'``: rclpy's ``SingleThreadedExecutor``.
 
-The environment variable ``ROT_CONVERT_EXECUTOR`` chooses when no name is given.
+The environment variable ``ROT_CONVERT_EXECUTOR`` chooses when no name is given, for the node
+and for ``rot-convert echo`` alike (case and surrounding spaces do not matter; an unknown name
+is refused, exit 2).
 
 """
 

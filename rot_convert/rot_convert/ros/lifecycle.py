@@ -7,7 +7,7 @@ for example inside ``destroy_node()`` during clean-up, which ends the process wi
 and exit code -2. So :func:`run`:
 
 1. installs its own SIGINT/SIGTERM handlers first, before rclpy is imported; they only record
-   the signal (:class:`StopSignals`), never raise;
+   the signal (:class:`rot_convert.startup.StopFlag`), never raise;
 2. calls ``rclpy.init``, whose handlers chain to those: the first signal shuts the context down
    and wakes the executor, so the spin ends;
 3. from clean-up on, ignores both signals (``SIG_IGN`` also survives interpreter finalisation,
@@ -15,81 +15,19 @@ and exit code -2. So :func:`run`:
 
 The exit code is 0 for every signal-initiated stop, 2 when the node cannot start.
 
-This module imports only the standard library at import time, so the handlers are in place
-before the slow imports (rclpy, the node) begin.
+The executables' entry points (:mod:`rot_convert.ros.entry_points`) install the same handlers
+before they import the node, so that they are in place before the slow imports (rclpy, numpy,
+the message types) begin. This module imports only the standard library at import time.
 
 """
 
-import signal
 import sys
 
-#: The signals that stop the node.
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+from rot_convert.startup import STOP, StopFlag
 
 
 class StartupError(RuntimeError):
     """The node cannot start with the given parameters; the message says why."""
-
-
-class StopSignals:
-    """SIGINT and SIGTERM handlers that record a stop request and never raise."""
-
-    def __init__(self):
-        self.received = []
-        self._installed = False
-
-    @property
-    def requested(self):
-        """Return whether a stop signal arrived."""
-        return bool(self.received)
-
-    def install(self):
-        """Install the recording handlers (before ``rclpy.init``, so that rclpy chains to them)."""
-        if not self._installed:
-            for signum in STOP_SIGNALS:
-                signal.signal(signum, self._record)
-            self._installed = True
-        return self
-
-    def _record(self, signum, frame):
-        self.received.append(signum)
-
-    @staticmethod
-    def ignore():
-        """Ignore further stop signals: the process is stopping anyway."""
-        for signum in STOP_SIGNALS:
-            signal.signal(signum, signal.SIG_IGN)
-
-
-#: The process's stop signals (one per process: signal handlers are process-wide).
-STOP = StopSignals()
-
-
-def converter():
-    """
-    Run the converter node (the ``converter`` executable and ``python -m rot_convert``).
-
-    The handlers go in before the node's slow imports (rclpy, numpy, the message types), so that
-    even a signal during those is a clean stop.
-
-    """
-    STOP.install()
-    from rot_convert.ros.node import main
-
-    return main()
-
-
-def managed_converter():
-    """
-    Run the managed (lifecycle) converter node (the ``managed_converter`` executable).
-
-    As :func:`converter`: the stop handlers first, the node's modules after them.
-
-    """
-    STOP.install()
-    from rot_convert.ros.managed import main
-
-    return main()
 
 
 def run(make_node, *, args=None, executor=None, name='node', after_start=None):
@@ -137,7 +75,7 @@ def run(make_node, *, args=None, executor=None, name='node', after_start=None):
         # set-up, or building the executor's wait set: "RCLError: failed to initialize wait
         # set: the given context is not valid"): still a clean stop.
     finally:
-        StopSignals.ignore()
+        StopFlag.ignore()
         # rclpy handles signals in a thread of its own; stop it before tearing anything down, or
         # a late signal races the clean-up (seen: the EventsExecutor aborting with "Destroying
         # callback manager with callbacks remaining").

@@ -141,12 +141,8 @@ class Converter:
                                   self._input_stats,
                                   {o.name: o.stats for o in self._outputs}, self._refusals)
         keep(self.create_service(ConvertRotation, SERVICE, self._on_convert))
-        self._subscriptions_by_input = {}
         for name in settings.inputs:
-            subscription = self._create('subscription', INPUT[name],
-                                        self._subscription_callback(name))
-            keep(subscription)
-            self._subscriptions_by_input[name] = subscription
+            keep(self._create('subscription', INPUT[name], self._subscription_callback(name)))
         keep(self.create_timer(PERIOD, self._publish_diagnostics))
         logger.info(
             f'converting {", ".join(settings.inputs) or "no inputs"} -> '
@@ -169,7 +165,6 @@ class Converter:
             else:
                 self._destroy_publisher(entity)
         self._plan = None
-        self._subscriptions_by_input = {}
 
     def _create(self, kind, topic, callback=None):
         """Create the publisher or subscription of a Topic; StartupError on a bad QoS override."""

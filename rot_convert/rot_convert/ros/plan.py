@@ -151,7 +151,7 @@ class Plan:
     ``to_q[input name]`` maps the input's values to the canonical unit quaternion; ``outputs``
     is a tuple of :class:`OutputRow`, one per enabled output, in table order. ``loop`` holds the
     same rows as plain tuples for the message callback: CPython unpacks only exact tuples on its
-    fast path, and a NamedTuple row costs about 0.1 us more per output and message.
+    fast path (what a NamedTuple row would cost: docs/speed.md, "Figures behind the code").
 
     ``continuous`` is the setting; when it is true, ``streams[input name]`` is that input's
     :class:`Stream`, whose rows the callback uses instead of ``loop`` (empty otherwise). The

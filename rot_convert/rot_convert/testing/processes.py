@@ -354,3 +354,30 @@ def module_ros(rclpy_context):
     harness = RosHarness(rclpy_context)
     yield harness
     harness.close()
+
+
+@pytest.fixture
+def converter(rclpy_context, request):
+    """
+    Yield make(**parameters): a real ConverterNode in this test process; destroyed at teardown.
+
+    The nodes go into the namespace named by the test module's ``NS`` (default ``/inproc``);
+    `parameters` are parameter overrides, as ``-p name:=value`` would give.
+    """
+    from rclpy.parameter import Parameter
+
+    from rot_convert.ros.node import ConverterNode
+
+    namespace = getattr(request.module, 'NS', '/inproc')
+    made = []
+
+    def make(**parameters):
+        overrides = [Parameter(k, value=v) for k, v in parameters.items()]
+        node = ConverterNode(context=rclpy_context, namespace=namespace,
+                             parameter_overrides=overrides)
+        made.append(node)
+        return node
+
+    yield make
+    for node in made:
+        node.destroy_node()

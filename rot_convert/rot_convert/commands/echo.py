@@ -53,7 +53,19 @@ import sys
 import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
-from rot_convert.cli import StopFlag
+from rot_convert.commands.toolkit import (
+    DEFAULT_PRECISION,
+    EXIT_BAD_INPUT,
+    EXIT_BROKEN_PIPE,
+    EXIT_OK,
+    flush_or_silence,
+    format_values,
+    guarded,
+    json_values,
+    precision,
+    resolve_degrees,
+    text_format,
+)
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -63,17 +75,12 @@ from rot_convert.orientations import (
     rclpy_fields_of,
     read_quaternions,
 )
-from rot_convert.request import convert_units
+from rot_convert.request import check_request, convert_units, RequestError
+from rot_convert.startup import StopFlag
 
 PROG = 'rot-convert echo'
-#: Exit code for a usage error or a topic that cannot be echoed (as argparse uses).
-EXIT_ERROR = 2
-#: Exit code when the reader of stdout went away (as rot-convert and shells use for SIGPIPE).
-EXIT_BROKEN_PIPE = 141
 #: Seconds to wait for the topic to appear in the graph.
 DEFAULT_TIMEOUT = 5.0
-#: Default decimals in text output (as rot-convert).
-DEFAULT_PRECISION = 6
 #: Subscription depth: room for bursts of a 1 kHz topic while stdout is busy.
 QUEUE_DEPTH = 100
 #: Seconds between flushes of buffered (non-terminal) output, and the spin slice.
@@ -133,7 +140,7 @@ def _parser():
     parser.add_argument('--timeout', metavar='S', type=_non_negative_float,
                         default=DEFAULT_TIMEOUT,
                         help='seconds to wait for the topic to appear (default %(default)s)')
-    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+    parser.add_argument('--precision', metavar='N', type=precision, default=None,
                         help='decimals (0-17; default %d for text, full precision for --json)'
                              % DEFAULT_PRECISION)
     parser.add_argument('--rate', metavar='HZ', type=_positive_float, default=None,
@@ -179,32 +186,18 @@ def _non_negative_float(text):
     return _float_where(text, lambda v: v >= 0, 'a number >= 0')
 
 
-def _precision(text):
-    try:
-        digits = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {text!r}') from None
-    if not 0 <= digits <= 17:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {digits}')
-    return digits
-
-
 def _check_options(args):
     """Validate conventions against representations before anything touches ROS."""
-    if args.to_convention is not None:
-        # ConversionError lists the accepted spellings.
-        rot_convert.parse_convention(args.to_convention)
-        if args.to != 'euler':
-            raise EchoError(f'--to-convention applies only with --to euler, not --to {args.to}')
-    if args.from_convention is not None:
-        rot_convert.parse_convention(args.from_convention)
-        if args.from_repr != 'euler':
-            raise EchoError('--from-convention applies only with --from euler')
+    # The same check as rot-convert's and the ~/convert service's (it names what is accepted).
+    try:
+        check_request(args.from_repr or 'quaternion', args.to, args.from_convention,
+                      args.to_convention)
+    except RequestError as error:
+        raise EchoError(str(error)) from None
     if args.input_degrees and args.from_repr not in ('euler', 'rotation_vector'):
         raise EchoError('--input-degrees applies only with --from euler or --from '
                         'rotation_vector (a quaternion or Gibbs vector has no unit)')
-    args.input_degrees = args.input_degrees or args.degrees
-    args.output_degrees = args.output_degrees or args.degrees
+    resolve_degrees(args)
 
 
 def output_description(args):
@@ -325,13 +318,6 @@ class Continuity:
 
 # -- Formatting ----------------------------------------------------------------------------------
 
-def _number(value, fmt):
-    text = fmt % value
-    if text[0] == '-' and not text.strip('-0.'):
-        return text[1:]  # -0.000000 is 0.000000
-    return text
-
-
 class Formatter:
     """Turn one message's items into text lines or one JSON object, converting on the way."""
 
@@ -341,7 +327,7 @@ class Formatter:
         self.to_convention = (rot_convert.parse_convention(args.to_convention).name
                               if args.to == 'euler' else None)
         self.from_convention = args.from_convention
-        self.fmt = '%%.%df' % (DEFAULT_PRECISION if args.precision is None else args.precision)
+        self.fmt = text_format(args.precision)
         self.continuity = Continuity(args.to, self.to_convention, args.output_degrees) \
             if args.continuous else None
 
@@ -389,7 +375,7 @@ class Formatter:
             if result is None:
                 lines.append(f'{head}-- {problem}\n')
             else:
-                body = ' '.join([_number(v, fmt) for v in result])
+                body = format_values(result, fmt)
                 lines.append(f'{head}{body}  GIMBAL-LOCK\n' if lock else f'{head}{body}\n')
         return ''.join(lines)
 
@@ -416,10 +402,7 @@ class Formatter:
                 item['values'] = None
                 item['problem'] = problem
             else:
-                if args.precision is None:
-                    item['values'] = [float(v) + 0.0 for v in result]
-                else:
-                    item['values'] = [round(float(v), args.precision) + 0.0 for v in result]
+                item['values'] = json_values(result, args.precision)
                 if lock is not None:
                     item['gimbal_lock'] = bool(lock)
             orientations.append(item)
@@ -608,44 +591,20 @@ class Echo:
             self.broken_pipe = self.done = True
 
 
-def _make_spinner(node, context):
-    """
-    Return spin(seconds) that handles callbacks for about that long.
-
-    rclpy's EventsExecutor (experimental in Jazzy) costs a fraction of the SingleThreadedExecutor
-    per message; it runs callbacks only in spin_until_future_complete with a timeout, hence the
-    slices. ROT_CONVERT_EXECUTOR=single selects the SingleThreadedExecutor.
-    """
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.task import Future
-
-    if os.environ.get('ROT_CONVERT_EXECUTOR', '') == 'single':
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-
-        def spin(seconds):
-            deadline = time.monotonic() + seconds
-            while time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=max(0.0, deadline - time.monotonic()))
-        return executor, spin
-
-    from rclpy.experimental import EventsExecutor
-    executor = EventsExecutor(context=context)
-    executor.add_node(node)
-    never = Future()
-
-    def spin(seconds):
-        executor.spin_until_future_complete(never, timeout_sec=seconds)
-    return executor, spin
-
-
 def _run(args, ros_args, stop, out, err):
     """Echo until a stop; return the exit code. rclpy is imported here, after the handlers."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
+    from rclpy.task import Future
+
+    from rot_convert.ros import executors
 
     if stop.requested:
-        return 0
+        return EXIT_OK
+    try:
+        executor_name = executors.executor_name()  # ROT_CONVERT_EXECUTOR, as for the node
+    except executors.UnknownExecutorError as error:
+        raise EchoError(str(error)) from None
     context = rclpy.Context()
     rclpy.init(args=ros_args, context=context, signal_handler_options=SignalHandlerOptions.NO)
     node = executor = None
@@ -655,7 +614,7 @@ def _run(args, ros_args, stop, out, err):
         topic = node.resolve_topic_name(args.topic)
         types, infos = wait_for_topic(node, topic, args.timeout, stop)
         if stop.requested:
-            return 0
+            return EXIT_OK
         if not types:
             raise EchoError(f'topic {topic} did not appear within {args.timeout:g} s; '
                             + _topics_hint(node))
@@ -671,12 +630,16 @@ def _run(args, ros_args, stop, out, err):
         err.write(f'{PROG}: {topic} [{normalise_type(types[0])}], {publishers}, QoS '
                   f'{qos_text}; printing {output_description(args)}\n')
         err.flush()
-        executor, spin = _make_spinner(node, context)
+        executor = executors.make_executor(executor_name, context)
+        executor.add_node(node)
+        # In slices, to flush between them; a future that never completes, because rclpy's
+        # EventsExecutor runs callbacks only in spin_until_future_complete with a timeout.
+        never = Future()
         while not (stop.requested or echo.done):
-            spin(FLUSH_PERIOD)
+            executor.spin_until_future_complete(never, timeout_sec=FLUSH_PERIOD)
             echo.flush()
         echo.flush()
-        return EXIT_BROKEN_PIPE if echo.broken_pipe else 0
+        return EXIT_BROKEN_PIPE if echo.broken_pipe else EXIT_OK
     finally:
         if executor is not None:
             executor.shutdown(timeout_sec=0.5)
@@ -689,36 +652,32 @@ def main(argv=None, stop=None):
     """
     Run ``rot-convert echo``; return the exit code (0 stopped, 2 error, 141 stdout closed).
 
-    ``stop``: a :class:`rot_convert.cli.StopFlag` a caller installed already (the
-    ``rot-convert`` command does, before importing this module), or None for a new one.
+    ``stop``: a :class:`rot_convert.startup.StopFlag` a caller installed already (the
+    ``rot-convert`` command does, before importing this module, and restores it), or None: this
+    function installs one and restores the handlers before it returns.
     """
-    stop = StopFlag() if stop is None else stop
-    previous = stop.install()
+    own_stop = stop is None
+    stop = StopFlag().install() if own_stop else stop
     out, err = sys.stdout, sys.stderr
     try:
-        argv = sys.argv[1:] if argv is None else list(argv)
-        ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
-        own = argv[:len(argv) - len(ros_args)]
-        args = _parser().parse_args(own)
-        try:
-            _check_options(args)
-            return _run(args, [PROG, *ros_args], stop, out, err)
-        except (EchoError, rot_convert.ConversionError) as error:
-            err.write(f'{PROG}: {error}\n')
-            return EXIT_ERROR
-        except BrokenPipeError:
-            return EXIT_BROKEN_PIPE
+        return guarded(lambda: _main(argv, stop, out, err), out)
     finally:
-        _quiet_broken_stdout(out)
-        stop.restore(previous)
+        flush_or_silence(out)
+        if own_stop:
+            stop.restore()
 
 
-def _quiet_broken_stdout(out):
-    """Flush stdout; if its reader went away, point it at /dev/null so exit stays quiet."""
+def _main(argv, stop, out, err):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    ros_args = argv[argv.index('--ros-args'):] if '--ros-args' in argv else []
+    own = argv[:len(argv) - len(ros_args)]
+    args = _parser().parse_args(own)
     try:
-        out.flush()
-    except (BrokenPipeError, ValueError):
-        os.dup2(os.open(os.devnull, os.O_WRONLY), out.fileno())
+        _check_options(args)
+        return _run(args, [PROG, *ros_args], stop, out, err)
+    except (EchoError, rot_convert.ConversionError) as error:
+        err.write(f'{PROG}: {error}\n')
+        return EXIT_BAD_INPUT
 
 
 if __name__ == '__main__':
