@@ -4,9 +4,9 @@ Start-up signal safety: a Ctrl-C or SIGTERM at any moment of a tool's start is a
 Every executable (the node, ``rot-convert``, ``echo``, ``bag``) starts the same way:
 
 1. Its console script imports the entry point directly (:data:`SCRIPT_TEMPLATE`, which setup.py
-   installs through :func:`install_script_writer`): setuptools' own template first imports
-   importlib.metadata and looks the entry point up, 35 to 85 ms on a loaded machine in which a
-   Ctrl-C ends in a traceback.
+   gives setuptools' script writer): setuptools' own template first imports importlib.metadata
+   and looks the entry point up, 35 to 85 ms on a loaded machine in which a Ctrl-C ends in a
+   traceback.
 2. ``import rot_convert`` imports only the standard library: the package's public names load
    the core (and numpy) on first use (PEP 562, rot_convert/__init__.py).
 3. The entry point installs a :class:`StopFlag` before it imports anything slow (the node, the
@@ -93,26 +93,3 @@ class StopFlag:
 #: The node process's stop flag (one per process: signal handlers are process-wide).
 STOP = StopFlag()
 
-
-def install_script_writer():
-    """
-    Make setuptools write :data:`SCRIPT_TEMPLATE` console scripts (called by setup.py).
-
-    install_scripts and develop look the writer up in easy_install's namespace when they run.
-    """
-    from setuptools.command import easy_install
-
-    class DirectScriptWriter(easy_install.ScriptWriter):
-        """Write console scripts that import their entry point directly."""
-
-        @classmethod
-        def get_args(cls, dist, header=None):
-            """Yield (name, text) of each console script, as setuptools' ScriptWriter does."""
-            header = cls.get_header() if header is None else header
-            for name, entry_point in dist.get_entry_map('console_scripts').items():
-                cls._ensure_safe_name(name)
-                text = SCRIPT_TEMPLATE.format(module=entry_point.module_name,
-                                              function='.'.join(entry_point.attrs))
-                yield from cls._get_script_args('console', name, header, text)
-
-    easy_install.ScriptWriter = DirectScriptWriter

@@ -5,6 +5,10 @@ Every test session gets its own random ROS_DOMAIN_ID and localhost-only discover
 anything imports rclpy, so parallel sessions on one machine never hear each other. The process
 fixtures and their helpers live in rot_convert.testing.processes (shared with bench/); processes a
 test starts are stopped by the fixture that started them; every wait has a bounded timeout.
+
+File names say how a test runs ROS: ``test_ros_*.py`` only in this process (message classes,
+nodes built here by the ``converter`` fixture, callbacks called directly); ``test_node_*.py`` the
+node as it ships, as real processes (or, test_node_launch.py, its launch and params files).
 """
 
 import fnmatch

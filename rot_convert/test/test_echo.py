@@ -274,6 +274,23 @@ def test_absent_topic_exits_2_within_the_timeout_plus_a_second(start_process):
     assert 3.0 <= elapsed[3.0] <= elapsed[0.0] + 3.0 + 1.0, elapsed
 
 
+def test_executor_is_chosen_as_for_the_node(start_process, capsys, monkeypatch):
+    # ROT_CONVERT_EXECUTOR, read by rot_convert.ros.executors for the node and echo alike:
+    # case and spaces do not matter ('single' once meant the EventsExecutor for echo), and an
+    # unknown name is refused with exit 2 before anything touches ROS.
+    start_publisher(start_process, [
+        {'topic': '/executor/pose', 'type': 'geometry_msgs/msg/PoseStamped', 'index': 0,
+         'quaternions': [[0.0, 0.0, 0.0, 1.0]]}])
+    for name in (' Single ', 'events'):
+        child = start_process(echo_command('/executor/pose', '--count', '2'),
+                              env=processes.process_env(ROT_CONVERT_EXECUTOR=name))
+        code, lines, _ = finish(child)
+        assert code == 0 and len(lines) == 2, (name, child.output())
+    monkeypatch.setenv('ROT_CONVERT_EXECUTOR', 'nope')
+    assert echo.main(['/executor/pose']) == 2
+    assert "unknown executor 'nope'" in capsys.readouterr().err
+
+
 # -- Signals, --count at 1 kHz, --rate -----------------------------------------------------------
 
 def test_signals_stop_with_exit_0(start_process):

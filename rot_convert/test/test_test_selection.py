@@ -206,3 +206,27 @@ def test_the_blocker_blocks():
          'rot_convert/test/test_service.py'],
         cwd=REPO, capture_output=True, text=True, timeout=120, env=CLEAN_ENV)
     assert done.returncode != 0 and 'is blocked' in done.stdout + done.stderr, done.stdout
+
+
+#: What starts a real process in a test file (the process fixtures, subprocess).
+PROCESS_STARTERS = {'start_process', 'start_node', 'start_module_node', 'subprocess'}
+
+
+def _names_used(path):
+    tree = ast.parse(path.read_text())
+    names = {node.id for node in ast.walk(tree) if isinstance(node, ast.Name)}
+    names |= {node.arg for node in ast.walk(tree) if isinstance(node, ast.arg)}
+    return names
+
+
+def test_the_test_names_say_how_ros_runs():
+    # conftest.py's rule: test_ros_* in this process only, test_node_* real node processes
+    # (test_node_launch.py reads the launch and params files).
+    in_process = sorted(TEST_DIR.glob('test_ros_*.py'))
+    processes = sorted(p for p in TEST_DIR.glob('test_node_*.py')
+                       if p.name != 'test_node_launch.py')
+    assert in_process and processes
+    for path in in_process:
+        assert not _names_used(path) & PROCESS_STARTERS, path.name
+    for path in processes:
+        assert _names_used(path) & PROCESS_STARTERS, path.name
