@@ -92,4 +92,3 @@ class StopFlag:
 
 #: The node process's stop flag (one per process: signal handlers are process-wide).
 STOP = StopFlag()
-
