@@ -43,17 +43,7 @@ import json
 import sys
 
 import rot_convert  # the core (numpy) loads on first use, inside main()
-from rot_convert.commands.toolkit import (
-    DEFAULT_PRECISION,
-    EXIT_BAD_INPUT,
-    EXIT_OK,
-    format_values,
-    guarded,
-    json_values,
-    precision,
-    resolve_degrees,
-    text_format,
-)
+from rot_convert.commands import toolkit
 from rot_convert.request import check_request, convert_units, RequestError
 
 #: Lines converted together through the array path when standard input is not a terminal.
@@ -118,9 +108,9 @@ def _parser():
     parser.add_argument('--json', action='store_true',
                         help='one JSON object per rotation (per line for standard input); '
                              'full precision unless --precision is given')
-    parser.add_argument('--precision', metavar='N', type=precision, default=None,
+    parser.add_argument('--precision', metavar='N', type=toolkit.precision, default=None,
                         help='decimals in the output (0-17; default %d for text, full precision '
-                             'for --json)' % DEFAULT_PRECISION)
+                             'for --json)' % toolkit.DEFAULT_PRECISION)
     parser.add_argument('--keep-going', action='store_true',
                         help='standard input: report bad lines on stderr and convert the rest '
                              '(the exit code is still 2 if any line failed)')
@@ -178,7 +168,7 @@ class _Converter:
 
     def __init__(self, args, out, err):
         self.args = args
-        self.fmt = text_format(args.precision)
+        self.fmt = toolkit.text_format(args.precision)
         self.out = out
         self._pending = []
         self.err = err
@@ -223,10 +213,10 @@ class _Converter:
             if line is not None:
                 record['line'] = line
             record['input'] = [float(v) for v in values]
-            record['output'] = json_values(result, self.args.precision)
+            record['output'] = toolkit.json_values(result, self.args.precision)
             self._pending.append(json.dumps(record))
         else:
-            self._pending.append(format_values(result, self.fmt))
+            self._pending.append(toolkit.format_values(result, self.fmt))
 
     def flush(self):
         """Write the results kept so far to the output, one per line."""
@@ -250,7 +240,7 @@ def _check_names(args):
         check_request(args.from_repr, args.to_repr, args.from_convention, args.to_convention)
     except RequestError as exc:
         raise _UsageError(str(exc)) from None
-    resolve_degrees(args)
+    toolkit.resolve_degrees(args)
 
 
 def _read_lines(stream):
@@ -328,14 +318,14 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser()
     args = parser.parse_intermixed_args(_protect_negative_numbers(argv))
-    return guarded(lambda: _main(parser, args, sys.stdout, sys.stderr))
+    return toolkit.guarded(lambda: _main(parser, args, sys.stdout, sys.stderr))
 
 
 def _main(parser, args, out, err):
     try:
         if args.list:
             _list(out, args.json)
-            return EXIT_OK
+            return toolkit.EXIT_OK
         if args.from_repr is None or args.to_repr is None:
             parser.error('FROM and TO are required (or --list)')
         try:
@@ -356,10 +346,10 @@ def _main(parser, args, out, err):
                     break
                 conv.flush()
         conv.flush()
-        return EXIT_BAD_INPUT if conv.failed else EXIT_OK
+        return toolkit.EXIT_BAD_INPUT if conv.failed else toolkit.EXIT_OK
     except rot_convert.ConversionError as exc:
         err.write('rot-convert: %s\n' % exc)
-        return EXIT_BAD_INPUT
+        return toolkit.EXIT_BAD_INPUT
 
 
 if __name__ == '__main__':

@@ -53,19 +53,7 @@ import sys
 import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
-from rot_convert.commands.toolkit import (
-    DEFAULT_PRECISION,
-    EXIT_BAD_INPUT,
-    EXIT_BROKEN_PIPE,
-    EXIT_OK,
-    flush_or_silence,
-    format_values,
-    guarded,
-    json_values,
-    precision,
-    resolve_degrees,
-    text_format,
-)
+from rot_convert.commands import toolkit
 from rot_convert.orientations import (
     HEADER_TYPE,
     message_class,
@@ -140,9 +128,9 @@ def _parser():
     parser.add_argument('--timeout', metavar='S', type=_non_negative_float,
                         default=DEFAULT_TIMEOUT,
                         help='seconds to wait for the topic to appear (default %(default)s)')
-    parser.add_argument('--precision', metavar='N', type=precision, default=None,
+    parser.add_argument('--precision', metavar='N', type=toolkit.precision, default=None,
                         help='decimals (0-17; default %d for text, full precision for --json)'
-                             % DEFAULT_PRECISION)
+                             % toolkit.DEFAULT_PRECISION)
     parser.add_argument('--rate', metavar='HZ', type=_positive_float, default=None,
                         help='print at most HZ messages per second (the others are skipped)')
     parser.add_argument('--from', metavar='REPR', dest='from_repr', default=None,
@@ -197,7 +185,7 @@ def _check_options(args):
     if args.input_degrees and args.from_repr not in ('euler', 'rotation_vector'):
         raise EchoError('--input-degrees applies only with --from euler or --from '
                         'rotation_vector (a quaternion or Gibbs vector has no unit)')
-    resolve_degrees(args)
+    toolkit.resolve_degrees(args)
 
 
 def output_description(args):
@@ -327,7 +315,7 @@ class Formatter:
         self.to_convention = (rot_convert.parse_convention(args.to_convention).name
                               if args.to == 'euler' else None)
         self.from_convention = args.from_convention
-        self.fmt = text_format(args.precision)
+        self.fmt = toolkit.text_format(args.precision)
         self.continuity = Continuity(args.to, self.to_convention, args.output_degrees) \
             if args.continuous else None
 
@@ -375,7 +363,7 @@ class Formatter:
             if result is None:
                 lines.append(f'{head}-- {problem}\n')
             else:
-                body = format_values(result, fmt)
+                body = toolkit.format_values(result, fmt)
                 lines.append(f'{head}{body}  GIMBAL-LOCK\n' if lock else f'{head}{body}\n')
         return ''.join(lines)
 
@@ -402,7 +390,7 @@ class Formatter:
                 item['values'] = None
                 item['problem'] = problem
             else:
-                item['values'] = json_values(result, args.precision)
+                item['values'] = toolkit.json_values(result, args.precision)
                 if lock is not None:
                     item['gimbal_lock'] = bool(lock)
             orientations.append(item)
@@ -600,7 +588,7 @@ def _run(args, ros_args, stop, out, err):
     from rot_convert.ros import executors
 
     if stop.requested:
-        return EXIT_OK
+        return toolkit.EXIT_OK
     try:
         executor_name = executors.executor_name()  # ROT_CONVERT_EXECUTOR, as for the node
     except executors.UnknownExecutorError as error:
@@ -614,7 +602,7 @@ def _run(args, ros_args, stop, out, err):
         topic = node.resolve_topic_name(args.topic)
         types, infos = wait_for_topic(node, topic, args.timeout, stop)
         if stop.requested:
-            return EXIT_OK
+            return toolkit.EXIT_OK
         if not types:
             raise EchoError(f'topic {topic} did not appear within {args.timeout:g} s; '
                             + _topics_hint(node))
@@ -639,7 +627,7 @@ def _run(args, ros_args, stop, out, err):
             executor.spin_until_future_complete(never, timeout_sec=FLUSH_PERIOD)
             echo.flush()
         echo.flush()
-        return EXIT_BROKEN_PIPE if echo.broken_pipe else EXIT_OK
+        return toolkit.EXIT_BROKEN_PIPE if echo.broken_pipe else toolkit.EXIT_OK
     finally:
         if executor is not None:
             executor.shutdown(timeout_sec=0.5)
@@ -660,9 +648,9 @@ def main(argv=None, stop=None):
     stop = StopFlag().install() if own_stop else stop
     out, err = sys.stdout, sys.stderr
     try:
-        return guarded(lambda: _main(argv, stop, out, err), out)
+        return toolkit.guarded(lambda: _main(argv, stop, out, err), out)
     finally:
-        flush_or_silence(out)
+        toolkit.flush_or_silence(out)
         if own_stop:
             stop.restore()
 
@@ -677,7 +665,7 @@ def _main(argv, stop, out, err):
         return _run(args, [PROG, *ros_args], stop, out, err)
     except (EchoError, rot_convert.ConversionError) as error:
         err.write(f'{PROG}: {error}\n')
-        return EXIT_BAD_INPUT
+        return toolkit.EXIT_BAD_INPUT
 
 
 if __name__ == '__main__':
