@@ -40,10 +40,12 @@ def check_request(from_repr, to_repr, from_convention=None, to_convention=None):
     not matrix`` (the service's field and the command line's option, in one text).
 
     """
+    from rot_convert.core import representations  # the core: loaded on first use
+
     for name in (from_repr, to_repr):
-        if not isinstance(name, str) or name not in rot_convert.REPRESENTATIONS:
+        if not isinstance(name, str) or name not in representations.names():
             raise RequestError('unknown representation %r; accepted: %s'
-                               % (name, ', '.join(rot_convert.REPRESENTATIONS)))
+                               % (name, ', '.join(representations.names())))
     canonical = []
     for side, name, convention in (('from', from_repr, from_convention),
                                    ('to', to_repr, to_convention)):
@@ -54,7 +56,7 @@ def check_request(from_repr, to_repr, from_convention=None, to_convention=None):
             parsed = rot_convert.parse_convention(convention)
         except rot_convert.ConversionError as exc:
             raise RequestError(str(exc)) from None
-        if name != 'euler':
+        if not representations.takes_convention(name):
             raise RequestError('%s_convention (--%s-convention) applies only when the %s '
                                'representation is euler, not %s'
                                % (side, side, 'input' if side == 'from' else 'output', name))
@@ -73,9 +75,14 @@ def convert_units(values, from_repr, to_repr, *, from_convention=None, to_conven
     Raises ConversionError like the core.
 
     """
-    if input_degrees == output_degrees or from_repr == 'quaternion' or to_repr == 'quaternion':
-        # A quaternion has no unit: the core's single flag is the other side's.
-        degrees = output_degrees if from_repr == 'quaternion' else input_degrees
+    from rot_convert.core import representations  # the core: loaded on first use
+
+    unit_in = representations.takes_degrees(from_repr)
+    if input_degrees == output_degrees or not unit_in or not representations.takes_degrees(
+            to_repr):
+        # A side without angles (a quaternion, ...) has no unit: the core's single flag is the
+        # other side's.
+        degrees = input_degrees if unit_in else output_degrees
         return rot_convert.convert(values, from_repr, to_repr, from_convention=from_convention,
                                    to_convention=to_convention, degrees=degrees)
     q = rot_convert.convert(values, from_repr, 'quaternion', from_convention=from_convention,

@@ -23,24 +23,11 @@ from rot_convert import (
     GIMBAL_LOCK_TOLERANCE,
     parse_convention,
 )
+from rot_convert.core import representations
 
 #: Messages read before a block is converted and written (bounds memory; see bench/bag_speed.py).
 BLOCK_MESSAGES = 8192
 _NS = 1_000_000_000
-
-#: Value names per representation (the core's order), without units.
-_NAMES = {
-    'quaternion': ('x', 'y', 'z', 'w'),
-    'matrix': tuple(f'r{i}{j}' for i in range(3) for j in range(3)),
-    'rodrigues': ('gx', 'gy', 'gz'),
-    'rotation_vector': ('vx', 'vy', 'vz'),
-    'mrp': ('px', 'py', 'pz'),
-    'axis_angle': ('ax', 'ay', 'az', 'angle'),
-}
-#: Value names that carry an angle unit (everything else is unitless).
-_ANGULAR = {'rotation_vector': {'vx', 'vy', 'vz'}, 'axis_angle': {'angle'}}
-#: ROS names of the angles of the two conventions ROS uses (REP 103).
-_ROS_ANGLES = {'sxyz': ('roll', 'pitch', 'yaw'), 'rzyx': ('yaw', 'pitch', 'roll')}
 
 
 def value_names(representation, convention=None, degrees=False):
@@ -48,17 +35,10 @@ def value_names(representation, convention=None, degrees=False):
     Return the column names of ``representation``'s values, with units (``roll_deg``).
 
     Euler angles are named roll/pitch/yaw for ``sxyz`` and ``rzyx``, otherwise after their
-    position and axis (``a_z_rad``, ``b_x_rad``, ``c_z_rad`` for ``rzxz``).
+    position and axis (``a_z_rad``, ``b_x_rad``, ``c_z_rad`` for ``rzxz``); the names come from
+    the representation's record (:func:`rot_convert.core.representations.value_names`).
     """
-    unit = '_deg' if degrees else '_rad'
-    if representation == 'euler':
-        conv = parse_convention(convention)
-        if conv.name in _ROS_ANGLES:
-            return tuple(name + unit for name in _ROS_ANGLES[conv.name])
-        axes = conv.name[1:]
-        return tuple(f'{pos}_{axis}{unit}' for pos, axis in zip('abc', axes, strict=True))
-    angular = _ANGULAR.get(representation, set())
-    return tuple(name + (unit if name in angular else '') for name in _NAMES[representation])
+    return representations.value_names(representation, convention, degrees)
 
 
 def problems_of(quaternions):

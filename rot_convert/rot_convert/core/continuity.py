@@ -86,6 +86,7 @@ import numpy as np
 
 # The public core API, looked up when called (this module is imported by the package itself).
 import rot_convert.core as core
+from rot_convert.core import representations
 from rot_convert.core.quaternion import canonical
 
 #: Radians from an Euler lock within which a row is treated as exactly at the lock.
@@ -103,9 +104,15 @@ _CHUNK = 8192  # rows per chunk of the distance passes (temporaries stay in the 
 _IDENTITY = [0.0, 0.0, 0.0, 1.0]
 
 
-def _count(representation):
-    """Return the number of values per row; ConversionError naming a bad representation."""
-    return len(core.convert(_IDENTITY, 'quaternion', representation))
+def _record(representation):
+    """Return the registry record; ConversionError for an unknown or non-continuable one."""
+    record = representations.get(representation)
+    if record.continuity is None:
+        raise core.ConversionError(
+            'continuous: representation %r has no continuity kind (its record in '
+            'rot_convert.core.representations sets continuity=None; one of %s is needed)'
+            % (record.name, ', '.join(representations.CONTINUITY_KINDS)))
+    return record
 
 
 def _nearest(y):
@@ -513,7 +520,8 @@ def continuous(values, representation, *, convention=None, degrees=False, previo
     [[170.0, 0.0, 0.0], [190.0, 0.0, 0.0]]
 
     """
-    count = _count(representation)
+    record = _record(representation)
+    count = record.count
     conv = core.parse_convention(convention)
     if not (isinstance(values, np.ndarray) and values.ndim == 2
             or isinstance(values, (list, tuple)) and values
@@ -535,30 +543,32 @@ def continuous(values, representation, *, convention=None, degrees=False, previo
     arr = np.array(values, dtype=float)
     start = None if previous is None else _start(previous, representation, convention, degrees)
     turn = 360.0 if degrees else 2.0 * math.pi
-    if representation in ('euler', 'rotation_vector', 'axis_angle'):
-        arr = _reduce(arr, quats, representation, convention, degrees)
+    if record.angles:
+        arr = _reduce(arr, quats, record, convention, degrees)
     with np.errstate(over='ignore', invalid='ignore', divide='ignore'):
-        if representation == 'quaternion':
-            out = _quaternion(quats, start)
-        elif representation == 'euler':
-            out = _euler(arr, conv, start, turn)
-        elif representation == 'rotation_vector':
-            out = _rotation_vector(arr, start, turn)
-        elif representation == 'axis_angle':
-            out = _axis_angle(arr, start, turn)
-        elif representation == 'mrp':
-            out = _mrp(arr, start)
-        else:
-            out = arr  # matrix, rodrigues: unique values
-    _check_size(out, representation, arr)
+        out = _ROWS_BY_KIND[record.continuity](arr, quats, conv, start, turn)
+    _check_size(out, record, arr)
     return out
 
 
-def _check_size(out, representation, rows):
+# Continuity kind -> the array algorithm: (rows, their unit quaternions, convention, start row
+# or None, turn) -> continuous rows. 'unique': one value per rotation (matrix, rodrigues).
+_ROWS_BY_KIND = {
+    'sign': lambda arr, quats, conv, start, turn: _quaternion(quats, start),
+    'euler': lambda arr, quats, conv, start, turn: _euler(arr, conv, start, turn),
+    'rotation_vector': lambda arr, quats, conv, start, turn: _rotation_vector(arr, start, turn),
+    'axis_angle': lambda arr, quats, conv, start, turn: _axis_angle(arr, start, turn),
+    'mrp': lambda arr, quats, conv, start, turn: _mrp(arr, start),
+    'unique': lambda arr, quats, conv, start, turn: arr,
+}
+
+
+def _check_size(out, record, rows):
     """Raise ConversionError where an output is not finite or too large to resolve its turn."""
-    sizes = np.abs(out[:, 3:] if representation == 'axis_angle' else out)
-    if representation in ('quaternion', 'mrp', 'matrix', 'rodrigues'):
-        sizes = np.where(np.isfinite(sizes), 0.0, np.inf)
+    if record.angles:  # angles grow by turns: bounded; other values are only finite
+        sizes = np.abs(out[:, list(record.angles)])
+    else:
+        sizes = np.where(np.isfinite(out), 0.0, np.inf)
     with np.errstate(invalid='ignore'):
         bad = ~(sizes <= _LARGEST)
     if bad.any():
@@ -583,13 +593,12 @@ def _start(previous, representation, convention, degrees):
     return np.array(previous, dtype=float)  # a quaternion's sign matters: not canonicalised
 
 
-def _reduce(arr, quats, representation, convention, degrees):
+def _reduce(arr, quats, record, convention, degrees):
     """Replace rows with huge angles by their canonical values (same rotation, sane digits)."""
-    periodic = arr[:, 3:] if representation == 'axis_angle' else arr
-    huge = np.abs(periodic).max(axis=1) > _REDUCE_ABOVE
+    huge = np.abs(arr[:, list(record.angles)]).max(axis=1) > _REDUCE_ABOVE
     if huge.any():
         arr = arr.copy()
-        arr[huge] = core.convert(quats[huge], 'quaternion', representation,
+        arr[huge] = core.convert(quats[huge], 'quaternion', record.name,
                                  to_convention=convention, degrees=degrees)
     return arr
 
@@ -690,44 +699,44 @@ def _wrap1(x, turn):
     return x - turn * _nearest1(x / turn)
 
 
-def _row(values, representation, conv, convention, degrees, prev):
+def _row(values, record, conv, convention, degrees, prev):
     """Return one row continuous with ``prev`` (a list of floats), or raise ConversionError."""
+    representation, kind = record.name, record.continuity
     quat = core.convert(values, representation, 'quaternion', from_convention=convention,
                         degrees=degrees)  # validates; canonical unit quaternion
-    if representation == 'quaternion':
+    if kind == 'sign':
         if prev is None:
             return list(canonical(*quat))  # after normalisation, as the array path's first row
         if sum(q * p for q, p in zip(quat, prev, strict=True)) < 0.0:
             return [-q for q in quat]
         return list(quat)
     row = [float(v) for v in values]
-    if representation in ('euler', 'rotation_vector', 'axis_angle'):
-        periodic = row[3:] if representation == 'axis_angle' else row
-        if max(map(abs, periodic)) > _REDUCE_ABOVE:
-            row = core.convert(quat, 'quaternion', representation, to_convention=convention,
-                               degrees=degrees)
+    if record.angles and max(abs(row[i]) for i in record.angles) > _REDUCE_ABOVE:
+        row = core.convert(quat, 'quaternion', representation, to_convention=convention,
+                           degrees=degrees)
     if prev is None:
-        if representation == 'axis_angle':
+        if kind == 'axis_angle':
             norm = _norm1(*row[:3])
             return [row[0] / norm, row[1] / norm, row[2] / norm, row[3]]
         return row
     turn = 360.0 if degrees else 2.0 * math.pi
     try:
-        if representation == 'euler':
-            out = _row_euler(row, conv, prev, turn)
-        elif representation == 'rotation_vector':
-            out = _row_rotation_vector(row, prev, turn)
-        elif representation == 'axis_angle':
-            out = _row_axis_angle(row, prev, turn)
-        elif representation == 'mrp':
-            out = _row_mrp(row, prev)
-        else:
-            out = row
+        out = _ROW_BY_KIND[kind](row, conv, prev, turn)
     except (OverflowError, ValueError):  # round() of an infinity: values beyond the floats
         out = [math.inf] * len(row)
     if not all(abs(v) <= _LARGEST for v in out):  # as _check_size(), without numpy
-        _check_size(np.array([out]), representation, [row])
+        _check_size(np.array([out]), record, [row])
     return out
+
+
+# Continuity kind -> the one-row algorithm: (row, convention, previous row, turn) -> row.
+_ROW_BY_KIND = {
+    'euler': _row_euler,
+    'rotation_vector': lambda row, conv, prev, turn: _row_rotation_vector(row, prev, turn),
+    'axis_angle': lambda row, conv, prev, turn: _row_axis_angle(row, prev, turn),
+    'mrp': lambda row, conv, prev, turn: _row_mrp(row, prev),
+    'unique': lambda row, conv, prev, turn: row,
+}
 
 
 class ContinuityState:
@@ -749,6 +758,7 @@ class ContinuityState:
 
     def __init__(self, representation, *, convention=None, degrees=False):
         """Validate the representation, convention and flag once; start without a row."""
+        self._record = _record(representation)
         core.convert(_IDENTITY, 'quaternion', representation, to_convention=convention,
                      degrees=degrees)  # validates all three as continuous() will
         self.representation = representation
@@ -769,7 +779,7 @@ class ContinuityState:
         if isinstance(values, (list, tuple)) and values and not isinstance(
                 values[0], (list, tuple, np.ndarray)):
             # One row: the pure-math path (microseconds: what a node needs per message).
-            out = _row(values, self.representation, self._conv, self.convention, self.degrees,
+            out = _row(values, self._record, self._conv, self.convention, self.degrees,
                        self._previous)
             if not all(map(math.isfinite, out)):
                 raise core.ConversionError('continuous: the row cannot be continued from the '

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from rot_convert.testing import oracles
-from rot_convert.testing.samples import ANGULAR, is_proper, VALUE_COUNT
+from rot_convert.testing.samples import angle_groups, is_proper, VALUE_COUNT
 
 #: Bound of the batch-versus-single contract, in ulp of the row's largest component.
 ROWS_MATCH_ULP = 4
@@ -140,11 +140,6 @@ def assert_in_range(rep, values, convention=None, degrees=False, *, proper=None,
             assert 0.0 <= row[3] <= half, '%s: angle out of [0, %g]' % (where, half)
 
 
-def _groups(rep):
-    # Columns sharing one unit: an axis-angle row is a unitless axis and an angle.
-    return ((0, 3), (3, 4)) if rep == 'axis_angle' else ((0, VALUE_COUNT[rep]),)
-
-
 def rows_mismatch_ulp(batch, rows, rep, degrees=False):
     """
     Return, per row, max |batch - single| in ulp of the row's largest component.
@@ -160,8 +155,7 @@ def rows_mismatch_ulp(batch, rows, rep, degrees=False):
         turn = 360.0 if degrees else 2 * math.pi
         diff[:, 0::2] = np.minimum(diff[:, 0::2], np.abs(diff[:, 0::2] - turn))
     ratio = np.zeros(len(rows))
-    for start, stop in _groups(rep):
-        angular = rep in ANGULAR and (rep != 'axis_angle' or start == 3)
+    for start, stop, angular in angle_groups(rep):
         unit = (180.0 if degrees else math.pi) if angular else 1.0
         scale = np.maximum(np.abs(rows[:, start:stop]).max(axis=1, initial=0.0), unit)
         ratio = np.maximum(ratio, diff[:, start:stop].max(axis=1, initial=0.0)

@@ -2,28 +2,80 @@
 Seeded sample rotations for tests and benchmarks: random ones, and hard sets on purpose.
 
 Everything here is written from the definitions (docs/rotations.md), never from rot_convert's
-code, and needs only numpy. Every random draw takes a seed, so a failure names its data. Arrays
-are float64; quaternions are x, y, z, w and canonical (w >= 0).
+code, and needs only numpy; the facts about each representation (value count, identity, which
+values are angles) are read from its record in :mod:`rot_convert.core.representations`. Every
+random draw takes a seed, so a failure names its data. Arrays are float64; quaternions are x, y,
+z, w and canonical (w >= 0).
 
 Hard sets, after transforms3d's ``tests/samples.py``: rotations near and at gimbal lock for every
 convention, tiny angles, and angles near 180 degrees.
 """
 
+from collections.abc import Mapping, Sequence
 import math
 
 import numpy as np
 
+from rot_convert.core import representations
+
+
+class _ByName(Mapping):
+    """A read-only {representation name: fact} view of the registry, live (registrations too)."""
+
+    def __init__(self, fact):
+        self._fact = fact
+
+    def __getitem__(self, name):
+        if name not in representations.names():
+            raise KeyError(name)
+        return self._fact(representations.get(name))
+
+    def __iter__(self):
+        return iter(representations.names())
+
+    def __len__(self):
+        return len(representations.names())
+
+
+class _Angular(Sequence):
+    """The names of the representations with angle values, live (see ANGULAR)."""
+
+    def _names(self):
+        return tuple(record.name for record in representations.records() if record.angles)
+
+    def __getitem__(self, index):
+        return self._names()[index]
+
+    def __len__(self):
+        return len(self._names())
+
+
 #: Values per rotation, per representation (the input and output layout of every one).
-VALUE_COUNT = {'quaternion': 4, 'matrix': 9, 'euler': 3, 'rodrigues': 3, 'rotation_vector': 3,
-               'mrp': 3, 'axis_angle': 4}
+VALUE_COUNT = _ByName(lambda record: record.count)
 #: The identity rotation in every representation.
-IDENTITY = {'quaternion': (0.0, 0.0, 0.0, 1.0), 'matrix': (1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0),
-            'euler': (0.0, 0.0, 0.0), 'rodrigues': (0.0, 0.0, 0.0),
-            'rotation_vector': (0.0, 0.0, 0.0), 'mrp': (0.0, 0.0, 0.0),
-            'axis_angle': (1.0, 0.0, 0.0, 0.0)}
+IDENTITY = _ByName(lambda record: record.identity)
 #: Representations whose values carry an angle in degrees when ``degrees=True`` (all but the
 #: angle-free quaternion, matrix, rodrigues and mrp).
-ANGULAR = ('euler', 'rotation_vector', 'axis_angle')
+ANGULAR = _Angular()
+
+
+def angle_groups(rep):
+    """
+    Return (start, stop, angular) of each run of columns sharing one unit in a row of ``rep``.
+
+    An axis-angle row is a unitless axis (0, 3) and an angle (3, 4); an Euler row is one run of
+    angles.
+    """
+    angles = representations.get(rep).angles
+    groups = []
+    for col in range(VALUE_COUNT[rep]):
+        angular = col in angles
+        if groups and groups[-1][2] == angular:
+            groups[-1][1] = col + 1
+        else:
+            groups.append([col, col + 1, angular])
+    return tuple(tuple(group) for group in groups)
+
 
 #: The 12 axis sequences: six Tait-Bryan, then six proper Euler.
 SEQUENCES = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
