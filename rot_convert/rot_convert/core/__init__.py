@@ -39,8 +39,9 @@ Naming scheme (followed by every module of this package):
   (``quaternion``, ``matrix``, ``euler``, ``rodrigues``, ``rotation_vector``, ``mrp``,
   ``axis_angle``), and ``conventions``, ``conversion`` (the hub behind convert), ``ops``,
   ``transform``, ``cayley``, ``angles`` (degrees and radians: the only ``D2R``/``R2D``),
-  ``inputs`` (what counts as a number, flags), ``errors``; ``euler_generated`` is written by
-  ``euler_generator``.
+  ``inputs`` (what counts as a number, flags), ``errors``, ``representations`` (the registry:
+  one record per representation, from which every table of representation facts is derived);
+  ``euler_generated`` is written by ``euler_generator``.
 - **Hooks**: every representation module defines the same four functions, which only the hub
   calls: ``to_unit_quaternion(values, conv, degrees)`` and ``from_unit_quaternion(q, conv,
   degrees)`` for one rotation (pure :mod:`math`, plain floats), ``to_unit_quaternion_rows`` and
@@ -48,8 +49,8 @@ Naming scheme (followed by every module of this package):
   (N, k) array".
 - **Internal but shared** names have no underscore and live in the module of the thing they are
   about (``quaternion.canonical``, ``quaternion.sin_half``, ``inputs.clean``,
-  ``errors.describe``); they are not API. A **leading underscore** means "used only inside this
-  module".
+  ``errors.describe``, ``conversion.from_canonical_quaternion``); they are not API. A
+  **leading underscore** means "used only inside this module".
 
 Every bad input raises :class:`ConversionError` (a ValueError) naming the problem, and every
 result of every public function is finite.

@@ -11,7 +11,7 @@ converting row i alone within 4 ulp of max(the row's largest |component|, pi) (1
 :mod:`rot_convert.testing.asserts`).
 
 There is one fast path, for one rotation given as a list or tuple whose first value is a plain
-float: one dict lookup of the four names (a tuple key) gives the functions to call (the two
+float: one lookup of the four names (nested dicts) gives the functions to call (the two
 hooks, composed). Each hook checks that all its values are plain finite floats (``__class__ is
 float``, see docs/speed.md) and cleans anything else itself
 (:func:`rot_convert.core.inputs.clean`), so the fast path gives exactly what the careful path
@@ -79,10 +79,9 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
 
     """
     try:
-        route = _ROUTES[from_repr, to_repr, from_convention, to_convention]
+        first, second, cin, cout = _ROUTES[from_repr][to_repr][from_convention][to_convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        route = _route(from_repr, to_repr, from_convention, to_convention)
-    first, second, cin, cout = route
+        first, second, cin, cout = _route(from_repr, to_repr, from_convention, to_convention)
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
@@ -96,7 +95,7 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
             if second is None:
                 return first(values, cout, degrees)
             return second(first(values, cin, degrees), cout, degrees)
-        return _convert_careful(values, from_repr, to_repr, route, degrees)
+        return _convert_careful(values, from_repr, to_repr, (first, second, cin, cout), degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
@@ -105,12 +104,16 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
                               ) from exc
 
 
-# _ROUTES[from_repr, to_repr, from_convention, to_convention] = (first, second, cin, cout), filled
-# by _route() as combinations are first used; only valid names get in, and at most _MAX_ROUTES.
+# _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout),
+# filled by _route() as combinations are first used; only valid names get in, and at most
+# _MAX_ROUTES. The lookup is written out in convert(), to_quaternion() and from_quaternion()
+# (each a function call or one dict of 4-tuples would cost more, see docs/speed.md); _route()
+# is the one place a route is made.
 # The fast path returns second(first(values, cin, degrees), cout, degrees): the two hooks, or
 # for quaternion -> Euler first(values, cout, degrees), the generated function, alone.
 _ROUTES = {}
 _MAX_ROUTES = 4096
+_route_count = 0
 
 
 def _route(from_repr, to_repr, from_convention, to_convention):
@@ -122,12 +125,22 @@ def _route(from_repr, to_repr, from_convention, to_convention):
         route = (FROM_RAW_QUATERNION[cout.index], None, cin, cout)
     else:
         route = (to_unit, from_unit, cin, cout)
-    if len(_ROUTES) < _MAX_ROUTES:
-        _ROUTES[from_repr, to_repr, from_convention, to_convention] = route
+    global _route_count
+    if _route_count < _MAX_ROUTES:
+        by_from = _ROUTES.setdefault(from_repr, {}).setdefault(to_repr, {})
+        by_from.setdefault(from_convention, {})[to_convention] = route
+        _route_count += 1
     return route
 
 
-representations.on_change(_ROUTES.clear)  # a route may name a representation no longer there
+def _forget_routes():
+    """Empty the route cache (a route may name a representation no longer registered)."""
+    global _route_count
+    _ROUTES.clear()
+    _route_count = 0
+
+
+representations.on_change(_forget_routes)
 
 
 def _convert_careful(values, from_repr, to_repr, route, degrees):
@@ -199,7 +212,7 @@ def to_quaternion(values, from_repr, *, convention=None, degrees=False):
 
     """
     try:
-        to_unit, _, cin, _ = _ROUTES[from_repr, 'quaternion', convention, None]
+        to_unit, _, cin, _ = _ROUTES[from_repr]['quaternion'][convention][None]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
         to_unit, _, cin, _ = _route(from_repr, 'quaternion', convention, None)
     if degrees is not False and degrees is not True:
@@ -230,7 +243,7 @@ def from_quaternion(q, to_repr, *, convention=None, degrees=False):
     # input itself, only the generated quaternion -> Euler route needs a plain first float (see
     # the module docstring).
     try:
-        first, second, cin, cout = _ROUTES['quaternion', to_repr, None, convention]
+        first, second, cin, cout = _ROUTES['quaternion'][to_repr][None][convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
         first, second, cin, cout = _route('quaternion', to_repr, None, convention)
     if degrees is not False and degrees is not True:
@@ -263,7 +276,7 @@ def from_canonical_quaternion(q, to_repr, *, convention=None, degrees=False):
 
     """
     try:
-        _, second, _, cout = _ROUTES['quaternion', to_repr, None, convention]
+        _, second, _, cout = _ROUTES['quaternion'][to_repr][None][convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
         _, second, _, cout = _route('quaternion', to_repr, None, convention)
     if degrees is not False and degrees is not True:
