@@ -10,7 +10,16 @@ added (:mod:`.outbag`) and a plot (:mod:`.plot`, matplotlib imported only when a
 Modules: :mod:`.source` (opening the bag, choosing topics, reading orientations), :mod:`.blocks`
 (the conversion of one block, continuity), :mod:`.table`, :mod:`.outbag`, :mod:`.plot`,
 :mod:`.command` (the command line, ``rot-convert bag`` and ``ros2 run rot_convert bag``) and
-:mod:`.demo` (a demo recording to try it on).
+:mod:`.demo` (a demo recording to try it on); for fleets of recordings: :mod:`.info` (``bag
+info``), :mod:`.many` (several bags, a process pool), :mod:`.parquet` (Arrow and Parquet),
+:mod:`.convert` (:func:`convert_bag`, the library call), :mod:`.window` (``--start``/``--end``),
+:mod:`.positions` (``--with-position``) and :mod:`.tum` (``--tum``).
 
-This package imports no rclpy.
+This package imports no rclpy; pyarrow only for Parquet and :func:`convert_bag`.
 """
+
+
+def convert_bag(path, **options):
+    """Convert one bag to a pyarrow Table: see :func:`rot_convert.bag.convert.convert_bag`."""
+    from rot_convert.bag.convert import convert_bag as convert
+    return convert(path, **options)

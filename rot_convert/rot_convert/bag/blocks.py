@@ -218,7 +218,8 @@ class Block:
 
     ``meta``: per row a :class:`Row`; ``quaternions``: the rows' x, y, z, w, flat;
     ``problems``: per row a reason it is no orientation (REP 145) or None; ``messages`` (only
-    for ``--write``): per message ``(connection, receive ns, raw bytes, first row, end row)``.
+    for ``--write``): per message ``(connection, receive ns, raw bytes, first row, end row)``;
+    ``positions`` (only for ``--with-position`` and ``--tum``): the rows' positions.
     :meth:`clear` empties the lists in place, so functions bound to them stay valid.
     """
 
@@ -227,6 +228,7 @@ class Block:
         self.quaternions = []
         self.problems = []
         self.messages = []
+        self.positions = None  # a rot_convert.bag.positions.Positions with --with-position
 
     def __len__(self):
         return len(self.meta)
@@ -241,6 +243,8 @@ class Block:
         self.quaternions.clear()
         self.problems.clear()
         self.messages.clear()
+        if self.positions is not None:
+            self.positions.clear()
 
 
 class Continuity:

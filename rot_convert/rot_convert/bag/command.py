@@ -3,10 +3,16 @@ The ``rot-convert bag`` command (also ``ros2 run rot_convert bag``).
 
 Usage::
 
-    rot-convert bag BAG [--topic T ...] [--field PATH] [--frames PARENT:CHILD ...]
-                    [--to REPR] [--to-convention C] [--degrees] [--continuous]
-                    [--csv FILE | --json [FILE]] [--precision N]
-                    [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES] [--quiet]
+    rot-convert bag BAG... [--topic T ...] [--field PATH] [--frames PARENT:CHILD ...]
+                    [--start T] [--end T] [--to REPR] [--to-convention C] [--degrees]
+                    [--continuous] [--with-position] [--csv FILE | --json [FILE]]
+                    [--parquet FILE] [--tum FILE] [--precision N]
+                    [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES]
+                    [--jobs N] [--quiet]
+    rot-convert bag info BAG... [--json]      (or --info: topics, counts, frames; no conversion)
+
+Several bags (or a folder of bags) are converted one output per bag into the directory that
+--csv, --json or --parquet name, in parallel processes (:mod:`rot_convert.bag.many`).
 
 Without --csv, --json, --plot and --write, CSV goes to standard output. Every output path is
 checked before the bag is read (:mod:`rot_convert.bag.outputs`: never into the input bag), and
@@ -17,7 +23,8 @@ column and counted on stderr); 2 bad input or output (not a bag, a topic that is
 has no orientation, an output path that is refused, an error while writing), one message on
 stderr, no output file left; 3 the bag is damaged (truncated, corrupt, an MCAP file without its
 summary): everything readable up to the damage was converted and written, stderr says where it
-stops and how to repair the file; 130 interrupted (Ctrl-C: no output file left, stderr says
+stops and how to repair the file; 4 several bags, some of which failed (each is named on
+stderr; the others are converted); 130 interrupted (Ctrl-C: no output file left, stderr says
 where reading stopped); 141 the reader of standard output went away.
 """
 
@@ -27,6 +34,8 @@ import signal
 import sys
 import threading
 import time
+
+import numpy as np
 
 from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
 from rot_convert.bag import outputs
@@ -43,10 +52,13 @@ from rot_convert.bag.blocks import (
     value_names,
 )
 from rot_convert.bag.outputs import OutputError, Outputs
+from rot_convert.bag.positions import POSITION_NAMES, Positions
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
+from rot_convert.bag.window import TimeBound, window
 
 EXIT_BAD_INPUT = 2
 EXIT_DAMAGED = 3
+EXIT_SOME_FAILED = 4
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
@@ -54,6 +66,7 @@ EXIT_CODES = {
     0: 'done',
     EXIT_BAD_INPUT: 'bad input or output; nothing written',
     EXIT_DAMAGED: 'damaged bag; what was readable is converted and written',
+    EXIT_SOME_FAILED: 'several bags, some failed (named on stderr); the others are written',
     EXIT_INTERRUPTED: 'interrupted; nothing written',
 }
 #: Seconds between two progress updates.
@@ -66,6 +79,10 @@ examples:
   rot-convert bag recording/ --topic /odom --json | head
   rot-convert bag recording/ --write converted/ --degrees     (input + <topic>/euler, ...)
   rot-convert bag run.mcap --topic /tf --frames odom:base_link --degrees --continuous
+  rot-convert bag info recording/                          (topics, counts, frames, TF pairs)
+  rot-convert bag fleet/ --parquet out/ --jobs 4           (one out/<bag>.parquet per bag)
+  rot-convert bag run.mcap --topic /odom --start +10s --end +20s --with-position --csv o.csv
+  rot-convert bag run.mcap --topic /tf --frames odom:base_link --tum odom.tum
 
 /tf: one row per transform with frame_id and child_frame_id; one series per (topic, frame_id,
 child_frame_id) for --continuous, the plot and --write (/tf/<parent>/<child>/euler, ...).
@@ -76,9 +93,13 @@ exit codes: 0 done (invalid orientations are marked in the problem column and co
   (no output file is left);
 3 damaged bag (truncated, corrupt, an MCAP file without its summary): everything readable up
   to the damage is converted and written; stderr says where it stops and how to repair it;
+4 several bags, some failed: each failed bag is named on stderr, the others are written;
 130 Ctrl-C (no output file is left; stderr says where reading stopped).
 outputs are written under a hidden temporary name beside the target (.NAME.partial-XXXXXXXX)
 and renamed when complete; outputs never go into the input bag.
+several bags (or a folder holding bags): --csv/--json/--parquet name an existing or new
+directory, one output per bag (DIR/<bag name>.csv, ...), --jobs processes (default: the
+number of cores); --plot, --write and --tum take one bag.
 """
 
 
@@ -89,11 +110,17 @@ def _parser():
                     "a ROS 1 bag to CSV,\nJSON Lines, a new bag with the converter node's "
                     'outputs, or a plot. No ROS install needed.',
         epilog=_EPILOG)
-    parser.add_argument('bag', metavar='BAG',
+    parser.add_argument('bags', metavar='BAG', nargs='+',
                         help='a rosbag2 directory (metadata.yaml + .mcap or .db3 files), a '
-                             'bare .mcap file, or a ROS 1 .bag file; never modified')
+                             'bare .mcap file, or a ROS 1 .bag file; never modified. Several, '
+                             'or a folder holding bags: one output per bag (see below)')
+    parser.add_argument('--info', action='store_true',
+                        help="show each bag's topics, orientation fields, message counts, "
+                             'time spans and frames (TF: parent->child), without converting '
+                             '(--json: as JSON); also `rot-convert bag info BAG...`')
     parser.add_argument('--topic', metavar='T', nargs='+', action='extend', default=None,
-                        help='topics to convert (default: every topic whose type carries a '
+                        help='topics to convert, or globs among the orientation topics, e.g. '
+                             '"/robot*/odom" (default: every topic whose type carries a '
                              'geometry_msgs/Quaternion)')
     parser.add_argument('--field', metavar='PATH', default=None,
                         help='only this orientation field, e.g. pose.pose.orientation or '
@@ -103,6 +130,12 @@ def _parser():
                         help='only these transforms (TF, TransformStamped, Odometry), by '
                              'frame_id and child_frame_id; globs allowed, e.g. odom:base_link '
                              '"map:*" (rows of other types are kept)')
+    parser.add_argument('--start', metavar='T', type=_time_bound, default=None,
+                        help='only messages received at or after T: epoch seconds, an ISO '
+                             'time (2023-11-14T22:13:20Z; UTC without an offset), or after the '
+                             "bag's first message (+10s, +250ms, +2min)")
+    parser.add_argument('--end', metavar='T', type=_time_bound, default=None,
+                        help='only messages received at or before T (as --start)')
     parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
                         help='output representation (default euler)')
     parser.add_argument('--to-convention', metavar='C', default=None,
@@ -120,6 +153,15 @@ def _parser():
     table.add_argument('--json', metavar='FILE', nargs='?', const='-', default=None,
                        help='write JSON Lines (one object per orientation) to FILE (default '
                             'standard output)')
+    parser.add_argument('--with-position', action='store_true',
+                        help='add x_m, y_m, z_m, the position beside the orientation (poses, '
+                             'transforms, odometry; NaN for other types), to CSV and Parquet')
+    parser.add_argument('--parquet', metavar='FILE', default=None,
+                        help='write Parquet to FILE (typed columns, a bag column; needs '
+                             'pyarrow: pip install pyarrow)')
+    parser.add_argument('--tum', metavar='FILE', default=None,
+                        help='write one trajectory as TUM lines "t x y z qx qy qz qw" (evo); '
+                             'the rows must be one series of poses, transforms or odometry')
     parser.add_argument('--plot', metavar='FILE', default=None,
                         help='plot the values over time to FILE.png or FILE.svg')
     parser.add_argument('--write', metavar='OUT_BAG', default=None,
@@ -132,10 +174,30 @@ def _parser():
     parser.add_argument('--precision', metavar='N', type=_precision, default=None,
                         help='decimals of the values in CSV and JSON (0-17; default full '
                              'precision, the shortest text that reads back exactly)')
+    parser.add_argument('--jobs', metavar='N', type=_jobs, default=None,
+                        help='with several bags, convert N bags at a time in separate '
+                             'processes (default: the number of cores)')
     parser.add_argument('--quiet', action='store_true',
                         help='no progress on stderr (there is none when stderr is not a '
                              'terminal)')
     return parser
+
+
+def _time_bound(text):
+    try:
+        return TimeBound(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _jobs(text):
+    try:
+        jobs = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected a number of processes, got {text!r}') from None
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f'expected at least 1 process, got {jobs}')
+    return jobs
 
 
 def _frame_pattern(text):
@@ -191,12 +253,15 @@ def _extractor(topic, block, frames=None):
     Return ``extract(msg, receive_ns)`` that appends a message's rows to ``block``.
 
     ``frames`` (a :class:`~rot_convert.bag.blocks.FrameSelection`, ``--frames``) drops the
-    transforms it does not select; rows without a child_frame_id are always kept.
+    transforms it does not select; rows without a child_frame_id are always kept. With
+    ``block.positions`` set (``--with-position``), each row's position is added there too.
     """
     meta, quaternions, problems = block.meta, block.quaternions, block.problems
     name = topic.name
     keep = frames.selects if frames is not None else None
-    if topic.one_per_message and (keep is None or topic.readers[0].child is None):
+    positions = block.positions
+    if topic.one_per_message and (keep is None or topic.readers[0].child is None) and (
+            positions is None):
         reader = topic.readers[0]
         get_q, get_h, get_c, get_child, label = (
             reader.quaternion, reader.header, reader.covariance, reader.child, reader.label)
@@ -234,6 +299,8 @@ def _extractor(topic, block, frames=None):
                 quaternions.extend((q.x, q.y, q.z, q.w))
                 meta.append(row)
                 problems.append(problem)
+                if positions is not None:
+                    positions.add(msg, label)
     return extract_many
 
 
@@ -244,14 +311,18 @@ class _StopError(Exception):
 class _Run:
     """One run of the command: options, outputs and counters."""
 
-    def __init__(self, args, out, err):
+    def __init__(self, args, out, err, table=None):
         self.args = args
         self.out = out
         self.err = err
         self.euler = args.to == 'euler'
         self.convention = parse_convention(args.to_convention).name if self.euler else None
         self.names = value_names(args.to, self.convention, args.degrees)
-        self.table = None
+        self.positions = args.with_position or args.tum is not None
+        #: Column names of the table outputs' values: the position first with --with-position.
+        self.wide_names = (*(POSITION_NAMES if args.with_position else ()), *self.names)
+        self.tables = [] if table is None else [table]  # CSV or JSON, Parquet, TUM
+        self.library = table is not None  # convert_bag: the one table is the caller's
         self.plot = None
         self.plot_path = None
         self.outbag = None
@@ -284,15 +355,25 @@ class _Run:
                 raise BagError(f'--outputs: unknown {", ".join(unknown) or "(none given)"}; '
                                f'accepted: {", ".join(OUTPUTS)}')
             self.targets['--write'] = outputs.check('--write', args.write, bag, directory=True)
-        for option, value in (('--csv', args.csv), ('--json', args.json)):
+        if args.parquet is not None:
+            from rot_convert.bag.parquet import require
+            require()
+        if args.with_position and args.json is not None:
+            raise BagError('--with-position applies to --csv, --parquet and --tum, not --json')
+        for option, value in (('--csv', args.csv), ('--json', args.json),
+                              ('--parquet', args.parquet), ('--tum', args.tum)):
             if value is not None and value != '-':
                 self.targets[option] = outputs.check(option, value, bag)
+        if args.parquet == '-':
+            raise BagError('--parquet needs a file name (Parquet is not written to standard '
+                           'output)')
         outputs.check_distinct(self.targets)
 
     def open_outputs(self, bag, topics):
         args = self.args
         table_path = args.csv if args.csv is not None else args.json
-        if table_path is None and args.plot is None and args.write is None:
+        if table_path is None and args.plot is None and args.write is None and (
+                args.parquet is None and args.tum is None and not self.library):
             table_path = '-'
         if args.plot is not None:
             from rot_convert.bag.plot import PlotData
@@ -316,7 +397,20 @@ class _Run:
                     raise BagError(f'cannot write {table_path}: {exc.strerror}') from None
                 self.files.append(stream)
             kind = JsonTable if args.json is not None else CsvTable
-            self.table = kind(stream, self.names, self.euler, args.precision)
+            self.tables.append(kind(stream, self.wide_names, self.euler, args.precision))
+        if args.parquet is not None:
+            from rot_convert.bag.parquet import ParquetTable
+            path = self.outputs.file(self.targets['--parquet'])
+            self.tables.append(ParquetTable(path, args.bag, self.names, self.euler,
+                                            args.with_position))
+        if args.tum is not None:
+            from rot_convert.bag.tum import TumTable
+            if args.tum == '-':
+                stream = self.out
+            else:
+                stream = open(self.outputs.file(self.targets['--tum']), 'w', encoding='utf-8')
+                self.files.append(stream)
+            self.tables.append(TumTable(stream))
 
     def convert(self, block, messages):
         """Convert one block (``messages`` read) and hand it to every output."""
@@ -334,8 +428,11 @@ class _Run:
             self.continuity.apply(block.meta, values, problems)
         locks = gimbal_lock_mask(values, self.convention, self.args.degrees) if (
             self.euler) else None
-        if self.table is not None:
-            self.table.write(block, values, locks, problems)
+        if self.tables:
+            wide = values if not self.args.with_position else np.hstack(
+                [block.positions.array(), values])
+            for table in self.tables:
+                table.write(block, wide, locks, problems)
         if self.plot is not None:
             self.plot.add(block.meta, values, locks)
         if self.outbag is not None:
@@ -348,8 +445,8 @@ class _Run:
 
     def finish(self, bag_path):
         """Complete every output under its temporary name, then rename them all."""
-        if self.table is not None:
-            self.table.close()
+        for table in self.tables:
+            table.close()
         for stream in self.files:
             stream.close()
         self.files = []
@@ -366,6 +463,13 @@ class _Run:
     def abandon(self):
         """Delete every output not yet renamed (after an error or Ctrl-C; a second is held)."""
         with outputs.HeldInterrupts():
+            for table in self.tables:
+                writer = getattr(table, 'writer', None)  # Parquet: close the file, unfinished
+                if writer is not None:
+                    try:
+                        writer.close()
+                    except OSError:
+                        pass  # deleted next
             for stream in self.files:
                 try:
                     stream.close()
@@ -389,12 +493,18 @@ class _Run:
                 f'{self.converted} messages converted; {files}')
 
 
-def _run(args, out, err):
+def _run(args, out, err, table=None, stats=None):
+    """
+    Convert the one bag ``args.bag``; return the exit code (raise on errors, see _main).
+
+    ``table``: the caller's table output (:func:`rot_convert.bag.convert_bag`), instead of
+    the table options. ``stats`` (a dict) gets ``messages`` and ``rows``, the counts converted.
+    """
     if args.to_convention is not None:
         parse_convention(args.to_convention)  # ConversionError names the accepted spellings
         if args.to != 'euler':
             raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
-    run = _Run(args, out, err)
+    run = _Run(args, out, err, table)
     run.check_outputs()  # before anything is read or written
     damage = None
     with Bag(args.bag) as bag:
@@ -416,6 +526,8 @@ def _run(args, out, err):
             if isinstance(exc, KeyboardInterrupt):
                 raise _StopError(f'interrupted (Ctrl-C){run.where()}') from exc
             raise
+    if stats is not None:
+        stats.update(messages=run.converted, rows=run.rows)
     if run.invalid:
         total = sum(run.invalid.values())
         detail = ', '.join(f'{count} {reason}' for reason, count in run.invalid.items())
@@ -430,6 +542,8 @@ def _run(args, out, err):
 def _read(bag, topics, run, err):
     """Read and convert every message; return None, or what stopped reading at the damage."""
     block = Block()
+    if run.positions:
+        block.positions = Positions()
     extract = {}
     for topic in topics:
         function = _extractor(topic, block, run.frames)
@@ -447,7 +561,8 @@ def _read(bag, topics, run, err):
     connection = receive_ns = None
     # Hot loop, one pass per message: errors raised by rosbags (reading, decoding) mean a
     # damaged bag; they are told apart from this module's own by where they are caught.
-    source = iter(bag.messages(connections))
+    start, stop = window(run.args.start, run.args.end, bag.start_ns)
+    source = iter(bag.messages(connections, start, stop))
     try:
         while True:
             try:
@@ -532,7 +647,14 @@ def _interrupt(signum, frame):
 def main(argv=None):
     """Run ``rot-convert bag``; return the exit code (see :data:`EXIT_CODES`)."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['info']:  # `rot-convert bag info BAG...` (a bag named info: ./info)
+        argv = ['--info', *argv[1:]]
+    info_json = '--info' in argv and '--json' in argv
+    if info_json:  # --json takes no file with --info (it would swallow the bag's name)
+        argv = [a for a in argv if a != '--json']
     args = _parser().parse_args(argv)
+    if info_json:
+        args.json = '-'
     if threading.current_thread() is not threading.main_thread():
         return _main(args)
     previous = signal.signal(signal.SIGINT, _interrupt)
@@ -544,8 +666,25 @@ def main(argv=None):
 
 def _main(args):
     out, err = sys.stdout, sys.stderr
+    if args.info:
+        from rot_convert.bag.info import show
+        return show(args.bags, args.json is not None, out, err)
+    from rot_convert.bag.many import expand, run_many
+    bags = expand(args.bags)
+    if len(bags) > 1 or bags != args.bags:
+        try:
+            return run_many(args, bags, err)
+        except (BagError, OutputError) as exc:
+            err.write(f'rot-convert bag: {exc}\n')
+            return EXIT_BAD_INPUT
+    args.bag = bags[0]
+    return convert_one(args, out, err)
+
+
+def convert_one(args, out, err, stats=None):
+    """Convert the one bag ``args.bag``; return the exit code, errors written to ``err``."""
     try:
-        return _run(args, out, err)
+        return _run(args, out, err, stats=stats)
     except (BagError, ConversionError, OutputError, _StopError) as exc:
         err.write(f'rot-convert bag: {exc}\n')
         if isinstance(exc.__cause__, KeyboardInterrupt):

@@ -63,7 +63,8 @@ class McapStream:
 
     After :meth:`scan`: ``connections`` (one per channel, with its message count),
     ``message_count``, ``damage`` (a :class:`DamageError`, or None when the file ends as it should,
-    with its summary or a Data End record) and ``size`` (bytes).
+    with its summary or a Data End record), ``start_ns`` (the earliest log time, or None) and
+    ``size`` (bytes).
     """
 
     def __init__(self, path):
@@ -71,6 +72,7 @@ class McapStream:
         self.size = 0
         self.connections = []
         self.message_count = 0
+        self.start_ns = None
         self.damage = None
         self._schemas = {}
 
@@ -152,8 +154,10 @@ class McapStream:
                     if op == _MESSAGE:
                         if len(body) < _MESSAGE_HEAD.size:
                             raise DamageError(offset, 'a message record is too short')
-                        (channel,) = _U16.unpack_from(body, 0)
+                        channel, _, log_time, _ = _MESSAGE_HEAD.unpack_from(body, 0)
                         counts[channel] = counts.get(channel, 0) + 1
+                        if self.start_ns is None or log_time < self.start_ns:
+                            self.start_ns = log_time
                     elif op == _HEADER:
                         profile, _ = _string(body, 0)
                         if profile != 'ros2':

@@ -18,6 +18,7 @@ field path with indices (``poses[2].orientation``) and (x, y, z, w).
 """
 
 from dataclasses import dataclass, field
+from fnmatch import fnmatchcase
 from operator import attrgetter
 from pathlib import Path
 import re
@@ -254,6 +255,16 @@ class Bag:
         self.repair = None
 
     @property
+    def start_ns(self):
+        """Return the bag's first receive time (ns), or None when it has no message."""
+        if self.streams is not None:
+            starts = [s.start_ns for s in self.streams if s.start_ns is not None]
+            return min(starts) if starts else None
+        if self.reader is None or not self.message_count:
+            return None
+        return self.reader.start_time
+
+    @property
     def ros1(self):
         """Return whether the recording is a ROS 1 bag (read with rosbags' rosbag1 reader)."""
         return self.storage == 'ros1'
@@ -421,11 +432,21 @@ class Bag:
         with_orientation = self.orientation_topics()
         listing = ', '.join(f'{t} ({m})' for t, m in with_orientation.items()) or 'none'
         if names:
+            chosen = []
             for name in names:
-                if name not in topics:
+                if is_glob(name):  # a glob selects among the orientation topics
+                    matched = [t for t in with_orientation if fnmatchcase(t, name)]
+                    if not matched:
+                        raise BagError(f'--topic {name} matches no topic with an orientation '
+                                       f'in {self.path}; topics with an orientation: '
+                                       f'{listing}')
+                    chosen.extend(matched)
+                elif name not in topics:
                     raise BagError(f'topic {name} is not in {self.path}; topics with an '
                                    f'orientation: {listing}')
-            chosen = list(dict.fromkeys(names))
+                else:
+                    chosen.append(name)
+            chosen = list(dict.fromkeys(chosen))
         else:
             chosen = list(with_orientation)
             if not chosen:
@@ -455,9 +476,12 @@ class Bag:
             result.append(Topic(name, msgtype, connections, readers))
         return result
 
-    def messages(self, connections=()):
+    def messages(self, connections=(), start=None, stop=None):
         """
         Return an iterator of ``(connection, receive time ns, raw bytes)`` in time order.
+
+        ``start``, ``stop``: only messages received at ``start <= t < stop`` (ns; None: no
+        bound).
 
         rosbags raises on a damaged file while iterating; the caller turns that into
         :class:`CorruptBagError` (the bag tool's read loop does, without a wrapper per message).
@@ -465,10 +489,17 @@ class Bag:
         damage is.
         """
         if self.streams is None:
-            return self.reader.messages(connections=list(connections))
-        return self._stream_messages(list(connections) or self.connections)
+            return self.reader.messages(connections=list(connections), start=start, stop=stop)
+        return self._stream_messages(list(connections) or self.connections, start, stop)
 
-    def _stream_messages(self, connections):
+    def _stream_messages(self, connections, start=None, stop=None):
+        if start is not None or stop is not None:
+            low = -1 if start is None else start
+            high = float('inf') if stop is None else stop
+            for item in self._stream_messages(connections):
+                if low <= item[1] < high:
+                    yield item
+            return
         wanted = {(c.topic, c.msgtype) for c in connections}
         for number, stream in enumerate(self.streams):
             mine = [c for c in stream.connections if (c.topic, c.msgtype) in wanted]
@@ -480,6 +511,11 @@ class Bag:
                 raise CorruptBagError(f'{stream.path} is damaged {damage}') from None
             except OSError as exc:
                 raise CorruptBagError(f'{stream.path}: {exc.strerror or exc}') from None
+
+
+def is_glob(text):
+    """Return whether ``text`` (a --topic) is a glob (``*``, ``?`` or ``[``)."""
+    return any(c in text for c in '*?[')
 
 
 def _is_ros1(path):

@@ -1,0 +1,204 @@
+"""
+Several bags in one call: one output per bag in a directory, converted in parallel processes.
+
+``rot-convert bag A B C --parquet out/`` (or a folder that holds bags, ``fleet/``) converts
+each bag on its own, exactly as ``rot-convert bag A --parquet out/A.parquet`` would: the same
+checks, the same atomic outputs (every output path is checked against every input bag before
+any is read), the same exit code per bag. ``--csv``, ``--json`` and ``--parquet`` name a
+directory (made when it does not exist); bag ``NAME`` (``NAME/``, ``NAME.mcap``, ``NAME.bag``)
+goes to ``DIR/NAME.csv``, ``DIR/NAME.jsonl`` or ``DIR/NAME.parquet``. Every Parquet file has
+the ``bag`` column, so the directory reads as one table (``pandas.read_parquet(DIR)``,
+DuckDB's ``read_parquet('DIR/*.parquet')``).
+
+Bags are converted ``--jobs`` at a time (default: the number of cores) in the standard
+library's process pool (:class:`concurrent.futures.ProcessPoolExecutor`); beyond one machine,
+map :func:`rot_convert.bag.convert_bag` with an engine such as Dask (docs/cli.md). A bag that
+fails is named on stderr with its reason; the others are still converted, and the exit code is
+then :data:`~rot_convert.bag.command.EXIT_SOME_FAILED` (4).
+
+A folder of bags is a directory without ``metadata.yaml`` that holds at least one rosbag2
+directory (a folder with ``metadata.yaml``) or ROS 1 ``.bag`` file; its bags are those, and its
+``.mcap`` and ``.db3`` files, in name order. (A directory holding only ``.mcap`` files is one
+recording that was not closed, as for a single bag.)
+"""
+
+from concurrent.futures import as_completed, ProcessPoolExecutor
+import copy
+import io
+import multiprocessing
+import os
+from pathlib import Path
+import signal
+import time
+
+from rot_convert.bag import outputs
+from rot_convert.bag.source import BagError
+
+#: Suffix of the file each table option writes per bag.
+SUFFIXES = {'csv': '.csv', 'json': '.jsonl', 'parquet': '.parquet'}
+_BAG_FILES = ('.mcap', '.db3', '.bag')
+
+
+def _is_folder_of_bags(path):
+    if not path.is_dir() or (path / 'metadata.yaml').exists():
+        return False
+    try:
+        entries = list(path.iterdir())
+    except OSError:
+        return False
+    return any((e.is_dir() and (e / 'metadata.yaml').is_file()) or
+               (e.is_file() and e.suffix == '.bag') for e in entries)
+
+
+def expand(paths):
+    """Return the bags of ``paths``: each path, or the bags of a folder of bags, in order."""
+    bags = []
+    for text in paths:
+        path = Path(text)
+        if _is_folder_of_bags(path):
+            for entry in sorted(path.iterdir()):
+                if (entry.is_dir() and (entry / 'metadata.yaml').is_file()) or (
+                        entry.is_file() and entry.suffix in _BAG_FILES):
+                    bags.append(str(entry))
+        else:
+            bags.append(text)
+    return list(dict.fromkeys(bags))
+
+
+def bag_name(bag):
+    """Return the output name of ``bag``: its folder's name, or its file name without suffix."""
+    path = Path(os.fspath(bag).rstrip('/') or '/')
+    return path.stem if path.suffix in _BAG_FILES else path.name
+
+
+def _targets(args, bags):
+    """Check every output before any bag is read; return {bag: {option: file}} (BagError)."""
+    for option, value in (('--plot', args.plot), ('--write', args.write), ('--tum', args.tum)):
+        if value is not None:
+            raise BagError(f'{option} takes one bag; {len(bags)} bags were given (convert them '
+                           'one by one, or use --csv, --json or --parquet DIR)')
+    folders = {kind: getattr(args, kind) for kind in SUFFIXES if getattr(args, kind) is not None}
+    if not folders or '-' in folders.values():
+        raise BagError(f'{len(bags)} bags: name an output directory with --csv DIR, --json DIR '
+                       'or --parquet DIR (one output per bag); standard output takes one bag')
+    names = {}
+    for bag in bags:
+        name = bag_name(bag)
+        if name in names:
+            raise BagError(f'two bags would write the same outputs {name}.*: {names[name]} and '
+                           f'{bag}; convert them in separate calls')
+        names[name] = bag
+    for kind, folder in folders.items():
+        option = f'--{kind}'
+        if not os.path.isdir(folder):
+            for bag in bags:  # the new folder must not land in any bag
+                outputs.check(option, folder, bag, directory=True)
+            try:
+                os.mkdir(folder)
+            except OSError as exc:
+                raise BagError(f'{option} {folder}: cannot make the directory: '
+                               f'{exc.strerror}') from None
+    targets = {}
+    for name, bag in names.items():
+        mine = targets[bag] = {}
+        for kind, folder in folders.items():
+            path = os.path.join(folder, name + SUFFIXES[kind])
+            for other in bags:  # outside every input bag, and never one of its files
+                outputs.check(f'--{kind}', path, other)
+            mine[kind] = path
+    return targets
+
+
+def _worker_start():
+    """Each worker ignores Ctrl-C between bags; during one, it stops that bag (see _convert)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _convert(args, bag, files):
+    """Convert one bag (in a worker): return ``(bag, exit code, stderr text, messages)``."""
+    from rot_convert.bag import command
+
+    mine = copy.copy(args)
+    mine.bag = bag
+    mine.bags = [bag]
+    for kind, path in files.items():
+        setattr(mine, kind, path)
+    err = io.StringIO()
+    stats = {}
+    previous = signal.signal(signal.SIGINT, command._interrupt)
+    try:
+        code = command.convert_one(mine, io.StringIO(), err, stats)
+    except Exception as exc:  # noqa: BLE001 - one bag's failure never stops the others
+        err.write(f'rot-convert bag: cannot convert: {type(exc).__name__}: {exc}\n')
+        code = command.EXIT_BAD_INPUT
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    return bag, code, err.getvalue(), stats.get('messages', 0)
+
+
+def run_many(args, bags, err):
+    """Convert ``bags`` (more than one, or a folder's) into one output each; return the code."""
+    from rot_convert.bag import command
+
+    targets = _targets(args, bags)
+    jobs = min(args.jobs or os.cpu_count() or 1, len(bags))
+    progress = err.isatty() and not args.quiet
+    started = time.monotonic()
+    results = {}
+    messages = 0
+
+    def report(result):
+        nonlocal messages
+        bag, code, text, count = result
+        results[bag] = code
+        messages += count
+        if progress:
+            rate = messages / max(time.monotonic() - started, 1e-9)
+            err.write(f'\r\033[Krot-convert bag: {len(results)}/{len(bags)} bags, '
+                      f'{messages:,} messages, {rate:,.0f} msg/s ')
+        for line in text.splitlines():
+            if progress:
+                err.write('\n')
+            if bag not in line:
+                line = line.replace('rot-convert bag: ', f'rot-convert bag: {bag}: ', 1)
+            err.write(line)
+            if not progress:
+                err.write('\n')
+        err.flush()
+
+    interrupted = False
+    try:
+        if jobs == 1:
+            for bag in bags:
+                report(_convert(args, bag, targets[bag]))
+        else:
+            context = multiprocessing.get_context('forkserver')  # no fork of a threaded parent
+            context.set_forkserver_preload(['rot_convert.bag.command'])
+            with ProcessPoolExecutor(jobs, mp_context=context,
+                                     initializer=_worker_start) as pool:
+                futures = [pool.submit(_convert, args, bag, targets[bag]) for bag in bags]
+                try:
+                    for future in as_completed(futures):
+                        report(future.result())
+                except KeyboardInterrupt:
+                    interrupted = True
+                    for future in futures:
+                        future.cancel()
+    except KeyboardInterrupt:
+        interrupted = True
+    if progress:
+        err.write('\n')
+    failed = [bag for bag in bags if results.get(bag) not in (0, command.EXIT_DAMAGED)]
+    damaged = [bag for bag in bags if results.get(bag) == command.EXIT_DAMAGED]
+    done = len(bags) - len(failed)
+    elapsed = time.monotonic() - started
+    err.write(f'rot-convert bag: {done} of {len(bags)} bags converted ({messages:,} messages in '
+              f'{elapsed:.1f} s, {jobs} process{"es" if jobs > 1 else ""})'
+              + (f'; failed: {", ".join(failed)}' if failed else '')
+              + (f'; damaged, converted up to the damage: {", ".join(damaged)}' if damaged
+                 else '') + '\n')
+    if interrupted:
+        return command.EXIT_INTERRUPTED
+    if failed:
+        return command.EXIT_SOME_FAILED
+    return command.EXIT_DAMAGED if damaged else 0
