@@ -172,8 +172,9 @@ def run_many(args, bags, err):
             for bag in bags:
                 report(_convert(args, bag, targets[bag]))
         else:
-            context = multiprocessing.get_context('forkserver')  # no fork of a threaded parent
-            context.set_forkserver_preload(['rot_convert.bag.command'])
+            # spawn: no fork of a parent that may hold threads, and the workers get the
+            # parent's sys.path (forkserver's do not in Python 3.11).
+            context = multiprocessing.get_context('spawn')
             with ProcessPoolExecutor(jobs, mp_context=context,
                                      initializer=_worker_start) as pool:
                 futures = [pool.submit(_convert, args, bag, targets[bag]) for bag in bags]
