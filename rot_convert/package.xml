@@ -36,6 +36,10 @@
        option (one that still sees the apt-installed ROS packages). -->
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- The Parquet output of `rot-convert bag` and rot_convert.bag.convert_bag need pyarrow,
+       which has no rosdep key in rosdistro: `pip install pyarrow` (requirements/tools.txt).
+       Only those two import it; without it they stop with exit 2 naming the pip command, and
+       the rest of the tool works. -->
 
   <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
   <test_depend>std_msgs</test_depend>
@@ -51,6 +55,11 @@
        recordings from another writer, rot_convert/testing/foreign_bags.py). Their tests
        skip, naming the module, only when it is absent; CI has both and nothing skips there. -->
   <test_depend>python3-psutil</test_depend>
+  <!-- The bag tool's Parquet files read back by pandas and DuckDB (its key is a pip key,
+       python-duckdb-pip). dask.distributed (test_bag_dask.py) has no key: `pip install
+       dask distributed`; that test skips, naming the module, only when it is absent. -->
+  <test_depend>python3-pandas</test_depend>
+  <test_depend>python-duckdb-pip</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-catkin-pkg-modules</test_depend>
   <!-- test_echo.py publishes a std_msgs type that carries no orientation. -->

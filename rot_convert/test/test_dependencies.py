@@ -56,7 +56,17 @@ ROSDEP = {
     'mcap_ros2': None,  # no rosdep key: `pip install mcap-ros2-support`; its tests skip if absent
     'lz4': 'python3-rosbags-pip',  # MCAP chunk codec, installed with rosbags (as apsw)
     'transformations': None,  # no rosdep key: `pip install transformations`; tests skip if absent
+    'pandas': 'python3-pandas',
+    'duckdb': 'python-duckdb-pip',  # rosdistro's pip key for duckdb
+    'distributed': None,  # no rosdep key: `pip install dask distributed`; its test skips if absent
+    # No rosdep key; a runtime import only of `bag --parquet` and convert_bag, which say
+    # `pip install pyarrow` when it is missing (OPTIONAL_RUNTIME).
+    'pyarrow': None,
 }
+
+# Runtime imports without a rosdep key, each of one optional feature that names its pip command
+# when the module is missing (package.xml says so in a comment): module -> the file that asks.
+OPTIONAL_RUNTIME = {'pyarrow': 'rot_convert/rot_convert/bag/parquet.py'}
 
 # Calls that import the module named by their first argument, seen by the scan as imports.
 DYNAMIC_IMPORTS = ('importorskip', 'import_module')
@@ -138,7 +148,8 @@ def test_every_third_party_import_has_a_declared_rosdep_key(manifest):
             continue
         key = ROSDEP[name]
         if key is None:
-            assert scope == 'test', f'{name} has no rosdep key and cannot be a runtime import'
+            assert scope == 'test' or name in OPTIONAL_RUNTIME, (
+                f'{name} has no rosdep key and cannot be a runtime import')
             continue
         declared = exec_keys if scope == 'exec' else test_keys
         if key not in declared:
@@ -162,3 +173,12 @@ def test_the_scan_sees_the_imports_it_must_see():
              "importlib.import_module('a.' + b)", 'importorskip(name)')
     assert [_dynamic_import(ast.parse(c).body[0].value) for c in calls] == [
         'mcap.reader', 'transformations', None, None]
+
+
+def test_optional_runtime_imports_say_how_to_install():
+    for name, asking in OPTIONAL_RUNTIME.items():
+        files = [f for (module, scope), f in _third_party_imports().items()
+                 if module == name and scope == 'exec']
+        assert files, f'{name} is in OPTIONAL_RUNTIME but no runtime file imports it'
+        assert f'pip install {name}' in (REPO / asking).read_text()
+        assert name in (PACKAGE / 'package.xml').read_text()
