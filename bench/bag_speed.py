@@ -9,18 +9,24 @@ for later runs. Then, alternating side by side in fresh processes:
 - floor: rosbags opens the bag, reads every message and deserialises it (nothing else);
 - tool:  ``rot-convert bag BAG --csv FILE`` end to end (reading, deserialising, extracting,
   converting in blocks, writing CSV at full precision), the same with ``--precision 6``
-  (``csv-p6``), and with ``--json FILE``.
+  (``csv-p6``), with ``--json FILE``, with ``--parquet FILE`` (``parquet``, needs pyarrow);
+- pool:  ``rot-convert bag A B --parquet DIR --jobs 2``: the same bag under two names converted
+  by two worker processes of the process pool (twice the messages; its peak memory is that of
+  the largest process, a worker: ``os.wait4`` of the parent covers the workers it waited for).
 
 Wall and CPU times (user + system) are the best of ``--repeats``, process start-up included in
 both; on a loaded machine the CPU ratio is the steadier one. Peak memory is each process's
 maximum resident set size (``os.wait4``). The target of issues #16 and #20: the tool (CSV at
 full precision, written under a temporary name and renamed, as every output is) within 1.5x of
-the floor; peak memory that does not grow with the bag's length. Figures: docs/speed.md.
+the floor; peak memory that does not grow with the bag's length. Issue #23: Parquet within 1.2x
+of the floor at 1e6 messages, at most 100 MB per worker. Figures: docs/speed.md.
 """
 
 import argparse
+import importlib.util
 import os
 from pathlib import Path
+import shutil
 import subprocess
 import sys
 import time
@@ -125,6 +131,15 @@ def main():
                        '--precision', '6'],
             'json': [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--json', str(out)],
         }
+        if importlib.util.find_spec('pyarrow') is not None:
+            twin = args.dir / f'rot_convert_bench_imu_{count}_twin'
+            if not twin.exists():
+                twin.symlink_to(bag.name)
+            pool = args.dir / f'rot_convert_bench_imu_{count}_pool'
+            runs['parquet'] = [python, '-m', 'rot_convert.cli', 'bag', str(bag), '--parquet',
+                               str(out) + '.parquet']
+            runs['pool'] = [python, '-m', 'rot_convert.cli', 'bag', str(bag), str(twin),
+                            '--parquet', str(pool), '--jobs', '2']
         best = {name: (float('inf'), float('inf'), 0.0) for name in runs}
         for _ in range(args.repeats):
             for name, argv in runs.items():
@@ -133,10 +148,14 @@ def main():
                 best[name] = (min(old[0], wall), min(old[1], cpu), max(old[2], rss))
         floor_wall, floor_cpu, _ = best['floor']
         for name, (wall, cpu, rss) in best.items():
+            if name == 'pool':  # twice the messages: ratios per message, as the others'
+                wall, cpu = wall / 2, cpu / 2
             print(f'{count:>9} {name:<6} {wall:>8.2f} {count / wall:>10,.0f} '
                   f'{wall / floor_wall:>8.2f} {cpu:>8.2f} {cpu / floor_cpu:>8.2f} {rss:>9.1f}',
                   flush=True)
         out.unlink(missing_ok=True)
+        Path(str(out) + '.parquet').unlink(missing_ok=True)
+        shutil.rmtree(args.dir / f'rot_convert_bench_imu_{count}_pool', ignore_errors=True)
 
 
 if __name__ == '__main__':

@@ -48,10 +48,11 @@ class TumTable:
             if math.isnan(x):
                 raise BagError(f'--tum: {_name(key)} has no position (only poses, transforms '
                                'and odometry have one)')
-            qx, qy, qz, qw = (quaternions[i] / np.linalg.norm(quaternions[i])).tolist()
+            # + 0.0 turns -0.0 into 0.0, as in the other tables.
+            qx, qy, qz, qw = (quaternions[i] / np.linalg.norm(quaternions[i]) + 0.0).tolist()
             stamp = row.stamp_ns if row.sec is not None else row.receive_ns
             seconds, nanos = divmod(stamp, _NS)
-            lines.append(f'{seconds}.{nanos:09d} {x!r} {y!r} {z!r} '
+            lines.append(f'{seconds}.{nanos:09d} {x + 0.0!r} {y + 0.0!r} {z + 0.0!r} '
                          f'{qx!r} {qy!r} {qz!r} {qw!r}')
         if lines:
             self.lines += len(lines)
