@@ -21,8 +21,8 @@ import numpy as np
 from rot_convert.bag.positions import POSITION_NAMES
 from rot_convert.bag.source import BagError
 
-#: Rows gathered before a Parquet row group is written (bounds memory; about 10 MB of columns).
-ROW_GROUP = 65536
+#: Rows gathered before a Parquet row group is written (bounds memory: about 1 MB of columns).
+ROW_GROUP = 16384
 _NS = 1_000_000_000
 
 
@@ -63,13 +63,34 @@ class Batches:
         self.euler = euler
         self.positions = positions
         self.schema = schema(names, euler, positions)
+        self.dictionaries = {}
 
-    def _text(self, values, nullable):
+    def _text(self, name, values):
+        """Return the dictionary array of a text column (None = null)."""
         pa = self.pa
-        array = pa.array(values, pa.string())
-        if not nullable and array.null_count:
-            raise ValueError('a text column holds a null')
-        return array.dictionary_encode()
+        dictionary = self.dictionaries.setdefault(name, _Dictionary(pa))
+        codes = dictionary.codes(values)
+        valid = codes >= 0
+        codes[~valid] = 0
+        return pa.DictionaryArray.from_arrays(self._numbers(pa.int32(), codes, valid),
+                                              dictionary.array())
+
+    def _numbers(self, kind, values, valid=None, length=None):
+        """
+        Return the Arrow array of a numpy column, with a validity mask (True = not null).
+
+        ``length``: the number of values, for bit-packed booleans.
+
+        Built from the array's buffer: pa.array() on a numpy array would import pandas (when it
+        is installed) to check for pandas types, costing half a second and 40 MB per process.
+        """
+        pa = self.pa
+        data = np.ascontiguousarray(values)
+        bits = None
+        if valid is not None and not valid.all():
+            bits = pa.py_buffer(np.packbits(valid, bitorder='little'))
+        return pa.Array.from_buffers(kind, len(data) if length is None else length,
+                                     [bits, pa.py_buffer(data)])
 
     def batch(self, block, values, problems, locks):
         """
@@ -83,29 +104,74 @@ class Batches:
             topics, receive, secs, nanos, frames, children, fields = zip(*block.meta, strict=True)
         else:
             topics = receive = secs = nanos = frames = children = fields = ()
-        stamps = [None if s is None else s * _NS + n for s, n in zip(secs, nanos, strict=True)]
-        bad = np.array([p is not None for p in problems], dtype=bool)
-        columns = [pa.DictionaryArray.from_arrays(pa.array(np.zeros(count, np.int32)),
-                                                  pa.array([self.bag_name])),
-                   self._text(topics, False), pa.array(receive, pa.int64()),
-                   pa.array(stamps, pa.int64()), self._text(frames, False),
-                   self._text(children, True), self._text(fields, False)]
+        stamped = np.array([s is not None for s in secs], dtype=bool)
+        if stamped.all():
+            stamps = np.array(secs, np.int64) * _NS + np.array(nanos, np.int64)
+        else:
+            stamps = np.array([0 if s is None else s * _NS + n
+                               for s, n in zip(secs, nanos, strict=True)], np.int64)
+        good = np.array([p is None for p in problems], dtype=bool)
+        numbers = self._numbers
+        text = self._text
+        columns = [text('bag', (self.bag_name,) * count), text('topic', topics),
+                   numbers(pa.int64(), np.array(receive, np.int64)),
+                   numbers(pa.int64(), stamps, stamped), text('frame_id', frames),
+                   text('child_frame_id', children), text('field', fields)]
         for column in np.asarray(values, dtype=float).reshape(count, -1).T:
-            columns.append(pa.array(column, pa.float64(), mask=bad))
+            columns.append(numbers(pa.float64(), column, good))
         if self.euler:
-            columns.append(pa.array(np.asarray(locks, dtype=bool), pa.bool_(), mask=bad))
-        columns.append(self._text(list(problems), True))
+            lock_bits = np.packbits(np.asarray(locks, dtype=bool), bitorder='little')
+            columns.append(numbers(pa.bool_(), lock_bits, good, length=count))
+        columns.append(text('problem', problems))
         return pa.RecordBatch.from_arrays(columns, schema=self.schema)
 
 
+class _Dictionary:
+    """The distinct values of one text column, in order of appearance, and their codes."""
+
+    def __init__(self, pa):
+        self.pa = pa
+        self.index = {None: -1}
+        self.values = []
+        self.built = None
+
+    def codes(self, column):
+        """Return the int32 codes of ``column``'s values (-1 for None), adding new ones."""
+        index = self.index
+        try:
+            return np.array([index[v] for v in column], np.int32)
+        except KeyError:
+            for value in column:
+                if value not in index:
+                    index[value] = len(self.values)
+                    self.values.append(value)
+                    self.built = None
+            return np.array([index[v] for v in column], np.int32)
+
+    def array(self):
+        """Return the values as an Arrow string array (made from buffers, as _numbers)."""
+        if self.built is None:
+            pa = self.pa
+            data = [v.encode('utf-8') for v in self.values]
+            offsets = np.zeros(len(data) + 1, np.int32)
+            np.cumsum([len(d) for d in data], out=offsets[1:])
+            self.built = pa.Array.from_buffers(
+                pa.string(), len(data), [None, pa.py_buffer(offsets), pa.py_buffer(b''.join(data))])
+        return self.built
+
+
 class ParquetTable:
-    """``--parquet FILE``: the rows as one Parquet file, a row group per :data:`ROW_GROUP`."""
+    """``--parquet FILE`` (the command only): one Parquet file, a row group per ROW_GROUP rows."""
 
     def __init__(self, path, bag_name, names, euler, positions=False):
         self.batches = Batches(bag_name, names, euler, positions)
         self.pending = []
         self.rows = 0
         import pyarrow.parquet as pq
+        # The command's process (a pool worker) writes one file: Arrow's default allocator
+        # (mimalloc) would keep about 20 MB of freed blocks; the system's gives them back.
+        pa = self.batches.pa
+        pa.set_memory_pool(pa.system_memory_pool())
         self.writer = pq.ParquetWriter(str(path), self.batches.schema, compression='zstd')
 
     def write(self, block, values, locks, problems):
