@@ -655,6 +655,10 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     if info_json:
         args.json = '-'
+    if args.parquet is not None and 'pyarrow' not in sys.modules:
+        # This process (and each pool worker, which inherits it) writes Parquet: Arrow's
+        # default allocator (mimalloc) keeps about 20 MB of freed blocks, the system's does not.
+        os.environ.setdefault('ARROW_DEFAULT_MEMORY_POOL', 'system')
     if threading.current_thread() is not threading.main_thread():
         return _main(args)
     previous = signal.signal(signal.SIGINT, _interrupt)

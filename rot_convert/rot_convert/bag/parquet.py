@@ -168,10 +168,6 @@ class ParquetTable:
         self.pending = []
         self.rows = 0
         import pyarrow.parquet as pq
-        # The command's process (a pool worker) writes one file: Arrow's default allocator
-        # (mimalloc) would keep about 20 MB of freed blocks; the system's gives them back.
-        pa = self.batches.pa
-        pa.set_memory_pool(pa.system_memory_pool())
         self.writer = pq.ParquetWriter(str(path), self.batches.schema, compression='zstd')
 
     def write(self, block, values, locks, problems):
