@@ -361,3 +361,27 @@ def test_convert_bag_equals_the_parquet_the_command_writes(bags, tmp_path, capsy
     from rot_convert.bag.source import BagError
     with pytest.raises(BagError, match='is not in'):
         convert_bag(bags['poses'], topics=['/absent'])
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_under_a_terminal_counts_bags_and_messages(bags, tmp_path):
+    from rot_convert.bag.many import run_many
+    args = command._parser().parse_args([str(bags['nav2']), str(bags['poses']), '--csv',
+                                         str(tmp_path / 'out'), '--jobs', '1'])
+    err = _Terminal()
+    guards = [InputGuard(bags['nav2']), InputGuard(bags['poses'])]
+    assert run_many(args, [str(bags['nav2']), str(bags['poses'])], err) == 0
+    for guard in guards:
+        guard.check()
+    text = err.getvalue()
+    messages = 1 + 2 * STEPS + 2 * STEPS  # nav2: /tf_static, /odom, /tf; poses: two topics
+    assert '1/2 bags' in text and '2/2 bags' in text and 'msg/s' in text
+    assert f'2 of 2 bags converted ({messages:,} messages' in text
+    quiet = _Terminal()
+    args.quiet = True
+    assert run_many(args, [str(bags['nav2']), str(bags['poses'])], quiet) == 0
+    assert 'bags,' not in quiet.getvalue() and '2 of 2 bags converted' in quiet.getvalue()

@@ -122,7 +122,7 @@ class Batches:
         if self.euler:
             lock_bits = np.packbits(np.asarray(locks, dtype=bool), bitorder='little')
             columns.append(numbers(pa.bool_(), lock_bits, good, length=count))
-        columns.append(text('problem', problems))
+        columns.append(text('problem', tuple(problems)))
         return pa.RecordBatch.from_arrays(columns, schema=self.schema)
 
 
@@ -138,6 +138,8 @@ class _Dictionary:
     def codes(self, column):
         """Return the int32 codes of ``column``'s values (-1 for None), adding new ones."""
         index = self.index
+        if column and column.count(column[0]) == len(column) and column[0] in index:
+            return np.full(len(column), index[column[0]], np.int32)  # one value (C-speed test)
         try:
             return np.array([index[v] for v in column], np.int32)
         except KeyError:
@@ -155,8 +157,8 @@ class _Dictionary:
             data = [v.encode('utf-8') for v in self.values]
             offsets = np.zeros(len(data) + 1, np.int32)
             np.cumsum([len(d) for d in data], out=offsets[1:])
-            self.built = pa.Array.from_buffers(
-                pa.string(), len(data), [None, pa.py_buffer(offsets), pa.py_buffer(b''.join(data))])
+            buffers = [None, pa.py_buffer(offsets), pa.py_buffer(b''.join(data))]
+            self.built = pa.Array.from_buffers(pa.string(), len(data), buffers)
         return self.built
 
 
