@@ -22,10 +22,8 @@ directory (a folder with ``metadata.yaml``) or ROS 1 ``.bag`` file; its bags are
 recording that was not closed, as for a single bag.)
 """
 
-from concurrent.futures import as_completed, ProcessPoolExecutor
 import copy
 import io
-import multiprocessing
 import os
 from pathlib import Path
 import signal
@@ -40,14 +38,22 @@ _BAG_FILES = ('.mcap', '.db3', '.bag')
 
 
 def _is_folder_of_bags(path):
-    if not path.is_dir() or (path / 'metadata.yaml').exists():
-        return False
-    try:
-        entries = list(path.iterdir())
+    try:  # an unreadable path is not a folder of bags: opening it as a bag says why
+        if not path.is_dir() or (path / 'metadata.yaml').exists():
+            return False
+        return any(_is_bag_entry(e, ('.bag',)) for e in path.iterdir())
     except OSError:
         return False
-    return any((e.is_dir() and (e / 'metadata.yaml').is_file()) or
-               (e.is_file() and e.suffix == '.bag') for e in entries)
+
+
+def _is_bag_entry(entry, suffixes=_BAG_FILES):
+    """Return whether ``entry`` of a folder is a bag (an unreadable folder counts: named later)."""
+    try:
+        if entry.is_dir():
+            return (entry / 'metadata.yaml').is_file()
+        return entry.is_file() and entry.suffix in suffixes
+    except PermissionError:
+        return True
 
 
 def expand(paths):
@@ -56,10 +62,7 @@ def expand(paths):
     for text in paths:
         path = Path(text)
         if _is_folder_of_bags(path):
-            for entry in sorted(path.iterdir()):
-                if (entry.is_dir() and (entry / 'metadata.yaml').is_file()) or (
-                        entry.is_file() and entry.suffix in _BAG_FILES):
-                    bags.append(str(entry))
+            bags.extend(str(e) for e in sorted(path.iterdir()) if _is_bag_entry(e))
         else:
             bags.append(text)
     return list(dict.fromkeys(bags))
@@ -172,6 +175,8 @@ def run_many(args, bags, err):
             for bag in bags:
                 report(_convert(args, bag, targets[bag]))
         else:
+            from concurrent.futures import as_completed, ProcessPoolExecutor  # only for a pool
+            import multiprocessing
             # spawn: no fork of a parent that may hold threads, and the workers get the
             # parent's sys.path (forkserver's do not in Python 3.11).
             context = multiprocessing.get_context('spawn')
