@@ -49,6 +49,7 @@ SHELL_LANGS = {'bash', 'sh', 'shell', 'console', ''}
 # (file, first line of the block) of every block marked `docs-test: skip`.
 NOT_RUN = {
     ('docs/cli.md', '$ scripts/demo                      # until Ctrl-C'),
+    ('docs/cli.md', 'import glob'),  # convert_bag on a Dask cluster: test_bag_dask.py runs it
     ('docs/core.md', 'convert(values, from_repr, to_repr, *, from_convention=None, '
                      'to_convention=None, degrees=False)'),
 }
