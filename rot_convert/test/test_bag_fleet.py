@@ -53,8 +53,8 @@ def _pose_records(count=STEPS):
             'header': header, 'child_frame_id': 'base_link',
             'pose': {'pose': pose, 'covariance': [0.0] * 36},
             'twist': {'twist': {'linear': zero, 'angular': zero}, 'covariance': [0.0] * 36}}))
-        out.append(('/robot1/pose', 'geometry_msgs/msg/PoseStamped', ns + 1,
-                     {'header': header, 'pose': pose}))
+        stamped = {'header': header, 'pose': pose}
+        out.append(('/robot1/pose', 'geometry_msgs/msg/PoseStamped', ns + 1, stamped))
     return out
 
 
@@ -229,7 +229,7 @@ def test_parquet_typed_columns_read_back_by_pandas_and_duckdb(bags, tmp_path, ca
         assert row['yaw_deg'] == float(want['yaw_deg'])  # CSV is repr: exact
         assert bool(row['gimbal_lock']) == (want['gimbal_lock'] == 'true')
     counts = duckdb.sql(
-        f"SELECT frame_id, child_frame_id, count(*) AS n, max(receive_time_ns) AS last "
+        'SELECT frame_id, child_frame_id, count(*) AS n, max(receive_time_ns) AS last '
         f"FROM read_parquet('{target}') WHERE topic = '/tf' GROUP BY ALL ORDER BY ALL").fetchall()
     oracle = {}
     for want in expected:
@@ -364,6 +364,8 @@ def test_convert_bag_equals_the_parquet_the_command_writes(bags, tmp_path, capsy
 
 
 class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal."""
+
     def isatty(self):
         return True
 

@@ -63,6 +63,8 @@ def header_frames(raw, ros1, child):
 
 
 class _TopicInfo:
+    """What is known of one topic so far."""
+
     def __init__(self, name, msgtype, fields):
         self.name = name
         self.msgtype = msgtype

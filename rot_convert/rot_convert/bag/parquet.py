@@ -151,7 +151,7 @@ class _Dictionary:
             return np.array([index[v] for v in column], np.int32)
 
     def array(self):
-        """Return the values as an Arrow string array (made from buffers, as _numbers)."""
+        """Return the values as an Arrow string array, made from buffers (see _numbers)."""
         if self.built is None:
             pa = self.pa
             data = [v.encode('utf-8') for v in self.values]
@@ -211,4 +211,3 @@ class ArrowTable:
     def table(self):
         """Return every row as one pyarrow Table."""
         return self.batches.pa.Table.from_batches(self.kept, schema=self.batches.schema)
-
