@@ -387,3 +387,12 @@ def test_progress_under_a_terminal_counts_bags_and_messages(bags, tmp_path):
     args.quiet = True
     assert run_many(args, [str(bags['nav2']), str(bags['poses'])], quiet) == 0
     assert 'bags,' not in quiet.getvalue() and '2 of 2 bags converted' in quiet.getvalue()
+
+
+def test_several_bags_with_a_bad_option_fail_once_before_any_bag(bags, tmp_path, capsys):
+    two = [bags['nav2'], bags['poses']]
+    code, _, err = run([*two, '--to', 'quaternion', '--to-convention', 'rzyx', '--csv',
+                        tmp_path / 'out'], capsys)
+    assert code == 2 and err.count('--to-convention') == 1 and not (tmp_path / 'out').exists()
+    code, _, err = run([*two, '--with-position', '--json', tmp_path / 'out'], capsys)
+    assert code == 2 and '--with-position applies to' in err and not (tmp_path / 'out').exists()

@@ -358,8 +358,6 @@ class _Run:
         if args.parquet is not None:
             from rot_convert.bag.parquet import require
             require()
-        if args.with_position and args.json is not None:
-            raise BagError('--with-position applies to --csv, --parquet and --tum, not --json')
         for option, value in (('--csv', args.csv), ('--json', args.json),
                               ('--parquet', args.parquet), ('--tum', args.tum)):
             if value is not None and value != '-':
@@ -493,6 +491,16 @@ class _Run:
                 f'{self.converted} messages converted; {files}')
 
 
+def check_options(args):
+    """Refuse options that do not go together (BagError, ConversionError), before any bag."""
+    if args.to_convention is not None:
+        parse_convention(args.to_convention)  # ConversionError names the accepted spellings
+        if args.to != 'euler':
+            raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
+    if args.with_position and args.json is not None:
+        raise BagError('--with-position applies to --csv, --parquet and --tum, not --json')
+
+
 def _run(args, out, err, table=None, stats=None):
     """
     Convert the one bag ``args.bag``; return the exit code (raise on errors, see _main).
@@ -500,10 +508,7 @@ def _run(args, out, err, table=None, stats=None):
     ``table``: the caller's table output (:func:`rot_convert.bag.convert_bag`), instead of
     the table options. ``stats`` (a dict) gets ``messages`` and ``rows``, the counts converted.
     """
-    if args.to_convention is not None:
-        parse_convention(args.to_convention)  # ConversionError names the accepted spellings
-        if args.to != 'euler':
-            raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
+    check_options(args)
     run = _Run(args, out, err, table)
     run.check_outputs()  # before anything is read or written
     damage = None
@@ -677,8 +682,9 @@ def _main(args):
     bags = expand(args.bags)
     if len(bags) > 1 or bags != args.bags:
         try:
+            check_options(args)
             return run_many(args, bags, err)
-        except (BagError, OutputError) as exc:
+        except (BagError, ConversionError, OutputError) as exc:
             err.write(f'rot-convert bag: {exc}\n')
             return EXIT_BAD_INPUT
     args.bag = bags[0]
