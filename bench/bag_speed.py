@@ -2,6 +2,7 @@
 Speed and memory of ``rot-convert bag`` on an Imu MCAP bag, against rosbags' own floor.
 
     python bench/bag_speed.py [--messages 1000000 100000] [--repeats 3] [--dir /tmp]
+                              [--runs csv parquet ...]
 
 For each size, an Imu bag (MCAP, random orientations) is generated once in ``--dir`` and kept
 for later runs. Then, alternating side by side in fresh processes:
@@ -106,6 +107,9 @@ def main():
     parser.add_argument('--messages', type=int, nargs='+', default=[100_000, 1_000_000])
     parser.add_argument('--repeats', type=int, default=3)
     parser.add_argument('--dir', type=Path, default=Path('/tmp'))
+    parser.add_argument('--runs', nargs='+', default=None, metavar='RUN',
+                        help='only these runs (floor, csv, csv-p6, json, parquet, pool); the '
+                             'floor is always run')
     parser.add_argument('--generate', nargs=2, metavar=('BAG', 'COUNT'),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -140,6 +144,9 @@ def main():
                                str(out) + '.parquet']
             runs['pool'] = [python, '-m', 'rot_convert.cli', 'bag', str(bag), str(twin),
                             '--parquet', str(pool), '--jobs', '2']
+        if args.runs:
+            runs = {name: argv for name, argv in runs.items()
+                    if name == 'floor' or name in args.runs}
         best = {name: (float('inf'), float('inf'), 0.0) for name in runs}
         for _ in range(args.repeats):
             for name, argv in runs.items():
