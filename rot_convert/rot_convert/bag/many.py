@@ -186,21 +186,29 @@ def run_many(args, bags, err):
                 try:
                     for future in as_completed(futures):
                         report(future.result())
-                except KeyboardInterrupt:
+                except KeyboardInterrupt:  # the workers got it too: each stops its bag
                     interrupted = True
                     for future in futures:
                         future.cancel()
+                    for future in futures:  # what the running ones say (where they stopped)
+                        if not future.cancelled() and future.result() is not None and (
+                                future.result()[0] not in results):
+                            report(future.result())
     except KeyboardInterrupt:
         interrupted = True
     if progress:
         err.write('\n')
-    failed = [bag for bag in bags if results.get(bag) not in (0, command.EXIT_DAMAGED)]
+    stopped = [bag for bag in bags if results.get(bag, command.EXIT_INTERRUPTED) ==
+               command.EXIT_INTERRUPTED]
+    failed = [bag for bag in bags if bag not in stopped and
+              results.get(bag) not in (0, command.EXIT_DAMAGED)]
     damaged = [bag for bag in bags if results.get(bag) == command.EXIT_DAMAGED]
-    done = len(bags) - len(failed)
+    done = len(bags) - len(failed) - len(stopped)
     elapsed = time.monotonic() - started
     err.write(f'rot-convert bag: {done} of {len(bags)} bags converted ({messages:,} messages in '
               f'{elapsed:.1f} s, {jobs} process{"es" if jobs > 1 else ""})'
               + (f'; failed: {", ".join(failed)}' if failed else '')
+              + (f'; interrupted, nothing written: {", ".join(stopped)}' if stopped else '')
               + (f'; damaged, converted up to the damage: {", ".join(damaged)}' if damaged
                  else '') + '\n')
     if interrupted:
