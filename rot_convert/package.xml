@@ -21,6 +21,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>rot_convert_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- launch/converter.launch.py -->
@@ -42,10 +43,10 @@
        the rest of the tool works. -->
 
   <!-- Tests and benchmarks: pytest with its timeout plugin, the oracles, the linters. -->
-  <test_depend>std_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-mpmath</test_depend>
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-transforms3d</test_depend>
   <!-- No rosdep key, so not declared (test_dependencies.py lists them): Gohlke's

@@ -19,7 +19,7 @@ import time
 import numpy as np
 import pytest
 
-from rot_convert.ros import echo
+from rot_convert.commands import echo
 from rot_convert.testing import oracles, processes, samples
 
 pytestmark = pytest.mark.ros
@@ -274,6 +274,23 @@ def test_absent_topic_exits_2_within_the_timeout_plus_a_second(start_process):
     assert 3.0 <= elapsed[3.0] <= elapsed[0.0] + 3.0 + 1.0, elapsed
 
 
+def test_executor_is_chosen_as_for_the_node(start_process, capsys, monkeypatch):
+    # ROT_CONVERT_EXECUTOR, read by rot_convert.ros.executors for the node and echo alike:
+    # case and spaces do not matter ('single' once meant the EventsExecutor for echo), and an
+    # unknown name is refused with exit 2 before anything touches ROS.
+    start_publisher(start_process, [
+        {'topic': '/executor/pose', 'type': 'geometry_msgs/msg/PoseStamped', 'index': 0,
+         'quaternions': [[0.0, 0.0, 0.0, 1.0]]}])
+    for name in (' Single ', 'events'):
+        child = start_process(echo_command('/executor/pose', '--count', '2'),
+                              env=processes.process_env(ROT_CONVERT_EXECUTOR=name))
+        code, lines, _ = finish(child)
+        assert code == 0 and len(lines) == 2, (name, child.output())
+    monkeypatch.setenv('ROT_CONVERT_EXECUTOR', 'nope')
+    assert echo.main(['/executor/pose']) == 2
+    assert "unknown executor 'nope'" in capsys.readouterr().err
+
+
 # -- Signals, --count at 1 kHz, --rate -----------------------------------------------------------
 
 def test_signals_stop_with_exit_0(start_process):
@@ -402,7 +419,8 @@ def test_text_format_has_no_negative_zero_and_marks_reasons():
 
 def test_option_errors_exit_2_before_ros(capsys):
     assert echo.main(['/x', '--to', 'quaternion', '--to-convention', 'rzyx']) == 2
-    assert '--to-convention applies only with --to euler' in capsys.readouterr().err
+    assert ('to_convention (--to-convention) applies only when the output representation is '
+            'euler, not quaternion') in capsys.readouterr().err
     assert echo.main(['/x', '--to-convention', 'nope']) == 2
     assert 'sxyz' in capsys.readouterr().err  # the accepted spellings are listed
     with pytest.raises(SystemExit) as exit_info:
@@ -520,3 +538,25 @@ def publish(spec):
 
 if __name__ == '__main__':
     publish(json.loads(sys.argv[1]))
+
+
+@pytest.mark.parametrize('options, vector, expected', [
+    # Issue 24: a REP 103 Euler vector in radians printed in degrees; hand-derived yaw 90.
+    (['--from', 'euler', '--output-degrees'], (0.0, 0.0, math.pi / 2), [0.0, 0.0, 90.0]),
+    (['--from', 'euler', '--input-degrees'], (0.0, 0.0, 90.0), [0.0, 0.0, math.pi / 2]),
+    (['--from', 'euler', '--degrees'], (0.0, 0.0, 90.0), [0.0, 0.0, 90.0]),  # both, as before
+    (['--from', 'rotation_vector', '--output-degrees', '--to', 'axis_angle'],
+     (0.0, 0.0, math.pi / 2), [0.0, 0.0, 1.0, 90.0]),
+])
+def test_input_and_output_units_are_separate(options, vector, expected):
+    args = echo._parser().parse_args(['/x', *options])
+    echo._check_options(args)
+    formatter = echo.Formatter(args, '/x')
+    [(_, values, problem, _)] = formatter.convert_items([('', vector, None)], args.from_repr)
+    assert problem is None and values == pytest.approx(expected, abs=1e-12)
+
+
+def test_input_degrees_needs_a_vector_with_angles(capsys):
+    assert echo.main(['/x', '--input-degrees']) == 2
+    assert '--input-degrees applies only with --from euler' in capsys.readouterr().err
+    assert echo.main(['/x', '--from', 'rodrigues', '--input-degrees']) == 2

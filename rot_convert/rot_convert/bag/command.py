@@ -55,12 +55,17 @@ from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
 from rot_convert.bag.window import TimeBound, window
+from rot_convert.commands.toolkit import (
+    EXIT_BAD_INPUT,
+    EXIT_DAMAGED,
+    EXIT_INTERRUPTED,
+    guarded,
+    precision,
+)
+from rot_convert.request import check_request, RequestError
 
-EXIT_BAD_INPUT = 2
-EXIT_DAMAGED = 3
+#: Several bags, some of which failed (rot_convert.bag.many; the others are written).
 EXIT_SOME_FAILED = 4
-EXIT_INTERRUPTED = 130
-EXIT_BROKEN_PIPE = 141
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
 EXIT_CODES = {
     0: 'done',
@@ -171,7 +176,7 @@ def _parser():
                         'rotation_vector',
                         help='outputs added by --write, comma-separated (default: '
                              'quaternion,euler,rodrigues,rotation_vector)')
-    parser.add_argument('--precision', metavar='N', type=_precision, default=None,
+    parser.add_argument('--precision', metavar='N', type=precision, default=None,
                         help='decimals of the values in CSV and JSON (0-17; default full '
                              'precision, the shortest text that reads back exactly)')
     parser.add_argument('--jobs', metavar='N', type=_jobs, default=None,
@@ -206,16 +211,6 @@ def _frame_pattern(text):
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     return text
-
-
-def _precision(text):
-    try:
-        digits = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {text!r}') from None
-    if not 0 <= digits <= 17:
-        raise argparse.ArgumentTypeError(f'expected an integer 0-17, got {digits}')
-    return digits
 
 
 class _Progress:
@@ -492,11 +487,8 @@ class _Run:
 
 
 def check_options(args):
-    """Refuse options that do not go together (BagError, ConversionError), before any bag."""
-    if args.to_convention is not None:
-        parse_convention(args.to_convention)  # ConversionError names the accepted spellings
-        if args.to != 'euler':
-            raise BagError(f'--to-convention applies only to --to euler, not {args.to}')
+    """Refuse options that do not go together (BagError, RequestError), before any bag."""
+    check_request('quaternion', args.to, None, args.to_convention)  # as rot-convert's check
     if args.with_position and args.json is not None:
         raise BagError('--with-position applies to --csv, --parquet and --tum, not --json')
 
@@ -675,6 +667,11 @@ def main(argv=None):
 
 def _main(args):
     out, err = sys.stdout, sys.stderr
+    return guarded(lambda: _dispatch(args, out, err), on_interrupt=lambda: err.write(
+        'rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n'))
+
+
+def _dispatch(args, out, err):
     if args.info:
         from rot_convert.bag.info import show
         return show(args.bags, args.json is not None, out, err)
@@ -684,7 +681,7 @@ def _main(args):
         try:
             check_options(args)
             return run_many(args, bags, err)
-        except (BagError, ConversionError, OutputError) as exc:
+        except (BagError, ConversionError, OutputError, RequestError) as exc:
             err.write(f'rot-convert bag: {exc}\n')
             return EXIT_BAD_INPUT
     args.bag = bags[0]
@@ -695,18 +692,11 @@ def convert_one(args, out, err, stats=None):
     """Convert the one bag ``args.bag``; return the exit code, errors written to ``err``."""
     try:
         return _run(args, out, err, stats=stats)
-    except (BagError, ConversionError, OutputError, _StopError) as exc:
+    except (BagError, ConversionError, OutputError, RequestError, _StopError) as exc:
         err.write(f'rot-convert bag: {exc}\n')
         if isinstance(exc.__cause__, KeyboardInterrupt):
             return EXIT_INTERRUPTED
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
-        return EXIT_INTERRUPTED
-    except BrokenPipeError:
-        # The reader went away (e.g. `| head`): stop quietly, as cat does.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_BROKEN_PIPE
 
 
 if __name__ == '__main__':

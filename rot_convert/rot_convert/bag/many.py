@@ -131,6 +131,9 @@ def _convert(args, bag, files):
     previous = signal.signal(signal.SIGINT, command._interrupt)
     try:
         code = command.convert_one(mine, io.StringIO(), err, stats)
+    except KeyboardInterrupt:  # before its bag was opened
+        err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
+        code = command.EXIT_INTERRUPTED
     except Exception as exc:  # noqa: BLE001 - one bag's failure never stops the others
         err.write(f'rot-convert bag: cannot convert: {type(exc).__name__}: {exc}\n')
         code = command.EXIT_BAD_INPUT

@@ -22,7 +22,11 @@ from rot_convert.core.errors import ConversionError
 from rot_convert.core.inputs import clean
 
 _sqrt = math.sqrt
-_hypot = math.hypot
+#: A squared norm in [UNIT_LOW, UNIT_HIGH] (1 - 2^-52 and 1 + 2^-52: within rounding of 1) counts
+#: as 1: the quaternion is taken as it is, undivided (dividing by its norm, 1 to half an ulp,
+#: would change each component by at most the rounding of the division itself). Both paths.
+UNIT_LOW = 1.0 - 2.0 ** -52
+UNIT_HIGH = 1.0 + 2.0 ** -52
 
 
 def canonical(x, y, z, w):
@@ -47,26 +51,38 @@ def normalize(x, y, z, w, what='quaternion'):
     """
     Return the canonical unit quaternion along (x, y, z, w); inputs must be finite floats.
 
-    Overflow- and underflow-safe: a norm outside (1e-300, 1e300) is rescaled by the largest
-    component first. Raise ConversionError for a zero quaternion.
+    Overflow- and underflow-safe: a squared norm outside (1e-300, 1e300) is rescaled by the
+    largest component first. Raise ConversionError for a zero quaternion. The norm is
+    sqrt(((x^2 + y^2) + z^2) + w^2), the expression and order of :func:`normalize_rows` (not
+    ``math.hypot``, which numpy has no equal of), so one row and a batch round alike.
 
     >>> normalize(0.0, 0.0, 3.0, 4.0)
     (0.0, 0.0, 0.6, 0.8)
 
     """
-    n = _hypot(x, y, z, w)
-    if not 1e-300 < n < 1e300:
+    n2 = x * x + y * y + z * z + w * w
+    if not 1e-300 < n2 < 1e300:
         big = max(abs(x), abs(y), abs(z), abs(w))
         if big == 0.0:
             raise ConversionError('zero %s (norm 0) does not describe a rotation' % what)
         x, y, z, w = x / big, y / big, z / big, w / big
-        n = _hypot(x, y, z, w)
+        n2 = x * x + y * y + z * z + w * w
+    if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding (see UNIT_LOW): as it is
+        return canonical(x, y, z, w)
+    n = _sqrt(n2)
     return canonical(x / n, y / n, z / n, w / n)
+
+
+#: 2^600 and 2^-600: exact scale factors for vectors whose squares would underflow.
+_UP = 2.0 ** 600
+_DOWN = 2.0 ** -600
 
 
 def sin_half(x, y, z):
     """
     Return |(x, y, z)| of a unit quaternion, sin(theta / 2), without underflow.
+
+    Tiny vectors are scaled by 2^600 (exactly) before squaring, as :func:`sin_half_rows` does.
 
     >>> sin_half(0.0, 0.6, 0.8)
     1.0
@@ -74,8 +90,30 @@ def sin_half(x, y, z):
     """
     s2 = x * x + y * y + z * z
     if s2 < 1e-300:
-        return _hypot(x, y, z)
+        x, y, z = x * _UP, y * _UP, z * _UP
+        return _sqrt(x * x + y * y + z * z) * _DOWN
     return _sqrt(s2)
+
+
+def within_norm(x, y, z, limit):
+    """
+    Return (x, y, z), each moved one ulp towards 0 as often as needed for |(x, y, z)| <= limit.
+
+    The norm is compared exactly (rational arithmetic), so the closed output ranges (rotation
+    vector norm <= float(pi) or 180, MRP norm <= 1) hold for the exact norm, whatever a norm
+    computed in floating point rounds to. Called only for vectors within a few ulp of the
+    limit; each step changes the vector by one ulp (about 1e-16 relative).
+
+    >>> within_norm(1.0, 0.0, 2.2250738585072014e-308, 1.0)[0] < 1.0
+    True
+
+    """
+    from fractions import Fraction  # only here: rare, and fractions imports decimal
+
+    bound = Fraction(limit) ** 2
+    while Fraction(x) ** 2 + Fraction(y) ** 2 + Fraction(z) ** 2 > bound:
+        x, y, z = (math.nextafter(x, 0.0), math.nextafter(y, 0.0), math.nextafter(z, 0.0))
+    return x, y, z
 
 
 def to_unit_quaternion(values, conv, degrees):
@@ -87,11 +125,14 @@ def to_unit_quaternion(values, conv, degrees):
     if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
             and w.__class__ is float):
         x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
-    n = _hypot(x, y, z, w)
-    if 1e-300 < n < 1e300:
+    n2 = x * x + y * y + z * z + w * w  # the expression of normalize() and normalize_rows()
+    if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding, e.g. from to_quaternion(): as it is
         if w > 0.0:
-            if n == 1.0:  # already unit, e.g. from to_quaternion()
-                return (x, y, z, w)
+            return (x, y, z, w)
+        return canonical(x, y, z, w)
+    if 1e-300 < n2 < 1e300:
+        n = _sqrt(n2)
+        if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
     x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
@@ -138,6 +179,7 @@ def normalize_rows(q, what='quaternion'):
         q[bad] /= big[:, None]
         n2 = sumsq_rows(q)
     n = np.sqrt(n2)
+    n[(n2 >= UNIT_LOW) & (n2 <= UNIT_HIGH)] = 1.0  # unit to rounding: as normalize()
     w = q[:, 3]
     # Divide by the norm carrying w's sign: x / -n == -(x / n) exactly, which is what
     # canonical(x / n, ...) gives. Rows with w == 0 follow the full rule separately.
@@ -164,8 +206,7 @@ def sin_half_rows(q):
     s = np.sqrt(s2)
     tiny = s2 < 1e-300
     if tiny.any():
-        sub = xyz[tiny]
-        s[tiny] = np.hypot(np.hypot(sub[:, 0], sub[:, 1]), sub[:, 2])
+        s[tiny] = np.sqrt(sumsq_rows(xyz[tiny] * _UP)) * _DOWN
     return s
 
 
