@@ -376,7 +376,8 @@ def test_progress_under_a_terminal_counts_bags_and_messages(bags, tmp_path):
                                          str(tmp_path / 'out'), '--jobs', '1'])
     err = _Terminal()
     guards = [InputGuard(bags['nav2']), InputGuard(bags['poses'])]
-    assert run_many(args, [str(bags['nav2']), str(bags['poses'])], err) == 0
+    two = [str(bags['nav2']), str(bags['poses'])]
+    assert run_many(args, two, err, command.convert_one, command._interrupt) == 0
     for guard in guards:
         guard.check()
     text = err.getvalue()
@@ -385,7 +386,7 @@ def test_progress_under_a_terminal_counts_bags_and_messages(bags, tmp_path):
     assert f'2 of 2 bags converted ({messages:,} messages' in text
     quiet = _Terminal()
     args.quiet = True
-    assert run_many(args, [str(bags['nav2']), str(bags['poses'])], quiet) == 0
+    assert run_many(args, two, quiet, command.convert_one, command._interrupt) == 0
     assert 'bags,' not in quiet.getvalue() and '2 of 2 bags converted' in quiet.getvalue()
 
 

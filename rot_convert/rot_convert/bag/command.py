@@ -51,6 +51,7 @@ from rot_convert.bag.blocks import (
     Row,
     value_names,
 )
+from rot_convert.bag.many import expand, EXIT_SOME_FAILED, run_many
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
@@ -64,8 +65,6 @@ from rot_convert.commands.toolkit import (
 )
 from rot_convert.request import check_request, RequestError
 
-#: Several bags, some of which failed (rot_convert.bag.many; the others are written).
-EXIT_SOME_FAILED = 4
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
 EXIT_CODES = {
     0: 'done',
@@ -675,12 +674,11 @@ def _dispatch(args, out, err):
     if args.info:
         from rot_convert.bag.info import show
         return show(args.bags, args.json is not None, out, err)
-    from rot_convert.bag.many import expand, run_many
     bags = expand(args.bags)
     if len(bags) > 1 or bags != args.bags:
         try:
             check_options(args)
-            return run_many(args, bags, err)
+            return run_many(args, bags, err, convert_one, _interrupt)
         except (BagError, ConversionError, OutputError, RequestError) as exc:
             err.write(f'rot-convert bag: {exc}\n')
             return EXIT_BAD_INPUT

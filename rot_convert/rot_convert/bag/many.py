@@ -14,7 +14,7 @@ Bags are converted ``--jobs`` at a time (default: the number of cores) in the st
 library's process pool (:class:`concurrent.futures.ProcessPoolExecutor`); beyond one machine,
 map :func:`rot_convert.bag.convert_bag` with an engine such as Dask (docs/cli.md). A bag that
 fails is named on stderr with its reason; the others are still converted, and the exit code is
-then :data:`~rot_convert.bag.command.EXIT_SOME_FAILED` (4).
+then :data:`~rot_convert.bag.EXIT_SOME_FAILED` (4).
 
 A folder of bags is a directory without ``metadata.yaml`` that holds at least one rosbag2
 directory (a folder with ``metadata.yaml``) or ROS 1 ``.bag`` file; its bags are those, and its
@@ -31,6 +31,10 @@ import time
 
 from rot_convert.bag import outputs
 from rot_convert.bag.source import BagError
+from rot_convert.commands.toolkit import EXIT_BAD_INPUT, EXIT_DAMAGED, EXIT_INTERRUPTED
+
+#: Several bags, some of which failed (each named on stderr; the others are written).
+EXIT_SOME_FAILED = 4
 
 #: Suffix of the file each table option writes per bag.
 SUFFIXES = {'csv': '.csv', 'json': '.jsonl', 'parquet': '.parquet'}
@@ -117,10 +121,13 @@ def _worker_start():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _convert(args, bag, files):
-    """Convert one bag (in a worker): return ``(bag, exit code, stderr text, messages)``."""
-    from rot_convert.bag import command
+def _convert(convert_one, interrupt, args, bag, files):
+    """
+    Convert one bag (in a worker): return ``(bag, exit code, stderr text, messages)``.
 
+    ``convert_one(args, out, err, stats)`` and the SIGINT handler ``interrupt`` are the
+    command's (:mod:`rot_convert.bag.command`, passed in: this module does not import it).
+    """
     mine = copy.copy(args)
     mine.bag = bag
     mine.bags = [bag]
@@ -128,24 +135,26 @@ def _convert(args, bag, files):
         setattr(mine, kind, path)
     err = io.StringIO()
     stats = {}
-    previous = signal.signal(signal.SIGINT, command._interrupt)
+    previous = signal.signal(signal.SIGINT, interrupt)
     try:
-        code = command.convert_one(mine, io.StringIO(), err, stats)
+        code = convert_one(mine, io.StringIO(), err, stats)
     except KeyboardInterrupt:  # before its bag was opened
         err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
-        code = command.EXIT_INTERRUPTED
+        code = EXIT_INTERRUPTED
     except Exception as exc:  # noqa: BLE001 - one bag's failure never stops the others
         err.write(f'rot-convert bag: cannot convert: {type(exc).__name__}: {exc}\n')
-        code = command.EXIT_BAD_INPUT
+        code = EXIT_BAD_INPUT
     finally:
         signal.signal(signal.SIGINT, previous)
     return bag, code, err.getvalue(), stats.get('messages', 0)
 
 
-def run_many(args, bags, err):
-    """Convert ``bags`` (more than one, or a folder's) into one output each; return the code."""
-    from rot_convert.bag import command
+def run_many(args, bags, err, convert_one, interrupt):
+    """
+    Convert ``bags`` (more than one, or a folder's) into one output each; return the code.
 
+    ``convert_one`` and ``interrupt``: see :func:`_convert`.
+    """
     targets = _targets(args, bags)
     jobs = min(args.jobs or os.cpu_count() or 1, len(bags))
     progress = err.isatty() and not args.quiet
@@ -176,7 +185,7 @@ def run_many(args, bags, err):
     try:
         if jobs == 1:
             for bag in bags:
-                report(_convert(args, bag, targets[bag]))
+                report(_convert(convert_one, interrupt, args, bag, targets[bag]))
         else:
             from concurrent.futures import as_completed, ProcessPoolExecutor  # only for a pool
             import multiprocessing
@@ -185,7 +194,8 @@ def run_many(args, bags, err):
             context = multiprocessing.get_context('spawn')
             with ProcessPoolExecutor(jobs, mp_context=context,
                                      initializer=_worker_start) as pool:
-                futures = [pool.submit(_convert, args, bag, targets[bag]) for bag in bags]
+                futures = [pool.submit(_convert, convert_one, interrupt, args, bag, targets[bag])
+                           for bag in bags]
                 try:
                     for future in as_completed(futures):
                         report(future.result())
@@ -201,11 +211,11 @@ def run_many(args, bags, err):
         interrupted = True
     if progress:
         err.write('\n')
-    stopped = [bag for bag in bags if results.get(bag, command.EXIT_INTERRUPTED) ==
-               command.EXIT_INTERRUPTED]
+    stopped = [bag for bag in bags if results.get(bag, EXIT_INTERRUPTED) ==
+               EXIT_INTERRUPTED]
     failed = [bag for bag in bags if bag not in stopped and
-              results.get(bag) not in (0, command.EXIT_DAMAGED)]
-    damaged = [bag for bag in bags if results.get(bag) == command.EXIT_DAMAGED]
+              results.get(bag) not in (0, EXIT_DAMAGED)]
+    damaged = [bag for bag in bags if results.get(bag) == EXIT_DAMAGED]
     done = len(bags) - len(failed) - len(stopped)
     elapsed = time.monotonic() - started
     err.write(f'rot-convert bag: {done} of {len(bags)} bags converted ({messages:,} messages in '
@@ -215,7 +225,7 @@ def run_many(args, bags, err):
               + (f'; damaged, converted up to the damage: {", ".join(damaged)}' if damaged
                  else '') + '\n')
     if interrupted:
-        return command.EXIT_INTERRUPTED
+        return EXIT_INTERRUPTED
     if failed:
-        return command.EXIT_SOME_FAILED
-    return command.EXIT_DAMAGED if damaged else 0
+        return EXIT_SOME_FAILED
+    return EXIT_DAMAGED if damaged else 0
