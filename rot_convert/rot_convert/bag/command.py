@@ -51,7 +51,7 @@ from rot_convert.bag.blocks import (
     Row,
     value_names,
 )
-from rot_convert.bag.many import expand, EXIT_SOME_FAILED, run_many
+from rot_convert.bag.many import EXIT_SOME_FAILED, expand, run_many
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
