@@ -1,0 +1,213 @@
+"""
+Converted rows as Arrow record batches: ``--parquet`` and :func:`rot_convert.bag.convert_bag`.
+
+The columns are those of the CSV table (:mod:`rot_convert.bag.table`) with a ``bag`` column
+first, typed:
+
+- ``bag``, ``topic``, ``frame_id``, ``child_frame_id``, ``field``, ``problem``: strings,
+  dictionary-encoded (``child_frame_id`` and ``problem`` are null where the CSV cell is empty);
+- ``receive_time_ns``, ``stamp_ns``: int64 nanoseconds since the epoch (``stamp_ns`` null
+  without a header);
+- ``x_m``, ``y_m``, ``z_m`` (``--with-position``) and the values: float64 (null for a row with
+  a problem, as the CSV cells are empty; a position is NaN where the type has none);
+- ``gimbal_lock`` (Euler only): bool, null for a row with a problem.
+
+pyarrow is an optional dependency of the bag tool (``pip install pyarrow``): :func:`require`
+says so when it is missing.
+"""
+
+import numpy as np
+
+from rot_convert.bag.positions import POSITION_NAMES
+from rot_convert.bag.source import BagError
+
+#: Rows gathered before a Parquet row group is written (bounds memory: about 1 MB of columns).
+ROW_GROUP = 16384
+_NS = 1_000_000_000
+
+
+def require(option='--parquet'):
+    """Return the pyarrow module; BagError (exit 2) naming ``pip install pyarrow`` if absent."""
+    try:
+        import pyarrow
+        import pyarrow.parquet  # noqa: F401 - the Parquet writer is a separate module
+    except ImportError:
+        raise BagError(f'{option} needs pyarrow, which is not installed: pip install pyarrow '
+                       '(pinned in requirements/tools.txt)') from None
+    return pyarrow
+
+
+def schema(names, euler, positions=False):
+    """Return the Arrow schema of the rows (value ``names``, gimbal_lock for Euler)."""
+    pa = require()
+    text = pa.dictionary(pa.int32(), pa.string())
+    fields = [pa.field('bag', text, nullable=False), pa.field('topic', text, nullable=False),
+              pa.field('receive_time_ns', pa.int64(), nullable=False),
+              pa.field('stamp_ns', pa.int64()), pa.field('frame_id', text, nullable=False),
+              pa.field('child_frame_id', text), pa.field('field', text, nullable=False)]
+    value_names = [*(POSITION_NAMES if positions else ()), *names]
+    fields += [pa.field(name, pa.float64()) for name in value_names]
+    if euler:
+        fields.append(pa.field('gimbal_lock', pa.bool_()))
+    fields.append(pa.field('problem', text))
+    return pa.schema(fields)
+
+
+class Batches:
+    """Turns converted blocks into record batches of :func:`schema`; :meth:`batch`."""
+
+    def __init__(self, bag_name, names, euler, positions=False):
+        self.pa = require()
+        self.bag_name = str(bag_name)
+        self.names = list(names)
+        self.euler = euler
+        self.positions = positions
+        self.schema = schema(names, euler, positions)
+        self.dictionaries = {}
+
+    def _text(self, name, values):
+        """Return the dictionary array of a text column (None = null)."""
+        pa = self.pa
+        dictionary = self.dictionaries.setdefault(name, _Dictionary(pa))
+        codes = dictionary.codes(values)
+        valid = codes >= 0
+        codes[~valid] = 0
+        return pa.DictionaryArray.from_arrays(self._numbers(pa.int32(), codes, valid),
+                                              dictionary.array())
+
+    def _numbers(self, kind, values, valid=None, length=None):
+        """
+        Return the Arrow array of a numpy column, with a validity mask (True = not null).
+
+        ``length``: the number of values, for bit-packed booleans.
+
+        Built from the array's buffer: pa.array() on a numpy array would import pandas (when it
+        is installed) to check for pandas types, costing half a second and 40 MB per process.
+        """
+        pa = self.pa
+        data = np.ascontiguousarray(values)
+        bits = None
+        if valid is not None and not valid.all():
+            bits = pa.py_buffer(np.packbits(valid, bitorder='little'))
+        return pa.Array.from_buffers(kind, len(data) if length is None else length,
+                                     [bits, pa.py_buffer(data)])
+
+    def batch(self, block, values, problems, locks):
+        """
+        Return the record batch of one converted block.
+
+        ``values`` (N, k): the positions (with ``positions``) then the values, per row.
+        """
+        pa = self.pa
+        count = len(block.meta)
+        if count:  # the fields of rot_convert.bag.blocks.Row, in its order
+            topics, receive, secs, nanos, frames, children, fields = zip(*block.meta, strict=True)
+        else:
+            topics = receive = secs = nanos = frames = children = fields = ()
+        stamped = np.array([s is not None for s in secs], dtype=bool)
+        if stamped.all():
+            stamps = np.array(secs, np.int64) * _NS + np.array(nanos, np.int64)
+        else:
+            stamps = np.array([0 if s is None else s * _NS + n
+                               for s, n in zip(secs, nanos, strict=True)], np.int64)
+        good = np.array([p is None for p in problems], dtype=bool)
+        numbers = self._numbers
+        text = self._text
+        columns = [text('bag', (self.bag_name,) * count), text('topic', topics),
+                   numbers(pa.int64(), np.array(receive, np.int64)),
+                   numbers(pa.int64(), stamps, stamped), text('frame_id', frames),
+                   text('child_frame_id', children), text('field', fields)]
+        for column in np.asarray(values, dtype=float).reshape(count, -1).T:
+            columns.append(numbers(pa.float64(), column, good))
+        if self.euler:
+            lock_bits = np.packbits(np.asarray(locks, dtype=bool), bitorder='little')
+            columns.append(numbers(pa.bool_(), lock_bits, good, length=count))
+        columns.append(text('problem', tuple(problems)))
+        return pa.RecordBatch.from_arrays(columns, schema=self.schema)
+
+
+class _Dictionary:
+    """The distinct values of one text column, in order of appearance, and their codes."""
+
+    def __init__(self, pa):
+        self.pa = pa
+        self.index = {None: -1}
+        self.values = []
+        self.built = None
+
+    def codes(self, column):
+        """Return the int32 codes of ``column``'s values (-1 for None), adding new ones."""
+        index = self.index
+        if column and column.count(column[0]) == len(column) and column[0] in index:
+            return np.full(len(column), index[column[0]], np.int32)  # one value (C-speed test)
+        try:
+            return np.array([index[v] for v in column], np.int32)
+        except KeyError:
+            for value in column:
+                if value not in index:
+                    index[value] = len(self.values)
+                    self.values.append(value)
+                    self.built = None
+            return np.array([index[v] for v in column], np.int32)
+
+    def array(self):
+        """Return the values as an Arrow string array, made from buffers (see _numbers)."""
+        if self.built is None:
+            pa = self.pa
+            data = [v.encode('utf-8') for v in self.values]
+            offsets = np.zeros(len(data) + 1, np.int32)
+            np.cumsum([len(d) for d in data], out=offsets[1:])
+            buffers = [None, pa.py_buffer(offsets), pa.py_buffer(b''.join(data))]
+            self.built = pa.Array.from_buffers(pa.string(), len(data), buffers)
+        return self.built
+
+
+class ParquetTable:
+    """``--parquet FILE`` (the command only): one Parquet file, a row group per ROW_GROUP rows."""
+
+    def __init__(self, path, bag_name, names, euler, positions=False):
+        self.batches = Batches(bag_name, names, euler, positions)
+        self.pending = []
+        self.rows = 0
+        import pyarrow.parquet as pq
+        self.writer = pq.ParquetWriter(str(path), self.batches.schema, compression='zstd')
+
+    def write(self, block, values, locks, problems):
+        """Add one converted block; write a row group when enough rows are gathered."""
+        self.pending.append(self.batches.batch(block, values, problems, locks))
+        self.rows += len(block.meta)
+        if self.rows >= ROW_GROUP:
+            self._flush()
+
+    def _flush(self):
+        if self.pending:
+            pa = self.batches.pa
+            self.writer.write_table(pa.Table.from_batches(self.pending), row_group_size=None)
+        self.pending = []
+        self.rows = 0
+
+    def close(self):
+        """Write what is left and the file's footer."""
+        if self.writer is not None:
+            self._flush()
+            self.writer.close()
+            self.writer = None
+
+
+class ArrowTable:
+    """The rows kept in memory as record batches (:func:`rot_convert.bag.convert_bag`)."""
+
+    def __init__(self, bag_name, names, euler, positions=False):
+        self.batches = Batches(bag_name, names, euler, positions)
+        self.kept = []
+
+    def write(self, block, values, locks, problems):
+        """Keep one converted block."""
+        self.kept.append(self.batches.batch(block, values, problems, locks))
+
+    def close(self):
+        """Nothing to flush."""
+
+    def table(self):
+        """Return every row as one pyarrow Table."""
+        return self.batches.pa.Table.from_batches(self.kept, schema=self.batches.schema)
