@@ -184,6 +184,23 @@ def test_a_registered_representation_is_picked_up(half):
     assert missing_from_docs() == [f'docs/core.md: {HALF}', f'README.md: {HALF}']
 
 
+def test_the_commands_pick_up_a_registered_representation(half, capsys):
+    from rot_convert.commands import convert as convert_command
+    from rot_convert.commands.echo import output_description
+
+    # rot-convert: the argument check, the conversion, --list (text and JSON).
+    assert convert_command.main([HALF, 'rotation_vector', '0', '0', '0.5']) == 0
+    assert [float(v) for v in capsys.readouterr().out.split()] == pytest.approx([0, 0, 1.0])
+    assert convert_command.main(['--list']) == 0
+    assert re.search(rf'^  {HALF} +{re.escape(HALF_RECORD.layout)}$',
+                     capsys.readouterr().out, re.M)
+    assert convert_command.main(['--list', '--json']) == 0
+    assert f'"{HALF}": "{HALF_RECORD.layout}"' in capsys.readouterr().out
+    # rot-convert echo's summary line.
+    args = types.SimpleNamespace(to=HALF, to_convention=None, output_degrees=True)
+    assert output_description(args) == f'{HALF} (norm in degrees)'
+
+
 def test_an_unregistered_representation_is_gone():
     representations.register(HALF_RECORD)
     rc.convert([0.0, 0.0, 0.5], HALF, 'quaternion')  # a cached route now names it

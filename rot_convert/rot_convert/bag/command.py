@@ -37,7 +37,7 @@ import time
 
 import numpy as np
 
-from rot_convert import ConversionError, parse_convention, REPRESENTATIONS
+from rot_convert import ConversionError, parse_convention
 from rot_convert.bag import outputs
 from rot_convert.bag.blocks import (
     Block,
@@ -63,6 +63,7 @@ from rot_convert.commands.toolkit import (
     guarded,
     precision,
 )
+from rot_convert.core import representations
 from rot_convert.request import check_request, RequestError
 
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
@@ -140,12 +141,13 @@ def _parser():
                              "bag's first message (+10s, +250ms, +2min)")
     parser.add_argument('--end', metavar='T', type=_time_bound, default=None,
                         help='only messages received at or before T (as --start)')
-    parser.add_argument('--to', metavar='REPR', default='euler', choices=REPRESENTATIONS,
+    parser.add_argument('--to', metavar='REPR', default='euler', choices=representations.names(),
                         help='output representation (default euler)')
     parser.add_argument('--to-convention', metavar='C', default=None,
                         help='Euler convention of the output (default sxyz: roll, pitch, yaw)')
-    parser.add_argument('--degrees', action='store_true',
-                        help='angles in degrees (default radians)')
+    parser.add_argument('--degrees', '--output-degrees', dest='degrees', action='store_true',
+                        help='output angles in degrees (default radians); the input, a recorded '
+                             'quaternion, has no unit, so this is the output unit alone')
     parser.add_argument('--continuous', action='store_true',
                         help='values continuous over time per topic and field (no jumps at '
                              '+-180 degrees, no quaternion sign flips; angles may leave their '

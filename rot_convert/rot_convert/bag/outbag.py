@@ -51,6 +51,7 @@ from rosbags.typesys import get_typestore, Stores
 
 from rot_convert.bag.blocks import Continuity, convert_block, series_key
 from rot_convert.bag.source import BagError
+from rot_convert.core.representations import takes_convention, takes_degrees
 
 #: The node's outputs this tool writes, in its order, with the core representation of each.
 OUTPUTS = {
@@ -152,8 +153,9 @@ class OutBag:
         self.degrees = degrees
         self.outputs = list(outputs)
         self.continuity = {
-            output: Continuity(OUTPUTS[output], convention if output == 'euler' else None,
-                               degrees and output in ('euler', 'rotation_vector'))
+            output: Continuity(OUTPUTS[output],
+                               convention if takes_convention(OUTPUTS[output]) else None,
+                               degrees and takes_degrees(OUTPUTS[output]))
             for output in self.outputs if continuous and output in _CONTINUOUS}
         self.topics = {t.name: t for t in topics}
         self.existing = set(bag.topics())
@@ -267,9 +269,11 @@ class OutBag:
         serialise = self.types.serialize_cdr
         values = {}
         for output in self.outputs:
-            converted = convert_block(quaternions, list(problems), OUTPUTS[output],
-                                      self.convention if output == 'euler' else None,
-                                      self.degrees and output in ('euler', 'rotation_vector'))
+            representation = OUTPUTS[output]
+            converted = convert_block(
+                quaternions, list(problems), representation,
+                self.convention if takes_convention(representation) else None,
+                self.degrees and takes_degrees(representation))
             if output in self.continuity:
                 self.continuity[output].apply(block.meta, converted, problems)
             values[output] = converted.tolist()

@@ -49,17 +49,6 @@ from rot_convert.request import check_request, convert_units, RequestError
 #: Lines converted together through the array path when standard input is not a terminal.
 BLOCK_LINES = 8192
 
-#: Value layout of each representation, for --list (units follow the core's conventions).
-LAYOUTS = {
-    'quaternion': 'x y z w (scalar last, normalised; output canonical, w >= 0)',
-    'matrix': 'r00 r01 r02 r10 r11 r12 r20 r21 r22 (row-major, orthonormal, det +1)',
-    'euler': 'a b c (the three angles of the convention, in its order; rad or --degrees)',
-    'rodrigues': 'gx gy gz (Gibbs vector, axis * tan(angle / 2); none for 180 degrees)',
-    'rotation_vector': 'vx vy vz (axis * angle; rad or --degrees)',
-    'mrp': 'px py pz (modified Rodrigues parameters, axis * tan(angle / 4))',
-    'axis_angle': 'ax ay az angle (unit axis, angle in [0, pi]; rad or --degrees)',
-}
-
 _EPILOG = """\
 examples:
   rot-convert quaternion euler 0 0 0.7071068 0.7071068 --to-convention rzyx --degrees
@@ -294,19 +283,21 @@ def _run_block(conv, block):
 
 
 def _list(out, as_json):
+    from rot_convert.core import representations  # loads the core: after the signal set-up
+
+    layouts = representations.layouts()
     groups = {}
     for spelling in rot_convert.CONVENTIONS:
         groups.setdefault(rot_convert.parse_convention(spelling).name, []).append(spelling)
     if as_json:
         out.write(json.dumps({
-            'representations': {name: LAYOUTS.get(name, '')
-                                for name in rot_convert.REPRESENTATIONS},
+            'representations': layouts,
             'conventions': groups}, indent=2) + '\n')
         return
     out.write('Representations (values in this order):\n')
-    width = max(len(name) for name in rot_convert.REPRESENTATIONS)
-    for name in rot_convert.REPRESENTATIONS:
-        out.write('  %-*s  %s\n' % (width, name, LAYOUTS.get(name, '')))
+    width = max(len(name) for name in layouts)
+    for name, layout in layouts.items():
+        out.write('  %-*s  %s\n' % (width, name, layout))
     out.write('\nEuler conventions (s = static/extrinsic axes, r = rotating/intrinsic axes;\n'
               'each row lists equivalent spellings; default sxyz = ROS roll, pitch, yaw):\n')
     for spellings in groups.values():

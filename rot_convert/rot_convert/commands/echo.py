@@ -190,21 +190,9 @@ def _check_options(args):
 
 def output_description(args):
     """Return what the values are, for the summary on stderr (e.g. 'euler sxyz ... degrees')."""
-    unit = 'degrees' if args.output_degrees else 'radians'
-    if args.to == 'euler':
-        conv = rot_convert.parse_convention(args.to_convention)
-        axes = conv.name[1:]
-        if conv.name == 'sxyz':
-            angles = 'roll pitch yaw'
-        else:
-            frame = 'static' if conv.extrinsic else 'rotating'
-            angles = f'about {" ".join(axes)}, {frame} axes'
-        return f'euler {conv.name} ({angles}) in {unit}'
-    if args.to in ('rotation_vector', 'axis_angle'):
-        return f'{args.to} ({"angle" if args.to == "axis_angle" else "norm"} in {unit})'
-    if args.to == 'quaternion':
-        return 'quaternion (x y z w, w >= 0)'
-    return args.to
+    from rot_convert.core import representations
+
+    return representations.describe_output(args.to, args.to_convention, args.output_degrees)
 
 
 # -- Where the values are in a message --------------------------------------------------------

@@ -1,16 +1,16 @@
 """
 The rot_convert converter node: rotation topics in, every other representation out, a service.
 
-Data flows one way: message -> tuple (:mod:`~rot_convert.ros.messages`, with the field checks)
--> core (``to_quaternion`` once per message, ``from_quaternion`` once per enabled output) ->
-tuple -> message; with the ``continuous`` parameter, the outputs of each input topic go through
-its own :class:`~rot_convert.ros.plan.Stream`. The node does no rotation math of its own. The
-other concerns live in their modules: the topic table (:mod:`~rot_convert.ros.topics`), QoS
+Data flows one way: message -> tuple (:mod:`~rot_convert.ros.messages`, with the field checks) ->
+core (``to_quaternion`` once per message, ``from_canonical_quaternion`` once per enabled output) ->
+tuple -> message; with the ``continuous`` parameter, the outputs of each input topic go through its
+own :class:`~rot_convert.ros.plan.Stream`. The node does no rotation math of its own. The other
+concerns live in their modules: the topic table (:mod:`~rot_convert.ros.topics`), QoS
 (:mod:`~rot_convert.ros.qos`), parameters and their validation
 (:mod:`~rot_convert.ros.parameters`), the conversion plan (:mod:`~rot_convert.ros.plan`),
 ``/diagnostics`` (:mod:`~rot_convert.ros.diagnostics`), the service
-(:mod:`~rot_convert.ros.service`), executors (:mod:`~rot_convert.ros.executors`) and the
-process's start and clean stop (:mod:`~rot_convert.ros.lifecycle`).
+(:mod:`~rot_convert.ros.service`), executors (:mod:`~rot_convert.ros.executors`) and the process's
+start and clean stop (:mod:`~rot_convert.ros.lifecycle`).
 
 Nothing a message contains raises out of a callback: a bad message is counted, its reason kept
 for ``/diagnostics``, and reported by a throttled warning on a per-topic child logger that costs

@@ -19,7 +19,9 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import NamedTuple
 
-from rot_convert import ContinuityState, ConversionError, from_quaternion, to_quaternion
+from rot_convert import ContinuityState, ConversionError, to_quaternion
+from rot_convert.core import representations
+from rot_convert.core.conversion import from_canonical_quaternion
 from rot_convert.ros.topics import INPUT, OUTPUT
 
 
@@ -60,14 +62,21 @@ def to_q(representation, convention, degrees):
 
 
 def from_q(representation, convention, degrees):
-    """Return ``canonical unit quaternion -> values`` of an output representation."""
+    """
+    Return ``canonical unit quaternion -> values`` of an output representation.
+
+    Its argument is always what :func:`to_q`'s function returned (to_quaternion's canonical
+    unit quaternion), so it goes to the core's from_canonical_quaternion, which skips the
+    input check and normalisation that from_quaternion would repeat for every output.
+    """
     if representation == 'quaternion':
         return _identity  # to_quaternion already returns the canonical unit quaternion
     if representation == 'euler':
-        return lambda q: from_quaternion(q, 'euler', convention=convention, degrees=degrees)
+        return lambda q: from_canonical_quaternion(q, 'euler', convention=convention,
+                                                   degrees=degrees)
     if representation == 'rotation_vector':
-        return lambda q: from_quaternion(q, 'rotation_vector', degrees=degrees)
-    return lambda q: from_quaternion(q, representation)
+        return lambda q: from_canonical_quaternion(q, 'rotation_vector', degrees=degrees)
+    return lambda q: from_canonical_quaternion(q, representation)
 
 
 #: Output names that ``continuous`` makes continuous.
@@ -116,8 +125,9 @@ class Stream:
             if name in CONTINUOUS_OUTPUTS:
                 representation = OUTPUT[name].representation
                 state = ContinuityState(
-                    representation, convention=conv if representation == 'euler' else None,
-                    degrees=deg and representation != 'quaternion')
+                    representation,
+                    convention=conv if representations.takes_convention(representation) else None,
+                    degrees=deg and representations.takes_degrees(representation))
                 self.states[name] = state
                 row = row._replace(from_q=continued(row.from_q, state))
             loop.append(tuple(row))
