@@ -68,12 +68,6 @@ def same_quaternion(p, q, tol=1e-9):
     return quaternion_distance(p, q) <= tol
 
 
-def assert_same_quaternion(p, q, tol=1e-15):
-    """Assert p and q are the same rotation (either sign) to `tol` per component."""
-    d = quaternion_distance(p, q)
-    assert d <= tol, 'quaternions differ by %.3g > %.3g: %r vs %r' % (d, tol, list(p), list(q))
-
-
 def rotation_error(rep, values, truth, convention=None, degrees=False):
     """
     Return the Frobenius norm of (matrix of `values`) - `truth`, per row.

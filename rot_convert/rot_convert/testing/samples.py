@@ -84,9 +84,8 @@ SEQUENCES = ('xyz', 'xzy', 'yxz', 'yzx', 'zxy', 'zyx',
 TF_SPELLINGS = tuple(p + s for s in SEQUENCES for p in 'sr')
 #: Distances (rad) from gimbal lock of the near-lock sets.
 LOCK_DISTANCES = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
-#: Angles (rad) of the near-180-degree and tiny sets.
+#: Angles (rad) of the near-180-degree set.
 NEAR_HALF_TURN = (math.pi, math.pi - 1e-12, math.pi - 1e-9, math.pi - 1e-6)
-TINY = (1e-6, 1e-9, 1e-12, 1e-15, 1e-300)
 
 #: Floats that break careless code: signed zeros, subnormals, the largest finite, +-pi, NaN, inf.
 EDGE_FLOATS = (0.0, -0.0, 1.0, -1.0, 0.5, math.pi, -math.pi, math.pi / 2, 2 * math.pi, 180.0,
@@ -196,13 +195,6 @@ def hard_quaternions(seed=99):
     angles = NEAR_HALF_TURN + (1e-9, 1e-12, 1e-300, math.pi / 2, 0.0)
     rows = [quaternions_from_axis_angle(axis, angle)[0] for axis in axes for angle in angles]
     return np.array(rows)
-
-
-def tiny_rotation_vectors(count_per_size=5, seed=0, sizes=TINY):
-    """Return rotation vectors (rad) of the given tiny magnitudes about random axes."""
-    axes = random_unit_vectors(count_per_size * len(sizes), seed)
-    sizes = np.repeat(np.asarray(sizes, dtype=float), count_per_size)
-    return axes * sizes[:, None]
 
 
 def near_half_turn_quaternions(count_per_angle=5, seed=0, angles=NEAR_HALF_TURN):
