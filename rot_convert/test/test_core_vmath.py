@@ -236,10 +236,14 @@ def test_the_array_path_uses_no_other_cpu_dependent_numpy_function():
         assert not unexpected, (name, sorted(unexpected))
 
 
-def test_numpy_float64_sin_and_cos_are_libm():
-    # The assumption above: if a numpy version vectorised float64 sin/cos, the perturbation
-    # mode would have to wrap them too.
+def test_numpy_float64_sin_and_cos_agree_with_libm_to_one_ulp():
+    # The assumption above, in the form the batch-versus-single bound needs: numpy's float64
+    # sin/cos (libm's on the CPUs seen so far) are within one ulp of math's. Never asserted
+    # bit for bit: a numpy build may vectorise them on another CPU (the house rule); a SIMD
+    # version further off than an ulp would have to be wrapped by the perturbation mode too.
     x = np.random.default_rng(8).uniform(-40.0, 40.0, 20000)
     x = np.concatenate([x, x * 1e10, [1e300, -1e16, 5e-324, 0.0, -0.0]])
-    assert np.array_equal(np.sin(x), [math.sin(v) for v in x])
-    assert np.array_equal(np.cos(x), [math.cos(v) for v in x])
+    for vector, scalar in ((np.sin, math.sin), (np.cos, math.cos)):
+        single = np.array([scalar(v) for v in x])
+        ulps = np.abs(vector(x) - single) / np.spacing(np.abs(single))
+        assert ulps.max() <= 1.0, (vector.__name__, float(ulps.max()))

@@ -163,7 +163,12 @@ class Perturbation:
         """Install the wrappers in every loaded rot_convert module (imports rot_convert first)."""
         if self._saved:
             return self
-        import rot_convert  # noqa: F401 - load the core so that all its modules are patched
+        # Load the whole core first, so that all its modules are patched: `import rot_convert`
+        # is lazy, and the registry imports each representation's module on first use.
+        from rot_convert.core import continuity, ops, representations, transform  # noqa: F401
+
+        for name in representations.names():
+            representations.hooks(name)
 
         proxy = _NumpyProxy(self.wrappers)
         for module_name, module in list(sys.modules.items()):
