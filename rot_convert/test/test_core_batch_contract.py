@@ -86,3 +86,18 @@ def test_issue_22_near_lock_row(degrees):
                         degrees=degrees)
         single = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
         assert_rows_match_single(batch, [single], 'euler', degrees)
+
+
+@pytest.mark.parametrize('degrees', [False, True])
+def test_exact_locks_next_to_rows_of_extreme_norm(degrees):
+    # A row whose squares overflow or underflow (redone on the careful route) made the lock
+    # test of its whole chunk NaN, so the exact-lock rows beside it were not snapped.
+    extreme = np.array([[1e-200, 0.0, 0.0, 1e-201], [1e200, 3e199, 0.0, -1e199]])
+    for spelling in TF_SPELLINGS:
+        angles, _ = samples.near_lock_euler(spelling, (0.0, 1e-16), per_distance=20, seed=5)
+        q = np.vstack([convert(angles, 'euler', 'quaternion', from_convention=spelling),
+                       extreme])
+        batch = convert(q, 'quaternion', 'euler', to_convention=spelling, degrees=degrees)
+        singles = [convert(row, 'quaternion', 'euler', to_convention=spelling,
+                           degrees=degrees) for row in q.tolist()]
+        assert_rows_match_single(batch, singles, 'euler', degrees)

@@ -220,7 +220,7 @@ CPU_INDEPENDENT = {
     'max', 'maximum', 'minimum', 'multiply', 'ndarray', 'negative', 'nextafter', 'sin', 'sqrt',
     'subtract', 'where', 'zeros', 'ones', 'integer', 'floating', 'number', 'object_',
     'result_type', 'can_cast', 'atleast_1d', 'atleast_2d', 'shape', 'ndim', 'asanyarray',
-    'isinf', 'isnan', 'False_', 'True_'}
+    'isinf', 'isnan', 'False_', 'True_', 'greater', 'less_equal'}
 
 
 def test_the_array_path_uses_no_other_cpu_dependent_numpy_function():

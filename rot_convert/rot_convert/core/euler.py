@@ -225,10 +225,14 @@ def to_unit_quaternion_rows(arr, conv, degrees):
 
 def from_unit_quaternion_rows(q, conv, degrees):
     """Convert (N, 4) canonical unit quaternions to (N, 3) Euler angles in range."""
-    out = np.empty((q.shape[0], 3))
-    for start in range(0, q.shape[0], ROWS_CHUNK):
-        stop = start + ROWS_CHUNK
-        _angles_rows(q[start:stop].T, conv, degrees, out[start:stop])
+    count = q.shape[0]
+    out = np.empty((count, 3))
+    work = np.empty((_WORK_ROWS, min(count, ROWS_CHUNK)))
+    for start in range(0, count, ROWS_CHUNK):
+        chunk = q[start:start + ROWS_CHUNK]
+        cols = work[:4, :chunk.shape[0]]
+        np.copyto(cols, chunk.T)
+        _angles_rows(cols, conv, degrees, out[start:start + ROWS_CHUNK], work)
     return out
 
 
@@ -241,21 +245,22 @@ def from_quaternion_rows(arr, conv, degrees):
     is outside the generated functions' range take the careful route (normalised first), as
     there. Raise ConversionError for a zero row.
     """
-    out = np.empty((arr.shape[0], 3))
+    count = arr.shape[0]
+    out = np.empty((count, 3))
+    work = np.empty((_WORK_ROWS, min(count, ROWS_CHUNK)))  # every chunk's buffers, allocated once
     with np.errstate(over='ignore', invalid='ignore'):  # extreme rows are redone below
-        for start in range(0, arr.shape[0], ROWS_CHUNK):
-            stop = start + ROWS_CHUNK
-            chunk = arr[start:stop]
-            w = chunk[:, 3]
-            if w.min(initial=1.0) > 0.0:  # canonical already (the common case): as they are
-                cols = chunk.T
-            else:
-                sign = np.copysign(1.0, w)
-                cols = np.multiply(chunk.T, sign)  # (4, n): the canonical sign, as columns
+        for start in range(0, count, ROWS_CHUNK):
+            chunk = arr[start:start + ROWS_CHUNK]
+            cols = work[:4, :chunk.shape[0]]
+            np.copyto(cols, chunk.T)  # x, y, z, w as contiguous rows
+            w = cols[3]
+            if not w.min() > 0.0:  # not canonical already (the common case): the sign rule
+                np.multiply(cols, np.copysign(1.0, w), out=cols)
                 zero = w == 0.0
                 if zero.any():  # the w = 0 rule of canonical(), signed zeros included
                     cols[:, zero] = canonical_rows(chunk[zero]).T
-            bad = _angles_rows(cols, conv, degrees, out[start:stop], check=True)
+            bad = _angles_rows(cols, conv, degrees, out[start:start + ROWS_CHUNK], work,
+                               check=True)
             if bad is not None:  # the careful route, for rows of extreme norm
                 sub = chunk[bad]
                 zero = ~(np.abs(sub).max(axis=1) > 0.0)
@@ -266,89 +271,120 @@ def from_quaternion_rows(arr, conv, degrees):
     return out
 
 
-#: Rows per pass of the quaternion -> Euler array code (its temporaries stay in the CPU cache).
+#: Rows per pass of the quaternion -> Euler array code (its buffers stay in the CPU cache).
 ROWS_CHUNK = 8192
+#: Rows of the work buffer of one pass: x, y, z, w; the four legs; the two hypots.
+_WORK_ROWS = 10
 
 
-def _angles_rows(cols, conv, degrees, out, check=False):
+def _pair(rows, first, second):
+    """Return rows[first] and rows[second] of a 2-d array as one (2, n) view (no copy)."""
+    return rows[first::second - first][:2]
+
+
+def _angles_rows(cols, conv, degrees, out, work, check=False):
     """
     Write the Euler angles of quaternion columns (4, n) into out (n, 3): the generated equations.
 
-    ``cols`` holds x, y, z, w as rows, with the canonical sign. With ``check``, return the
-    indices of rows outside the raw functions' norm range (their ``out`` rows are to be
-    replaced), or None when there are none.
+    ``cols`` is ``work[:4]`` holding x, y, z, w as rows, with the canonical sign; it and the
+    rest of ``work`` (``_WORK_ROWS`` rows of at least n) are overwritten. With ``check``,
+    return the indices of rows outside the raw functions' norm range (their ``out`` rows are to
+    be replaced), or None when there are none. Every operation writes into ``work`` or ``out``
+    except the three arctan calls (called without keywords, so the test mode of
+    :mod:`rot_convert.testing.vmath` sees them), and each evaluates what the generated
+    one-rotation code evaluates, in the same order.
     """
     proper, extrinsic, i, j, m, e = conv.parts
     n = cols.shape[1]
-    # legs[0] = cosine legs, legs[1] = sine legs, each (plus, minus): atan2(legs[1], legs[0])
-    # gives A + C and A - C (C' for Tait-Bryan) in one call.
-    legs = np.empty((2, 2, n))
+    legs = work[4:8, :n]  # Tait-Bryan: sine legs (plus, minus), then cosine legs (plus, minus)
+    h = work[8:10, :n]  # (hp, hm)
     if proper:
-        legs[0, 0] = cols[3]
-        legs[0, 1] = cols[j]
-        legs[1, 0] = cols[i]
-        if e > 0:
-            legs[1, 1] = cols[m]
-        else:
-            np.negative(cols[m], out=legs[1, 1])
+        # Legs: sines q_i and eps q_m, cosines w and q_j.
+        if e < 0:
+            np.negative(cols[m], out=cols[m])
+        sines, cosines = _pair(cols, i, m), _pair(cols, 3, j)
+        sq = np.multiply(cols, cols, out=legs)
+        np.add(_pair(sq, 3, j), _pair(sq, i, m), out=h)  # w^2 + q_i^2, q_j^2 + q_m^2
     else:
-        np.add(cols[3], cols[j], out=legs[0, 0])
-        np.subtract(cols[3], cols[j], out=legs[0, 1])
-        (np.add if e > 0 else np.subtract)(cols[i], cols[m], out=legs[1, 0])
-        (np.subtract if e > 0 else np.add)(cols[i], cols[m], out=legs[1, 1])
-    sq = legs * legs
-    h = np.add(sq[0], sq[1], out=sq[0])  # (hp^2, hm^2)
+        # (q_i, w) +- (q_m, q_j): q_i + q_m, w + q_j and q_i - q_m, w - q_j, the legs of
+        # (plus, minus) for eps = +1, of (minus, plus) in the sines for eps = -1.
+        qi_w, qm_qj = _pair(cols, i, 3), _pair(cols, m, j)
+        if e > 0:
+            np.add(qi_w, qm_qj, out=legs[0::2])
+            np.subtract(qi_w, qm_qj, out=legs[1::2])
+        else:
+            np.add(qi_w, qm_qj, out=legs[1:3])
+            np.subtract(qi_w, qm_qj, out=legs[0::3])
+        sines, cosines = legs[:2], legs[2:]
+        sq = np.multiply(legs, legs, out=cols)
+        np.add(sq[:2], sq[2:], out=h)
+    hp, hm = h[0], h[1]
     bad = None
     if check:
-        total = h[0] + h[1]
-        if not (total.min(initial=1.0) > 2e-200 and total.max(initial=1.0) < 2e200):
+        total = np.add(hp, hm, out=sq[0])  # the squares are used up
+        if not (total.min() > 2e-200 and total.max() < 2e200):
             bad = np.flatnonzero(~((total > 2e-200) & (total < 2e200)))
     np.sqrt(h, out=h)
-    hp, hm = h[0], h[1]
-    angles = np.arctan2(legs[1], legs[0])  # (plus, minus)
-    plus, minus = angles[0], angles[1]
-    res = np.empty((3, n))  # a, b, c: contiguous rows, copied into out at the end
-    b = res[1]
+    plus, minus = np.arctan2(sines, cosines)  # A + C and A - C (C' for Tait-Bryan)
+    # From here on work[:8] is free: t and two scratch rows in work[:4], wrap terms in legs.
+    t = work[0, :n]
     if proper:
-        small = hm <= hp
-        t = np.divide(np.minimum(hm, hp), np.maximum(hm, hp))
-        lock = t.min(initial=1.0) <= LOCK_RATIO
+        small = np.less_equal(hm, hp)
+        np.minimum(hm, hp, out=t)
+        np.divide(t, np.maximum(hm, hp, out=work[1, :n]), out=t)  # the smaller by the larger
+        lock = not t.min() > LOCK_RATIO  # NaN (a row of extreme norm, redone later): look
         if lock:
             lock_m = (t <= LOCK_RATIO) & small
             lock_p = (t <= LOCK_RATIO) & ~small
-        np.arctan(t, out=t)
-        np.subtract(HALF_PI, t, out=t, where=~small)
+        half_b = np.arctan(t)
+        np.subtract(HALF_PI, half_b, out=half_b, where=~small)
         locked_b = (0.0, PI)
     else:
-        t = np.subtract(hp, hm)
-        t /= np.add(hp, hm)
-        lock = t.max(initial=0.0) >= LOCK_TAN or t.min(initial=0.0) <= -LOCK_TAN
+        np.subtract(hp, hm, out=t)
+        np.divide(t, np.add(hp, hm, out=work[1, :n]), out=t)  # tan B
+        lock = not (t.max() < LOCK_TAN and t.min() > -LOCK_TAN)  # NaN too, as above
         if lock:
             lock_m = t >= LOCK_TAN
             lock_p = t <= -LOCK_TAN
-        np.arctan(t, out=t)
+        half_b = np.arctan(t)
         locked_b = (HALF_PI, -HALF_PI)
-    np.multiply(t, 2.0, out=b)
+    b = out[:, 1]
     if lock:  # rare: exact locks present; the third angle is set to 0 (as generated)
+        np.multiply(half_b, 2.0, out=half_b)
+        half_b[lock_m] = locked_b[0]
+        half_b[lock_p] = locked_b[1]
         sgn = -1.0 if extrinsic else 1.0
-        np.multiply(plus, sgn, out=minus, where=lock_m)
-        np.multiply(minus, sgn, out=plus, where=lock_p)
-        b[lock_m] = locked_b[0]
-        b[lock_p] = locked_b[1]
-    first, third = (res[2], res[0]) if extrinsic else (res[0], res[2])
+        minus[lock_m] = sgn * plus[lock_m]
+        plus[lock_p] = sgn * minus[lock_p]
+        np.multiply(half_b, R2D if degrees else 1.0, out=b)
+    elif degrees:
+        np.multiply(half_b, 2.0, out=half_b)
+        np.multiply(half_b, R2D, out=b)
+    else:
+        np.multiply(half_b, 2.0, out=b)
+    ends = work[2:4, :n]  # (a, c)
+    first, third = (ends[1], ends[0]) if extrinsic else (ends[0], ends[1])
     np.add(plus, minus, out=first)
     if proper or e > 0:
         np.subtract(plus, minus, out=third)
     else:
         np.subtract(minus, plus, out=third)
-    ends = res[0::2]
-    np.subtract(ends, TAU, out=ends, where=ends > PI)
-    np.add(ends, TAU, out=ends, where=ends <= -PI)
+    # Wrap into (-pi, pi] as the generated code does (x - 2 pi above pi, x + 2 pi at or below
+    # -pi), without branching per element: x - 2 pi k, k = (x > pi) - (x <= -pi) in {1, 0, -1}
+    # (exact: k 2 pi is 2 pi, 0 or -2 pi, and x - 0 is x, -0.0 included).
+    above, below = legs[:2], legs[2:]
+    np.greater(ends, PI, out=above)
+    np.less_equal(ends, -PI, out=below)
+    np.subtract(above, below, out=above)
+    np.multiply(above, TAU, out=above)
+    ac = out[:, 0::2].T
     if degrees:
-        res *= R2D
+        np.subtract(ends, above, out=ends)
+        np.multiply(ends, R2D, out=ends)
         np.copyto(ends, 180.0, where=ends == -180.0)
-    for k in range(3):  # column by column: much faster than one transposing copy
-        out[:, k] = res[k]
+        np.copyto(ac, ends)
+    else:
+        np.subtract(ends, above, out=ac)
     return bad
 
 
