@@ -254,13 +254,12 @@ def from_quaternion_rows(arr, conv, degrees):
             cols = work[:4, :chunk.shape[0]]
             np.copyto(cols, chunk.T)  # x, y, z, w as contiguous rows
             w = cols[3]
-            if not w.min() > 0.0:  # not canonical already (the common case): the sign rule
+            if not np.minimum.reduce(w) > 0.0:  # else canonical already (the common case)
                 np.multiply(cols, np.copysign(1.0, w), out=cols)
                 zero = w == 0.0
                 if zero.any():  # the w = 0 rule of canonical(), signed zeros included
                     cols[:, zero] = canonical_rows(chunk[zero]).T
-            bad = _angles_rows(cols, conv, degrees, out[start:start + ROWS_CHUNK], work,
-                               check=True)
+            bad = _angles_rows(cols, conv, degrees, out[start:start + ROWS_CHUNK], work)
             if bad is not None:  # the careful route, for rows of extreme norm
                 sub = chunk[bad]
                 zero = ~(np.abs(sub).max(axis=1) > 0.0)
@@ -282,17 +281,16 @@ def _pair(rows, first, second):
     return rows[first::second - first][:2]
 
 
-def _angles_rows(cols, conv, degrees, out, work, check=False):
+def _angles_rows(cols, conv, degrees, out, work):
     """
     Write the Euler angles of quaternion columns (4, n) into out (n, 3): the generated equations.
 
     ``cols`` is ``work[:4]`` holding x, y, z, w as rows, with the canonical sign; it and the
-    rest of ``work`` (``_WORK_ROWS`` rows of at least n) are overwritten. With ``check``,
-    return the indices of rows outside the raw functions' norm range (their ``out`` rows are to
-    be replaced), or None when there are none. Every operation writes into ``work`` or ``out``
-    except the three arctan calls (called without keywords, so the test mode of
-    :mod:`rot_convert.testing.vmath` sees them), and each evaluates what the generated
-    one-rotation code evaluates, in the same order.
+    rest of ``work`` (``_WORK_ROWS`` rows of at least n) are overwritten. Return the indices of
+    rows outside the raw functions' norm range (their ``out`` rows are to be replaced), or None
+    when there are none. Every operation writes into ``work`` or ``out`` except the arctan
+    calls (called without keywords, so the test mode of :mod:`rot_convert.testing.vmath` sees
+    them), and each evaluates what the generated one-rotation code evaluates, in the same order.
     """
     proper, extrinsic, i, j, m, e = conv.parts
     n = cols.shape[1]
@@ -319,20 +317,28 @@ def _angles_rows(cols, conv, degrees, out, work, check=False):
         sq = np.multiply(legs, legs, out=cols)
         np.add(sq[:2], sq[2:], out=h)
     hp, hm = h[0], h[1]
-    bad = None
-    if check:
-        total = np.add(hp, hm, out=sq[0])  # the squares are used up
-        if not (total.min() > 2e-200 and total.max() < 2e200):
-            bad = np.flatnonzero(~((total > 2e-200) & (total < 2e200)))
+    # The squares are used up: sq[0] will hold t, sq[1] the squared norm (hp^2 + hm^2), so that
+    # one reduction of each kind gives the extremes of both.
+    t, total = sq[0], sq[1]
+    np.add(hp, hm, out=total)
     np.sqrt(h, out=h)
     plus, minus = np.arctan2(sines, cosines)  # A + C and A - C (C' for Tait-Bryan)
-    # From here on work[:8] is free: t and two scratch rows in work[:4], wrap terms in legs.
-    t = work[0, :n]
+    # From here on work[:8] is free but for t and total: scratch in sq[2:] and the other four.
+    spare = cols if proper else legs
     if proper:
         small = np.less_equal(hm, hp)
         np.minimum(hm, hp, out=t)
-        np.divide(t, np.maximum(hm, hp, out=work[1, :n]), out=t)  # the smaller by the larger
-        lock = not t.min() > LOCK_RATIO  # NaN (a row of extreme norm, redone later): look
+        np.divide(t, np.maximum(hm, hp, out=sq[2]), out=t)  # the smaller by the larger
+    else:
+        np.subtract(hp, hm, out=t)
+        np.divide(t, np.add(hp, hm, out=sq[2]), out=t)  # tan B
+    low, high = np.minimum.reduce(sq[:2], axis=1), np.maximum.reduce(sq[:2], axis=1)
+    bad = None
+    if not (low[1] > 2e-200 and high[1] < 2e200):
+        bad = np.flatnonzero(~((total > 2e-200) & (total < 2e200)))
+    # A NaN t (a row of extreme norm, redone by the caller) takes the lock branch too.
+    if proper:
+        lock = not low[0] > LOCK_RATIO
         if lock:
             lock_m = (t <= LOCK_RATIO) & small
             lock_p = (t <= LOCK_RATIO) & ~small
@@ -340,9 +346,7 @@ def _angles_rows(cols, conv, degrees, out, work, check=False):
         np.subtract(HALF_PI, half_b, out=half_b, where=~small)
         locked_b = (0.0, PI)
     else:
-        np.subtract(hp, hm, out=t)
-        np.divide(t, np.add(hp, hm, out=work[1, :n]), out=t)  # tan B
-        lock = not (t.max() < LOCK_TAN and t.min() > -LOCK_TAN)  # NaN too, as above
+        lock = not (high[0] < LOCK_TAN and low[0] > -LOCK_TAN)
         if lock:
             lock_m = t >= LOCK_TAN
             lock_p = t <= -LOCK_TAN
@@ -362,7 +366,7 @@ def _angles_rows(cols, conv, degrees, out, work, check=False):
         np.multiply(half_b, R2D, out=b)
     else:
         np.multiply(half_b, 2.0, out=b)
-    ends = work[2:4, :n]  # (a, c)
+    ends = sq[2:]  # (a, c)
     first, third = (ends[1], ends[0]) if extrinsic else (ends[0], ends[1])
     np.add(plus, minus, out=first)
     if proper or e > 0:
@@ -372,7 +376,7 @@ def _angles_rows(cols, conv, degrees, out, work, check=False):
     # Wrap into (-pi, pi] as the generated code does (x - 2 pi above pi, x + 2 pi at or below
     # -pi), without branching per element: x - 2 pi k, k = (x > pi) - (x <= -pi) in {1, 0, -1}
     # (exact: k 2 pi is 2 pi, 0 or -2 pi, and x - 0 is x, -0.0 included).
-    above, below = legs[:2], legs[2:]
+    above, below = spare[:2], spare[2:]
     np.greater(ends, PI, out=above)
     np.less_equal(ends, -PI, out=below)
     np.subtract(above, below, out=above)
