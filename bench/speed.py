@@ -14,7 +14,9 @@ Sections (every number is the median of repeats measured in this one run):
 2. arrays, ns per rotation at 1e3, 1e5 and 1e6 rotations: rot_convert against scipy, under
    both settings of numpy's SIMD dispatch in one run: as the CPU offers it, and again in a child
    process with ``NPY_DISABLE_CPU_FEATURES`` switching numpy's AVX-512 code off (a CPU without
-   AVX-512, where numpy's arctan2 is libm's); ``--settings`` picks them.
+   AVX-512, where numpy's arctan2 is libm's); ``--settings`` picks them. Timed in this
+   process's CPU time (``time.process_time``), not wall time: both libraries run on one thread,
+   and on a shared machine the time the process waits for a core is not part of either.
 3. the node against the bare rclpy relays (``bench/relay.py``), its floors: the node with the
    Euler output against the one-output relay, and with all five outputs against the five-output
    relay (five precomputed messages, header copied); separate processes with the same executor
@@ -321,11 +323,12 @@ def _bench_arrays(quick):
         repeats = 3 if quick else (5 if size >= 1000000 else 7)
         min_batch = 0.002 if quick else 0.1
         for name, rc_stmt, rc_key, sp_stmt, sp_key in ARRAY_CASES:
-            timers = {
-                'rot_convert': (timeit.Timer(rc_stmt, globals={'convert': convert,
-                                                               'A': data[rc_key]}), size),
-                'scipy': (timeit.Timer(sp_stmt, globals={'R': Rotation, 'A': data[sp_key]}),
-                          size),
+            timers = {  # CPU time of this process (see the module docstring)
+                'rot_convert': (timeit.Timer(rc_stmt, timer=time.process_time,
+                                             globals={'convert': convert, 'A': data[rc_key]}),
+                                size),
+                'scipy': (timeit.Timer(sp_stmt, timer=time.process_time,
+                                       globals={'R': Rotation, 'A': data[sp_key]}), size),
             }
             samples = interleaved(timers, repeats, min_batch)
             rows.append({'case': name, 'n': size,
