@@ -12,8 +12,8 @@
     input_degrees: false
     output_degrees: false
     # Quaternion, Euler and rotation-vector outputs continuous per input topic (no sign flips, no
-    # jumps at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts
-    # when the frame_id changes, the stamp goes backwards or a parameter changes.
+    # jumps at 180 degrees or at gimbal lock; values may leave their principal ranges), per frame
+    # (a new frame_id starts afresh); restarts when the stamp goes backwards or a parameter changes.
     continuous: false
     # Topics ~/in/<name> to subscribe to and ~/out/<name> to publish on (read-only: restart to
     # change them).

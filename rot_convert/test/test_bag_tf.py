@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from rosbags.highlevel import AnyReader
 from rot_convert.bag import command
-from rot_convert.bag.blocks import FrameSelection, Row, series_key
+from rot_convert.bag.blocks import FrameSelection, Row
 from rot_convert.bag.outbag import frame_token
 from rot_convert.testing import foreign_bags
 from rot_convert.testing.bag_runs import InputGuard, run  # every run hashes its input
@@ -131,11 +131,11 @@ def test_frame_selection_globs_and_rows_without_child():
 def test_series_key_ignores_the_index_of_transforms_only():
     tf_a = Row('/tf', 1, 2, 3, 'odom', 'base_link', 'transforms[0].transform.rotation')
     tf_b = tf_a._replace(field='transforms[3].transform.rotation', receive_ns=9)
-    assert series_key(tf_a) == series_key(tf_b) == (
+    assert tf_a.series == tf_b.series == (
         '/tf', 'odom', 'base_link', 'transforms[].transform.rotation')
     pose_0 = Row('/targets', 1, None, None, 'map', None, 'poses[0].orientation')
     pose_1 = pose_0._replace(field='poses[1].orientation')
-    assert series_key(pose_0) != series_key(pose_1)
+    assert pose_0.series != pose_1.series
     assert tf_a.stamp_ns == 2_000_000_003 and pose_0.stamp_ns is None
 
 

@@ -410,10 +410,10 @@ def test_field_selection():
 def test_text_format_has_no_negative_zero_and_marks_reasons():
     args = echo._parser().parse_args(['/x', '--precision', '3'])
     formatter = echo.Formatter(args, '/x')
-    rows = formatter.convert_items([('a', (0.0, 0.0, 0.0, 1.0), None),
-                                    ('b', (0.0, 0.0, 0.0, 0.0), 'zero quaternion')],
+    rows = formatter.convert_items([('a', (0.0, 0.0, 0.0, 1.0), None, None),
+                                    ('b', (0.0, 0.0, 0.0, 0.0), 'zero quaternion', None)],
                                    'quaternion')
-    assert formatter.text(('5.000000001', '', 5.0), rows) == (
+    assert formatter.text((5_000_000_001, ''), rows) == (
         "5.000000001 '' a 0.000 0.000 0.000\n5.000000001 '' b -- zero quaternion\n")
 
 
@@ -552,7 +552,7 @@ def test_input_and_output_units_are_separate(options, vector, expected):
     args = echo._parser().parse_args(['/x', *options])
     echo._check_options(args)
     formatter = echo.Formatter(args, '/x')
-    [(_, values, problem, _)] = formatter.convert_items([('', vector, None)], args.from_repr)
+    [(_, values, problem, _)] = formatter.convert_items([('', vector, None, None)], args.from_repr)
     assert problem is None and values == pytest.approx(expected, abs=1e-12)
 
 

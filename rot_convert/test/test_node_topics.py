@@ -234,7 +234,7 @@ BAD_MESSAGES = {
     'euler': (_bad_vector(math.nan), 'not finite'),
     'rodrigues': (_bad_vector(math.inf), 'not finite'),
     'rotation_vector': (_bad_vector(-math.inf), 'not finite'),
-    'imu': (_imu_without_orientation, 'orientation not provided'),
+    'imu': (_imu_without_orientation, 'no orientation (orientation_covariance[0] = -1, REP 145)'),
     'odom': (lambda n: make_input(n, ROTATION, position=(0.0, math.nan, 0.0)),
              'position is not finite'),
 }

@@ -216,7 +216,8 @@ def test_an_output_the_state_cannot_continue_is_skipped_and_restarts(ros, conver
     node = converter(continuous=True, outputs=['euler'])
     link = Link(ros, node, 'quaternion', ('euler',))
     link.warm_up(quaternion_msg(Rotation.identity(), sec=1))
-    state = node._plan.streams['quaternion'].states['euler']
+    series = ('quaternion', 'spin', None, 'quaternion')  # (input, frame_id, child, field)
+    state = node._plan.streams['quaternion'].series.state(series).states['euler']
     # As if yaw had been spun for 1.75e11 turns (no public way to get there in a test).
     state._previous = [0.0, 0.0, 2.0 ** 40]
     link.callback(quaternion_msg(Rotation.from_euler('z', -0.5), sec=2))  # beyond 2^40

@@ -19,12 +19,13 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 from rot_convert import REPRESENTATIONS
-from rot_convert.orientations import quaternion_paths, rclpy_fields_of, read_quaternions
+from rot_convert.orientations.fields import quaternion_paths, rclpy_fields_of
+from rot_convert.orientations.reader import reader_for
 from rot_convert.ros.messages import (
     fill_quaternion,
-    found_quaternion_input,
     MessageError,
     QUATERNION_NORM_TOLERANCE,
+    quaternion_input,
     write_pose,
     write_quaternion,
     write_vector,
@@ -127,7 +128,8 @@ def test_quaternion_inputs_read_the_field_the_shared_finder_finds(name):
     # set a distinct quaternion at the finder's one path, and the extractor reads exactly it.
     (path,) = quaternion_paths(INPUT[name].type_name, rclpy_fields_of)
     msg = BUILDERS[name]()
-    ((label, _),) = read_quaternions(msg, path)
+    (record,) = reader_for(INPUT[name].type_name, path, rclpy_fields_of).records(msg)
+    label = record.label
     target = msg
     for step in label.split('.'):
         target = getattr(target, step)
@@ -137,13 +139,13 @@ def test_quaternion_inputs_read_the_field_the_shared_finder_finds(name):
 
 
 def test_the_finder_built_extractor_refuses_types_without_one_plain_orientation():
-    assert found_quaternion_input('geometry_msgs/msg/PoseWithCovarianceStamped')(
+    assert quaternion_input('geometry_msgs/msg/PoseWithCovarianceStamped')(
         _pose_cov()) == (Q, None, None)
     with pytest.raises(ValueError,
                        match=r"PoseArray has orientations at \['poses\[\]\.orientation'\]"):
-        found_quaternion_input('geometry_msgs/msg/PoseArray')
+        quaternion_input('geometry_msgs/msg/PoseArray')
     with pytest.raises(ValueError, match=r'String has orientations at \[\]'):
-        found_quaternion_input('std_msgs/msg/String')
+        quaternion_input('std_msgs/msg/String')
 
 
 @pytest.mark.parametrize('name', ['euler', 'rodrigues', 'rotation_vector'])
@@ -161,7 +163,8 @@ def test_a_non_finite_position_is_a_message_error(name, bad):
 def test_an_imu_without_orientation_is_a_message_error():
     msg = _imu()
     msg.orientation_covariance[0] = -1.0
-    with pytest.raises(MessageError, match=r'orientation not provided .*REP 145'):
+    with pytest.raises(MessageError,
+                       match=r'^no orientation \(orientation_covariance\[0\] = -1, REP 145\)$'):
         INPUT['imu'].adapter(msg)
     msg.orientation_covariance[0] = 0.01  # a covariance: the orientation is given
     assert INPUT['imu'].adapter(msg)[0] == Q

@@ -11,7 +11,6 @@ row by row, so the one bad row gets the core's own message and the others their 
 
 from fnmatch import fnmatchcase
 import math
-import re
 from typing import NamedTuple
 
 import numpy as np
@@ -24,10 +23,11 @@ from rot_convert import (
     parse_convention,
 )
 from rot_convert.core import representations
+from rot_convert.orientations.reader import NON_FINITE, NS, ZERO
+from rot_convert.orientations.series import series_key, SeriesState
 
 #: Messages read before a block is converted and written (bounds memory; see bench/bag_speed.py).
 BLOCK_MESSAGES = 8192
-_NS = 1_000_000_000
 
 
 def value_names(representation, convention=None, degrees=False):
@@ -42,14 +42,18 @@ def value_names(representation, convention=None, degrees=False):
 
 
 def problems_of(quaternions):
-    """Return a list with, per (x, y, z, w) row, why it is no orientation, or None."""
+    """
+    Return a list with, per (x, y, z, w) row, why it is no orientation, or None.
+
+    The array form of :func:`rot_convert.orientations.reader.quaternion_problem` (its words).
+    """
     finite = np.isfinite(quaternions).all(axis=1)
     zero = ~np.any(quaternions != 0.0, axis=1)
     reasons = [None] * len(quaternions)
     for i in np.flatnonzero(~finite).tolist():
-        reasons[i] = 'non-finite quaternion component'
+        reasons[i] = NON_FINITE
     for i in np.flatnonzero(zero & finite).tolist():
-        reasons[i] = 'zero quaternion'
+        reasons[i] = ZERO
     return reasons
 
 
@@ -120,36 +124,12 @@ class Row(NamedTuple):
     @property
     def stamp_ns(self):
         """Return the header stamp as integer nanoseconds since the epoch, or None."""
-        return None if self.sec is None else self.sec * _NS + self.nanosec
+        return None if self.sec is None else self.sec * NS + self.nanosec
 
     @property
     def series(self):
-        """Return the row's series key: see :func:`series_key`."""
-        return series_key(self)
-
-
-def series_key(row):
-    """
-    Return the series ``row`` belongs to: ``(topic, frame_id, child_frame_id, field)``.
-
-    A transform (a row with a child_frame_id) is one series per (topic, parent, child) wherever
-    it sits in its message: its field is given without indices
-    (``transforms[].transform.rotation``). Other rows keep the field with indices, so the poses
-    of a PoseArray are one series per index.
-    """
-    label = row.field
-    if row.child_frame_id is not None:
-        label = _UNINDEXED.get(label) or _unindexed(label)
-    return (row.topic, row.frame_id, row.child_frame_id, label)
-
-
-_UNINDEXED = {}
-_INDICES = re.compile(r'\[\d+\]')
-
-
-def _unindexed(label):
-    text = _UNINDEXED[label] = _INDICES.sub('[]', label)
-    return text
+        """Return the row's series key: :func:`rot_convert.orientations.series.series_key`."""
+        return series_key(self.topic, self.frame_id, self.child_frame_id, self.field)
 
 
 class FrameSelection:
@@ -231,45 +211,32 @@ class Continuity:
     """
     ``--continuous``: each series' values continuous over time, across blocks.
 
-    A series is a :func:`series_key`: (topic, frame_id, child_frame_id, field), e.g. ``/imu``
+    A series is :attr:`Row.series`: (topic, frame_id, child_frame_id, field), e.g. ``/imu``
     ``imu_link`` ``orientation``, or ``/tf`` ``odom`` -> ``base_link`` wherever that transform
-    sits in its TFMessage; each has its own :class:`rot_convert.ContinuityState`. A new frame is
-    a new series; as in the node, a series starts afresh when its header stamp goes backwards (a
-    bag of two runs, a re-initialised sensor). Invalid rows are skipped: the series continues
-    from the last valid row.
+    sits in its TFMessage; each has its own :class:`rot_convert.ContinuityState` in one
+    :class:`rot_convert.orientations.series.SeriesState`, the node's and echo's rule: a new frame
+    is a new series, and a series starts afresh when its header stamp goes backwards (a bag of
+    two runs, a re-initialised sensor). Invalid rows are skipped: the series continues from the
+    last valid row.
     """
 
     def __init__(self, representation, convention=None, degrees=False):
-        self.representation = representation
-        self.convention = convention
-        self.degrees = degrees
-        self.states = {}
-        self.last = {}
+        self.series = SeriesState(
+            lambda key: ContinuityState(representation, convention=convention, degrees=degrees),
+            limit=None)  # a bag is finite: every series is kept
 
     def apply(self, meta, values, problems):
         """Replace the valid rows of ``values`` (in place) by their continuous values."""
         series = {}
         for i, (row, problem) in enumerate(zip(meta, problems, strict=True)):
             if problem is None:
-                series.setdefault(series_key(row), []).append(i)
+                series.setdefault(row.series, []).append(i)
+        went_back = self.series.went_back
         for key, rows in series.items():
-            state = self.states.get(key)
-            if state is None:
-                state = self.states[key] = ContinuityState(
-                    self.representation, convention=self.convention, degrees=self.degrees)
+            state = self.series.state(key)
             # Split the rows where the series restarts; continue each piece in one call.
-            pieces = []
-            last = self.last.get(key)
-            start = 0
-            for n, i in enumerate(rows):
-                stamp = meta[i].stamp_ns
-                if stamp is not None and last is not None and stamp < last:
-                    pieces.append((start, n))
-                    start = n
-                if stamp is not None:
-                    last = stamp
-            pieces.append((start, len(rows)))
-            self.last[key] = last
+            starts = [n for n, i in enumerate(rows) if went_back(key, meta[i].stamp_ns)]
+            pieces = zip([0, *starts], [*starts, len(rows)], strict=True)
             for number, (begin, end) in enumerate(pieces):
                 if number:
                     state.reset()

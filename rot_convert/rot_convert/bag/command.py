@@ -54,7 +54,7 @@ from rot_convert.bag.blocks import (
 from rot_convert.bag.many import EXIT_SOME_FAILED, expand, run_many
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
-from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
+from rot_convert.bag.source import Bag, BagError, CorruptBagError
 from rot_convert.bag.window import TimeBound, window
 from rot_convert.commands.toolkit import (
     EXIT_BAD_INPUT,
@@ -64,6 +64,7 @@ from rot_convert.commands.toolkit import (
     precision,
 )
 from rot_convert.core import representations
+from rot_convert.orientations.reader import NO_ORIENTATION, says_no_orientation
 from rot_convert.request import check_request, RequestError
 
 #: Exit codes and their meaning (the usage text and docs/cli.md say the same).
@@ -248,6 +249,9 @@ def _extractor(topic, block, frames=None):
     """
     Return ``extract(msg, receive_ns)`` that appends a message's rows to ``block``.
 
+    The topic's readers (:class:`rot_convert.orientations.reader.Reader`) give the rows; one
+    orientation per message is read with their getters directly, the hot path.
+
     ``frames`` (a :class:`~rot_convert.bag.blocks.FrameSelection`, ``--frames``) drops the
     transforms it does not select; rows without a child_frame_id are always kept. With
     ``block.positions`` set (``--with-position``), each row's position is added there too.
@@ -275,16 +279,14 @@ def _extractor(topic, block, frames=None):
             if get_c is None:
                 problems.append(None)
             else:
-                covariance = get_c(msg)
-                problems.append(NO_ORIENTATION if len(covariance) and covariance[0] == -1
-                                else None)
+                problems.append(NO_ORIENTATION if says_no_orientation(get_c(msg)) else None)
         return extract_one
 
     readers = topic.readers
 
     def extract_many(msg, receive_ns):
         for reader in readers:
-            for label, q, h, child, problem in reader.read(msg):
+            for label, q, h, child, problem in reader.items(msg):
                 if h is None:
                     row = Row(name, receive_ns, None, None, '', child, label)
                 else:

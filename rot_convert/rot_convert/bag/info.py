@@ -23,7 +23,7 @@ import json
 import struct
 
 from rot_convert.bag.source import Bag, BagError, CorruptBagError
-from rot_convert.orientations import HEADER_TYPE
+from rot_convert.orientations.fields import HEADER_TYPE
 
 _U32 = {'<': struct.Struct('<I'), '>': struct.Struct('>I')}
 

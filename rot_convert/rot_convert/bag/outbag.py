@@ -49,26 +49,16 @@ from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 from rosbags.rosbag2.storage_sqlite3 import Sqlite3Reader
 from rosbags.typesys import get_typestore, Stores
 
-from rot_convert.bag.blocks import Continuity, convert_block, series_key
+from rot_convert.bag.blocks import Continuity, convert_block
 from rot_convert.bag.source import BagError
 from rot_convert.core.representations import takes_convention, takes_degrees
+from rot_convert.orientations import topics as node_topics
+from rot_convert.orientations.reader import NS
 
-#: The node's outputs this tool writes, in its order, with the core representation of each.
-OUTPUTS = {
-    'quaternion': 'quaternion',
-    'euler': 'euler',
-    'rodrigues': 'rodrigues',
-    'rotation_vector': 'rotation_vector',
-}
-_TYPES = {
-    'quaternion': 'geometry_msgs/msg/QuaternionStamped',
-    'euler': 'geometry_msgs/msg/Vector3Stamped',
-    'rodrigues': 'geometry_msgs/msg/Vector3Stamped',
-    'rotation_vector': 'geometry_msgs/msg/Vector3Stamped',
-}
-#: The outputs the node makes continuous with its ``continuous`` parameter.
-_CONTINUOUS = ('quaternion', 'euler', 'rotation_vector')
-_NS = 1_000_000_000
+#: The node's outputs this tool writes (those without a position), in the node's order, with
+#: the core representation of each; from the node's topic table.
+OUTPUTS = {t.name: t.representation for t in node_topics.OUTPUTS if not t.carries_position}
+_TYPES = {t.name: t.type_name for t in node_topics.OUTPUTS}
 _INDEX = re.compile(r'\[(\d+)\]')
 _NOT_TOKEN = re.compile(r'[^A-Za-z0-9_]')
 
@@ -156,7 +146,8 @@ class OutBag:
             output: Continuity(OUTPUTS[output],
                                convention if takes_convention(OUTPUTS[output]) else None,
                                degrees and takes_degrees(OUTPUTS[output]))
-            for output in self.outputs if continuous and output in _CONTINUOUS}
+            for output in self.outputs
+            if continuous and output in node_topics.CONTINUOUS_OUTPUTS}
         self.topics = {t.name: t for t in topics}
         self.existing = set(bag.topics())
         self.types = get_typestore(Stores.ROS2_JAZZY)
@@ -231,7 +222,7 @@ class OutBag:
         root = row.topic.rstrip('/')
         if row.child_frame_id is None:
             return f'{root}/{label_topic(row.field)}'
-        key = series_key(row)
+        key = row.series
         base = f'{root}/{frame_token(row.frame_id)}/{frame_token(row.child_frame_id)}'
         if len(topic.readers) > 1:
             base += '/' + label_topic(key[3])
@@ -242,7 +233,7 @@ class OutBag:
         return name
 
     def _output_connection(self, row, output):
-        key = (series_key(row), output)
+        key = (row.series, output)
         connection = self.created.get(key)
         if connection is None:
             name = f'{self.series_topic(row).rstrip("/")}/{output}'
@@ -287,7 +278,7 @@ class OutBag:
                 meta = block.meta[row]
                 sec, nanosec, frame = meta.sec, meta.nanosec, meta.frame_id
                 if sec is None:
-                    sec, nanosec = divmod(receive_ns, _NS)
+                    sec, nanosec = divmod(receive_ns, NS)
                 header = header_cls(stamp=time_cls(sec=sec, nanosec=nanosec), frame_id=frame)
                 for output in self.outputs:
                     if not values[output + ' ok'][row]:

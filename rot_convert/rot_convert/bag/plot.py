@@ -2,7 +2,7 @@
 Plot the converted values over time.
 
 One panel per topic (a row of subplots, one per value: roll, pitch, yaw, ...), one line per
-series in it (:func:`rot_convert.bag.blocks.series_key`: each transform of a /tf is its own
+series in it (:attr:`rot_convert.bag.blocks.Row.series`: each transform of a /tf is its own
 line, wherever it sits in its messages), each series of a panel in its own colour, gimbal-lock
 samples marked with red crosses. The title sits above the panels and each panel's legend to the
 right of it, so no legend covers the title or the data.
@@ -21,8 +21,6 @@ gap in their line.
 """
 
 import numpy as np
-
-from rot_convert.bag.blocks import series_key
 
 #: Width of the subplots, inches.
 WIDTH_INCHES = 10.0
@@ -145,7 +143,7 @@ class PlotData:
         times = (receive - self.start_ns) * 1e-9
         index = {}
         for i, row in enumerate(meta):
-            index.setdefault(series_key(row), []).append(i)
+            index.setdefault(row.series, []).append(i)
         for key, rows in index.items():
             rows = np.array(rows)
             series = self.series.get(key)

@@ -11,15 +11,16 @@ cut short) is read front to back up to the damage (:mod:`rot_convert.bag.mcap_st
 directory of MCAP files without ``metadata.yaml``.
 
 Every ``geometry_msgs/msg/Quaternion`` inside a type is an orientation (found by
-:func:`rot_convert.orientations.quaternion_paths`). Each orientation read gives one row: the
-topic, the bag receive time, the header nearest to the quaternion (the message's own, or the
-element's for sequences of stamped types such as ``tf2_msgs/msg/TFMessage.transforms[]``), the
-field path with indices (``poses[2].orientation``) and (x, y, z, w).
+:func:`rot_convert.orientations.fields.quaternion_paths`, read by
+:class:`rot_convert.orientations.reader.Reader`, as in the node and echo). Each orientation read
+gives one row: the topic, the bag receive time, the header nearest to the quaternion (the
+message's own, or the element's for sequences of stamped types such as
+``tf2_msgs/msg/TFMessage.transforms[]``), the field path with indices (``poses[2].orientation``)
+and (x, y, z, w).
 """
 
 from dataclasses import dataclass, field
 from fnmatch import fnmatchcase
-from operator import attrgetter
 from pathlib import Path
 import re
 import struct
@@ -38,15 +39,8 @@ from rosbags.typesys import (
 from rosbags.typesys.base import Nodetype
 
 from rot_convert.bag.mcap_stream import DamageError, McapStream
-from rot_convert.orientations import (
-    Field,
-    HEADER_TYPE,
-    normalise_type,
-    quaternion_paths,
-)
-
-#: Why a quaternion is no orientation under REP 145 (sensor_msgs/Imu without orientation).
-NO_ORIENTATION = 'no orientation (orientation_covariance[0] = -1, REP 145)'
+from rot_convert.orientations.fields import Field, normalise_type, quaternion_paths
+from rot_convert.orientations.reader import reader_for
 
 #: Errors rosbags and its storage back-ends raise when opening a file that is not a readable
 #: bag (reading messages turns every error of the reader into :class:`CorruptBagError`).
@@ -112,110 +106,8 @@ def _bag_types(connections):
 
 
 @dataclass
-class PathReader:
-    """
-    Reads one orientation field path of one message type (see :meth:`read`).
-
-    ``header_steps`` and ``child_steps``: per level of the path (the message, then each field
-    below it), whether the type there has a ``std_msgs/Header`` ``header``, and whether it also
-    has a ``child_frame_id`` beside it (a transform: ``TransformStamped``, ``Odometry``). For a
-    path without a sequence (:attr:`simple`), ``quaternion``, ``header``, ``child`` and
-    ``covariance`` are getters of the message (None where there is no such field).
-    """
-
-    path: object
-    label: str
-    header_steps: tuple
-    child_steps: tuple = ()
-    covariance: object = None
-    quaternion: object = None
-    header: object = None
-    child: object = None
-
-    @property
-    def simple(self):
-        """Return whether the path has no sequence (one orientation per message)."""
-        return not any(sequence for _, sequence in self.path.steps)
-
-    def read(self, msg):
-        """
-        Return ``[(label, quaternion, header or None, child_frame_id or None, problem), ...]``.
-
-        One item per orientation in ``msg`` (none for an empty sequence). ``header`` is the
-        nearest header above the quaternion, ``child_frame_id`` the one beside that header
-        (None for types without one), ``problem`` the REP 145 reason or None.
-        """
-        if self.simple:
-            problem = None
-            if self.covariance is not None:
-                covariance = self.covariance(msg)
-                if len(covariance) and covariance[0] == -1:
-                    problem = NO_ORIENTATION
-            header = self.header(msg) if self.header is not None else None
-            child = self.child(msg) if self.child is not None else None
-            return [(self.label, self.quaternion(msg), header, child, problem)]
-        flags = zip(self.header_steps, self.child_steps, strict=True)
-        root_header, root_child = next(flags)
-        items = [('', msg, getattr(msg, 'header', None) if root_header else None,
-                  msg.child_frame_id if root_child else None)]
-        for (name, sequence), (has_header, has_child) in zip(self.path.steps, flags,
-                                                             strict=True):
-            nxt = []
-            for label, obj, header, child in items:
-                value = getattr(obj, name)
-                prefix = f'{label}.{name}' if label else name
-                elements = enumerate(value) if sequence else [(None, value)]
-                for i, element in elements:
-                    nxt.append((prefix if i is None else f'{prefix}[{i}]', element,
-                                element.header if has_header else header,
-                                element.child_frame_id if has_child else (
-                                    None if has_header else child)))
-            items = nxt
-        return [(label, q, header, child, None) for label, q, header, child in items]
-
-
-def path_reader(type_name, path, fields_of):
-    """Return the :class:`PathReader` of ``path`` in ``type_name``."""
-    has_header = []
-    has_child = []
-    name = normalise_type(type_name)
-    types = [name]
-    for step, _ in path.steps:
-        fields = {f.name: f for f in fields_of(name)}
-        header = 'header' in fields and fields['header'].type_name == HEADER_TYPE
-        has_header.append(header)
-        child = fields.get('child_frame_id')
-        has_child.append(header and child is not None and child.type_name is None and
-                         not child.sequence)
-        name = fields[step].type_name
-        types.append(name)
-    # The quaternion itself has no header; keep one flag per level below the root.
-    has_header.append(False)
-    has_child.append(False)
-    reader = PathReader(path, str(path), tuple(has_header), tuple(has_child))
-    if reader.simple:
-        dotted = '.'.join(step for step, _ in path.steps)
-        reader.quaternion = attrgetter(dotted) if dotted else (lambda msg: msg)
-        # The nearest header above the quaternion, and the child_frame_id beside it.
-        levels = [i for i, flag in enumerate(has_header) if flag]
-        if levels:
-            prefix = [step for step, _ in path.steps[:levels[-1]]]
-            reader.header = attrgetter('.'.join([*prefix, 'header']))
-            if has_child[levels[-1]]:
-                reader.child = attrgetter('.'.join([*prefix, 'child_frame_id']))
-        if path.steps:
-            parent_type = types[-2]
-            last = path.steps[-1][0]
-            names = {f.name for f in fields_of(parent_type)}
-            if f'{last}_covariance' in names:
-                parent = [step for step, _ in path.steps[:-1]]
-                reader.covariance = attrgetter('.'.join([*parent, f'{last}_covariance']))
-    return reader
-
-
-@dataclass
 class Topic:
-    """A topic chosen for conversion: its name, type, connections and field readers."""
+    """A topic chosen for conversion: its name, type, connections and field readers (Reader)."""
 
     name: str
     msgtype: str
@@ -423,7 +315,7 @@ class Bag:
         """
         Return the :class:`Topic` list to convert: ``names``, or every orientation topic.
 
-        ``field_path`` (as :class:`~rot_convert.orientations.FieldPath` prints it, e.g.
+        ``field_path`` (as :class:`~rot_convert.orientations.fields.FieldPath` prints it, e.g.
         ``pose.pose.orientation`` or ``poses[].orientation``) keeps that one field. Raises
         :class:`BagError` for an absent topic, a type without orientation, an unknown type or
         an absent field.
@@ -472,7 +364,7 @@ class Bag:
                                    f'orientations: {", ".join(str(p) for p in paths)}')
                 paths = wanted
             connections = [c for c in self.connections if c.topic == name]
-            readers = [path_reader(msgtype, p, self.fields_of) for p in paths]
+            readers = [reader_for(msgtype, p, self.fields_of) for p in paths]
             result.append(Topic(name, msgtype, connections, readers))
         return result
 

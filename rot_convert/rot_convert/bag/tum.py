@@ -15,7 +15,6 @@ import math
 
 import numpy as np
 
-from rot_convert.bag.blocks import series_key
 from rot_convert.bag.source import BagError
 
 _NS = 1_000_000_000
@@ -35,7 +34,7 @@ class TumTable:
         positions = block.positions.array()
         lines = []
         for i, row in enumerate(block.meta):
-            key = series_key(row)
+            key = row.series
             if self.series is None:
                 self.series = key
             elif key != self.series:

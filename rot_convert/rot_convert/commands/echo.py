@@ -17,7 +17,7 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
   quaternion has no unit, so ``--input-degrees`` without such a ``--from`` is refused.
 
 - The topic's type comes from the ROS graph (waited for up to ``--timeout`` seconds). Every
-  geometry_msgs/msg/Quaternion in the message is an orientation (found by
+  geometry_msgs/msg/Quaternion in the message is an orientation (found and read by
   :mod:`rot_convert.orientations`, recursively and through arrays); Vector3 / Vector3Stamped
   topics are read only with ``--from``, since a vector alone does not say what it is.
 - The subscription's QoS matches the publishers, as ``ros2 topic echo`` does: best effort if
@@ -26,10 +26,12 @@ also installed as ``ros2 run rot_convert echo TOPIC ...``. REPR defaults to eule
   when the message has a header), then ``GIMBAL-LOCK`` at gimbal lock of the output convention;
   or ``-- REASON`` instead of VALUES (REP 145 "no orientation", NaN, zero quaternion). A summary
   of what is printed goes to stderr first. ``--json``: one object per message.
-- ``--continuous``: each field's values are continuous with that field's previous output
+- ``--continuous``: each series' values are continuous with that series' previous output
   (:class:`rot_convert.ContinuityState`: no yaw wrap at +-180 degrees, no quaternion sign flips,
-  smooth through gimbal lock), so they may leave their principal ranges. The state restarts
-  when the frame_id changes or the stamp goes backwards (a bag restarted, a sensor reset).
+  smooth through gimbal lock), so they may leave their principal ranges. A series is (topic,
+  frame_id, child_frame_id, field), as in the node and the bag tool
+  (:mod:`rot_convert.orientations.series`): a new frame starts a new series, and a series
+  restarts when its stamp goes backwards (a bag restarted, a sensor reset).
   Messages skipped by ``--rate`` still go through the state, so a fast turn stays continuous.
 - Output is flushed line by line when stdout is a terminal; to a pipe or file it is buffered and
   flushed every 0.2 s and at exit, so a 1 kHz topic is printed whole.
@@ -54,15 +56,15 @@ import time
 
 import rot_convert  # the core (numpy) loads on first use, after main() installed the handlers
 from rot_convert.commands import toolkit
-from rot_convert.orientations import (
+from rot_convert.orientations.fields import (
     HEADER_TYPE,
     message_class,
     normalise_type,
-    orientation_problem,
     quaternion_paths,
     rclpy_fields_of,
-    read_quaternions,
 )
+from rot_convert.orientations.reader import NS, reader_for, stamp_ns, stamp_text
+from rot_convert.orientations.series import MAX_SERIES, series_key, SeriesState
 from rot_convert.request import check_request, convert_units, RequestError
 from rot_convert.startup import StopFlag
 
@@ -141,8 +143,8 @@ def _parser():
                         help='Euler convention of the vector with --from euler (default sxyz)')
     parser.add_argument('--continuous', action='store_true',
                         help='each field continuous with its previous output (yaw past 180 '
-                             'degrees, no quaternion sign flips, smooth through gimbal lock); '
-                             'restarts when frame_id changes or the stamp goes backwards')
+                             'degrees, no quaternion sign flips, smooth through gimbal lock), '
+                             'per frame_id; restarts when the stamp goes backwards')
     return parser
 
 
@@ -198,44 +200,59 @@ def output_description(args):
 # -- Where the values are in a message --------------------------------------------------------
 
 class QuaternionReader:
-    """Read the orientations at some quaternion paths of a message: (label, xyzw, problem)."""
+    """
+    Read the orientations at some quaternion paths of a message, with the shared readers.
+
+    Each item is ``(label, (x, y, z, w), problem or None, series)``: ``series`` is the item's
+    series key (:func:`rot_convert.orientations.series.series_key`) and stamp, for
+    ``--continuous``.
+    """
 
     from_repr = 'quaternion'
 
-    def __init__(self, paths, label=None):
-        self.paths = paths
+    def __init__(self, topic, readers, label=None):
+        self.topic = topic
+        self.readers = readers  # rot_convert.orientations.reader.Reader, one per path
         self.label = label  # one element of a sequence (--field poses[2].orientation), or None
 
     def __call__(self, msg):
         """
-        Return [(label, (x, y, z, w), problem or None)] of one message.
+        Return the items of one message (see the class).
 
         Empty sequences (a PoseArray without poses) give one item with the problem 'empty'.
         """
         items = []
-        for path in self.paths:
-            for label, q in read_quaternions(msg, path):
-                if self.label is None or label == self.label:
-                    items.append((label, q, orientation_problem(msg, path, q)))
+        for reader in self.readers:
+            for record in reader.records(msg):
+                if self.label is None or record.label == self.label:
+                    key = series_key(self.topic, record.frame_id, record.child_frame_id,
+                                     record.label)
+                    items.append((record.label, record.quaternion, record.problem,
+                                  (key, record.stamp_ns)))
         if not items:
-            label = self.label or ', '.join(str(path) for path in self.paths)
-            items.append((label, None, 'empty in this message'))
+            label = self.label or ', '.join(reader.label for reader in self.readers)
+            items.append((label, None, 'empty in this message', None))
         return items
 
 
 class VectorReader:
-    """Read the vector of a Vector3 or Vector3Stamped message: [(label, xyz, problem)]."""
+    """Read the vector of a Vector3 or Vector3Stamped message: [(label, xyz, problem, series)]."""
 
-    def __init__(self, field, from_repr):
+    def __init__(self, topic, field, from_repr):
+        self.topic = topic
         self.field = field
         self.from_repr = from_repr
 
     def __call__(self, msg):
-        """Return [(label, (x, y, z), problem or None)] of one message."""
+        """Return [(label, (x, y, z), problem or None, series)] of one message."""
         v = getattr(msg, self.field) if self.field else msg
         xyz = (float(v.x), float(v.y), float(v.z))
         problem = None if all(math.isfinite(c) for c in xyz) else 'non-finite vector component'
-        return [(self.field, xyz, problem)]
+        header = getattr(msg, 'header', None) if self.field else None
+        frame_id, stamp = ('', None) if header is None else (str(header.frame_id),
+                                                            stamp_ns(header))
+        return [(self.field, xyz, problem,
+                 (series_key(self.topic, frame_id, None, self.field), stamp))]
 
 
 def select_paths(paths, field):
@@ -256,42 +273,6 @@ def select_paths(paths, field):
                     + ', '.join(str(p) for p in paths))
 
 
-# -- Continuity over time -----------------------------------------------------------------------
-
-class Continuity:
-    """
-    One :class:`rot_convert.ContinuityState` per field label of one topic, for ``--continuous``.
-
-    All states restart when a message's frame_id differs from the previous message's, or its
-    stamp is earlier (a bag restarted, a sensor re-initialised). Messages without a header
-    never restart it.
-    """
-
-    def __init__(self, representation, convention, degrees):
-        self.representation = representation
-        self.convention = convention
-        self.degrees = degrees
-        self.states = {}
-        self.last = None  # (frame_id, stamp seconds) of the previous message
-
-    def see(self, header):
-        """Restart every field's state if ``header`` (see :func:`read_header`) says so."""
-        if header is None:
-            return
-        now = (header[1], header[2])
-        if self.last is not None and (now[0] != self.last[0] or now[1] < self.last[1]):
-            self.states.clear()
-        self.last = now
-
-    def step(self, label, values):
-        """Return ``values`` of field ``label`` continuous with that field's previous output."""
-        state = self.states.get(label)
-        if state is None:
-            state = self.states[label] = rot_convert.ContinuityState(
-                self.representation, convention=self.convention, degrees=self.degrees)
-        return state.step(list(values)).tolist()
-
-
 # -- Formatting ----------------------------------------------------------------------------------
 
 class Formatter:
@@ -304,21 +285,25 @@ class Formatter:
                               if args.to == 'euler' else None)
         self.from_convention = args.from_convention
         self.fmt = toolkit.text_format(args.precision)
-        self.continuity = Continuity(args.to, self.to_convention, args.output_degrees) \
+        #: ``--continuous``: one ContinuityState per series (rot_convert.orientations.series).
+        self.continuity = SeriesState(self._new_state, limit=MAX_SERIES) \
             if args.continuous else None
 
-    def convert_items(self, items, from_repr, header=None):
+    def _new_state(self, key):
+        return rot_convert.ContinuityState(self.args.to, convention=self.to_convention,
+                                           degrees=self.args.output_degrees)
+
+    def convert_items(self, items, from_repr):
         """
         Return [(label, values or None, problem or None, gimbal lock or None)].
 
-        ``header`` (from :func:`read_header`, or None) restarts ``--continuous`` when needed.
+        ``items`` are a reader's (:class:`QuaternionReader`, :class:`VectorReader`); with
+        ``--continuous``, each item's values continue its series' previous output.
         """
         args = self.args
         continuity = self.continuity
-        if continuity is not None:
-            continuity.see(header)
         rows = []
-        for label, values, problem in items:
+        for label, values, problem, series in items:
             result = lock = None
             if problem is None:
                 try:
@@ -331,7 +316,7 @@ class Formatter:
                     problem = str(error)
                 else:
                     if continuity is not None:
-                        result = continuity.step(label, result)
+                        result = continuity.follow(*series).step(result).tolist()
                     if self.to_convention is not None:
                         lock = rot_convert.is_gimbal_lock(result, self.to_convention,
                                                           degrees=args.output_degrees)
@@ -342,8 +327,8 @@ class Formatter:
         """Return the text lines of one message (each ending in a newline)."""
         prefix = ''
         if header is not None:
-            stamp, frame_id, _ = header
-            prefix = f'{stamp} {frame_id or EMPTY_FRAME_ID} '
+            stamp, frame_id = header
+            prefix = f'{stamp_text(stamp)} {frame_id or EMPTY_FRAME_ID} '
         lines = []
         fmt = self.fmt
         for label, result, problem, lock in rows:
@@ -360,7 +345,8 @@ class Formatter:
         args = self.args
         record = {'topic': self.topic}
         if header is not None:
-            record['stamp'] = header[2]
+            sec, nanosec = divmod(header[0], NS)
+            record['stamp'] = sec + nanosec * 1e-9  # float seconds
             record['frame_id'] = header[1]
         record['to'] = args.to
         if self.to_convention is not None:
@@ -387,11 +373,9 @@ class Formatter:
 
 
 def read_header(msg):
-    """Return (``sec.nanosec`` text, frame_id, stamp as float seconds) of ``msg.header``."""
+    """Return (stamp as integer ns, frame_id) of ``msg.header``."""
     header = msg.header
-    stamp = header.stamp
-    return (f'{stamp.sec}.{stamp.nanosec:09d}', str(header.frame_id),
-            stamp.sec + stamp.nanosec * 1e-9)
+    return stamp_ns(header), str(header.frame_id)
 
 
 # -- The graph ----------------------------------------------------------------------------------
@@ -493,7 +477,7 @@ def plan_reader(topic, type_name, args):
                             '(and --from-convention for euler)')
         if args.field not in (None, VECTOR_TYPES[normalised]):
             raise EchoError(f'{topic} has type {type_name}: --field does not apply')
-        return VectorReader(VECTOR_TYPES[normalised], args.from_repr), has_header
+        return VectorReader(topic, VECTOR_TYPES[normalised], args.from_repr), has_header
     if args.from_repr is not None:
         raise EchoError(f'--from applies to Vector3 and Vector3Stamped topics; {topic} has '
                         f'type {type_name}')
@@ -502,7 +486,8 @@ def plan_reader(topic, type_name, args):
         raise EchoError(f'{topic} has type {type_name}, which has no orientation (no '
                         'geometry_msgs/msg/Quaternion field)')
     paths, label = select_paths(paths, args.field)
-    return QuaternionReader(paths, label), has_header
+    readers = [reader_for(normalised, path, rclpy_fields_of) for path in paths]
+    return QuaternionReader(topic, readers, label), has_header
 
 
 # -- Running ------------------------------------------------------------------------------------
@@ -540,7 +525,7 @@ class Echo:
                 late = now - self.next_due > self.min_interval
                 self.next_due = (now if late else self.next_due) + self.min_interval
         header = read_header(msg) if self.has_header else None
-        rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr, header)
+        rows = self.formatter.convert_items(self.reader(msg), self.reader.from_repr)
         if skip:
             return  # converted only to keep --continuous continuous through skipped messages
         text = (self.formatter.json(header, rows) if self.as_json

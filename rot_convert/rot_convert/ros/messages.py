@@ -11,24 +11,26 @@ An **extractor** ``extract(msg) -> (values, position, norm)`` reads one input me
   quaternion, as tf2 does); None otherwise.
 
 It raises :class:`MessageError` for what the core cannot see (a non-finite position, an Imu
-without orientation); what the core rejects (NaN, a zero quaternion) is the core's
-``ConversionError``.
+without orientation: the reader's REP 145 wording); what the core rejects (NaN, a zero
+quaternion) is the core's ``ConversionError``.
 
 A **writer** ``write(out, values, position)`` fills a (reused) output message; every number is
 cast to a plain ``float`` first, since a numpy scalar in a message field can abort the process in
 the generated C code. Headers are copied by the node (``out.header = msg.header``), exactly.
 
-Extractors are built from attribute paths (:func:`quaternion_input`, :func:`vector_input`), so a
-new input type is one line of :mod:`rot_convert.ros.topics`; :func:`found_quaternion_input` takes
-the path from the orientation finder that ``rot-convert echo`` uses
-(:mod:`rot_convert.orientations`).
+Extractors are built from the topic table's data (:mod:`rot_convert.orientations.topics`):
+:func:`quaternion_input` reads the orientation that the shared finder finds in the type, with
+the shared reader's getter (:mod:`rot_convert.orientations`, as ``rot-convert echo`` and
+``rot-convert bag`` do), :func:`vector_input` the Vector3 at a path.
 
 """
 
+import functools
 import math
 from operator import attrgetter
 
-from rot_convert.orientations import quaternion_paths, rclpy_fields_of
+from rot_convert.orientations.fields import quaternion_paths, rclpy_fields_of
+from rot_convert.orientations.reader import NO_ORIENTATION, reader_for, says_no_orientation
 
 #: A quaternion input whose norm is off 1 by more than this gets a warning (tf2 does the same).
 QUATERNION_NORM_TOLERANCE = 1e-3
@@ -57,21 +59,41 @@ def _position_getter(path):
     return position
 
 
-def quaternion_input(orientation, position=None, check=None):
+@functools.cache
+def input_reader(type_name):
     """
-    Return the extractor of a message with a geometry_msgs/Quaternion at path `orientation`.
+    Return the shared reader of the one plain orientation of a message type (see below).
 
-    `position` is the path of the message's Point or translation (None: no position); `check`
-    an optional ``check(msg)`` that raises :class:`MessageError` before anything is read.
+    A type with no orientation, several, or one inside a sequence is a ValueError.
+    """
+    paths = quaternion_paths(type_name, rclpy_fields_of)
+    if len(paths) != 1 or any(sequence for _, sequence in paths[0].steps):
+        raise ValueError(f'{type_name} has orientations at {[str(p) for p in paths]}, not one '
+                         'plain field')
+    return reader_for(type_name, paths[0], rclpy_fields_of)
+
+
+def quaternion_input(type_name, position=None):
+    """
+    Return the extractor of a message type with one geometry_msgs/Quaternion (not in a sequence).
+
+    `type_name` is ``package/msg/Type``; the orientation is the one the shared finder finds in
+    it, read by the shared reader's getter (:mod:`rot_convert.orientations`): e.g.
+    ``pose.pose.orientation`` for geometry_msgs/msg/PoseWithCovarianceStamped. A type with no
+    orientation, several, or one inside a sequence is a ValueError: it needs a rule of its own,
+    not a guess. Where the reader finds an ``orientation_covariance`` beside the field
+    (sensor_msgs/Imu), a message whose covariance says REP 145 "no orientation" is a
+    :class:`MessageError` with the reader's wording. `position` is the path of the message's
+    Point or translation (None: no position).
 
     """
-    get_q = attrgetter(orientation)
+    reader = input_reader(type_name)
+    get_q = reader.quaternion
+    covariance = reader.covariance
     get_position = _position_getter(position)
     tolerance = QUATERNION_NORM_TOLERANCE
 
-    def extract(msg):
-        if check is not None:
-            check(msg)
+    def read(msg):
         q = get_q(msg)
         values = (q.x, q.y, q.z, q.w)
         norm = _hypot(*values)
@@ -79,28 +101,18 @@ def quaternion_input(orientation, position=None, check=None):
         off = norm if abs(norm - 1.0) > tolerance and _isfinite(norm) and norm else None
         return values, None, off
 
+    def read_checked(msg):
+        if says_no_orientation(covariance(msg)):
+            raise MessageError(NO_ORIENTATION)
+        return read(msg)
+
+    extract = read if covariance is None else read_checked
+
     def extract_posed(msg):
         values, _, off = extract(msg)
         return values, get_position(msg), off
 
     return extract if get_position is None else extract_posed
-
-
-def found_quaternion_input(type_name, position=None, check=None):
-    """
-    Return :func:`quaternion_input` at the one orientation the shared finder finds in a type.
-
-    `type_name` is ``package/msg/Type``; the path comes from
-    :func:`rot_convert.orientations.quaternion_paths` (e.g. ``pose.pose.orientation`` for
-    geometry_msgs/msg/PoseWithCovarianceStamped). A type with no orientation, several, or one
-    inside a sequence is a ValueError: it needs a rule of its own, not a guess.
-
-    """
-    paths = quaternion_paths(type_name, rclpy_fields_of)
-    if len(paths) != 1 or any(sequence for _, sequence in paths[0].steps):
-        raise ValueError(f'{type_name} has orientations at {[str(p) for p in paths]}, not one '
-                         'plain field')
-    return quaternion_input(str(paths[0]), position=position, check=check)
 
 
 def vector_input(path):
@@ -112,18 +124,6 @@ def vector_input(path):
         return (v.x, v.y, v.z), None, None
 
     return extract
-
-
-def check_imu_orientation(msg):
-    """
-    Raise MessageError if an Imu says it gives no orientation.
-
-    REP 145: orientation_covariance[0] == -1 means the IMU provides no orientation; its
-    orientation fields are then not a rotation (often all zero), which is an error here.
-
-    """
-    if msg.orientation_covariance[0] == -1.0:
-        raise MessageError('orientation not provided (orientation_covariance[0] == -1, REP 145)')
 
 
 def write_quaternion(out, q, position):

@@ -236,7 +236,7 @@ class Converter:
                 norm_warn.warning('%s: quaternion norm %.6g is not 1 (tolerance %g); normalised',
                                   topic, norm, QUATERNION_NORM_TOLERANCE)
             header = msg.header
-            loop = plan.streams[name].follow(header) if plan.continuous else plan.loop
+            loop = plan.streams[name].follow(msg) if plan.continuous else plan.loop
             for from_q, write, out, publisher, output in loop:  # OutputRow fields
                 try:
                     write(out, from_q(q), position)

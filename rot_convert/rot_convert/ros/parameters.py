@@ -93,9 +93,10 @@ PARAMETERS = (
         'continuous', ParameterType.PARAMETER_BOOL, False, False,
         'Make ~/out/quaternion, ~/out/euler and ~/out/rotation_vector of each input topic '
         'continuous with the previous output of the same input topic (no sign flips, no jumps '
-        'at 180 degrees or at gimbal lock; values may leave their principal ranges). Restarts '
-        'per input topic when the frame_id changes or the stamp goes backwards, and on any '
-        'change of euler_convention, input_degrees, output_degrees or continuous.',
+        'at 180 degrees or at gimbal lock; values may leave their principal ranges). Per input '
+        'topic and frame (frame_id, child_frame_id): a new frame starts afresh, a frame '
+        'restarts when its stamp goes backwards, and all restart on any change of '
+        'euler_convention, input_degrees, output_degrees or continuous.',
         'true or false'),
     Parameter(
         'inputs', ParameterType.PARAMETER_STRING_ARRAY, list(INPUT_NAMES), True,

@@ -5,10 +5,12 @@ A plan is immutable and replaced as a whole when a parameter changes; a message 
 it once, so every message is converted with one consistent parameter set. All callables close
 over the settings, so nothing is parsed per message.
 
-With ``continuous`` set, each input topic has its own :class:`Stream`: its own output rows, in
-which the quaternion, Euler and rotation-vector conversions go through one
-:class:`rot_convert.ContinuityState` each. A new plan (any change of ``euler_convention``,
-``input_degrees``, ``output_degrees`` or ``continuous``) starts every stream afresh.
+With ``continuous`` set, each input topic has its own :class:`Stream`: a series state
+(:mod:`rot_convert.orientations.series`, as echo and the bag tool have) that gives each series
+of the topic (frame_id, child_frame_id) its own output rows, in which the quaternion, Euler and
+rotation-vector conversions go through one :class:`rot_convert.ContinuityState` each. A new
+plan (any change of ``euler_convention``, ``input_degrees``, ``output_degrees`` or
+``continuous``) starts every stream afresh.
 ``~/out/rodrigues`` is unique for a rotation, and ``~/out/pose`` keeps the canonical orientation
 (w >= 0): a pose is compared, displayed and composed by its consumers, for which q and -q are the
 same pose.
@@ -22,6 +24,11 @@ from typing import NamedTuple
 from rot_convert import ContinuityState, ConversionError, to_quaternion
 from rot_convert.core import representations
 from rot_convert.core.conversion import from_canonical_quaternion
+from rot_convert.orientations import topics as data
+from rot_convert.orientations.reader import NS
+from rot_convert.orientations.series import MAX_SERIES, SeriesState
+from rot_convert.orientations.topics import CONTINUOUS_OUTPUTS
+from rot_convert.ros.messages import input_reader
 from rot_convert.ros.topics import INPUT, OUTPUT
 
 
@@ -79,10 +86,6 @@ def from_q(representation, convention, degrees):
     return lambda q: from_canonical_quaternion(q, representation)
 
 
-#: Output names that ``continuous`` makes continuous.
-CONTINUOUS_OUTPUTS = ('quaternion', 'euler', 'rotation_vector')
-
-
 def continued(convert, state):
     """
     Return ``q -> values``: ``convert(q)`` made continuous by `state`, as a list of floats.
@@ -104,19 +107,12 @@ def continued(convert, state):
     return convert_continued
 
 
-class Stream:
-    """
-    The continuous outputs of one input topic: their states and its own output rows.
+class _Rows:
+    """The output rows of one series of an input topic, with their continuity states."""
 
-    The states restart when a message's ``header.frame_id`` differs from the previous
-    converted message's, or its stamp is earlier (a bag restarted, a sensor re-initialised).
-
-    """
-
-    __slots__ = ('states', 'loop', '_frame_id', '_stamp')
+    __slots__ = ('states', 'loop')
 
     def __init__(self, rows, settings):
-        """Build the states and plain-tuple rows of `rows` (OutputRow) under `settings`."""
         conv, deg = settings.euler_convention, settings.output_degrees
         self.states = {}
         loop = []
@@ -132,25 +128,43 @@ class Stream:
                 row = row._replace(from_q=continued(row.from_q, state))
             loop.append(tuple(row))
         self.loop = tuple(loop)
-        self._frame_id = None
-        self._stamp = None
 
-    def follow(self, header):
-        """Start the states afresh if `header` begins a new stream; return the output rows."""
+    def reset(self):
+        for state in self.states.values():
+            state.reset()
+
+
+class Stream:
+    """
+    The continuous outputs of one input topic: a series state of output rows.
+
+    A series is (input, frame_id, child_frame_id, field) (:mod:`rot_convert.orientations.series`,
+    as in echo and the bag tool): each frame of the topic (each frame pair of a transform or
+    odometry input) has its own states, which restart when its stamp goes backwards (a bag
+    restarted, a sensor re-initialised).
+
+    """
+
+    __slots__ = ('name', 'field', 'child', 'series')
+
+    def __init__(self, name, rows, settings, field='', child=None):
+        """Keep the rows (OutputRow) of input `name`; ``child`` reads a child_frame_id."""
+        self.name = name
+        self.field = field
+        self.child = child
+        self.series = SeriesState(lambda key: _Rows(rows, settings), limit=MAX_SERIES)
+
+    def follow(self, msg):
+        """Return the output rows of `msg`'s series, started afresh if its stamp went back."""
+        header = msg.header
         stamp = header.stamp
-        key = (stamp.sec, stamp.nanosec)
-        frame_id = header.frame_id
-        if frame_id != self._frame_id or key < self._stamp:
-            if self._frame_id is not None:
-                self.reset()
-            self._frame_id = frame_id
-        self._stamp = key
-        return self.loop
+        child = self.child
+        key = (self.name, header.frame_id, None if child is None else child(msg), self.field)
+        return self.series.follow(key, stamp.sec * NS + stamp.nanosec).loop
 
     def reset(self):
         """Forget every previous output: the next message gives canonical values."""
-        for state in self.states.values():
-            state.reset()
+        self.series.reset()
 
 
 @dataclass(frozen=True, slots=True)
@@ -187,6 +201,16 @@ class Plan:
             OutputRow(from_q(OUTPUT[o.name].representation, conv, deg_out), o.write, o.message,
                       o.publisher, o)
             for o in outputs)
-        streams = {name: Stream(rows, settings) for name in inputs} if settings.continuous else {}
+        streams = {name: _stream(name, rows, settings)
+                   for name in inputs} if settings.continuous else {}
         return cls(settings, MappingProxyType(inputs), rows, tuple(map(tuple, rows)),
                    settings.continuous, MappingProxyType(streams))
+
+
+def _stream(name, rows, settings):
+    """Return the :class:`Stream` of input `name`, keyed by its field and child_frame_id."""
+    topic = INPUT[name]
+    if topic.representation != 'quaternion':
+        return Stream(name, rows, settings, field=data.INPUT[name].vector)
+    reader = input_reader(topic.type_name)
+    return Stream(name, rows, settings, field=reader.label, child=reader.child)

@@ -3,32 +3,25 @@ The converter node's topic table: one record per topic, the one source of names 
 
 Every topic is private: ``~/in/<name>`` and ``~/out/<name>``, i.e.
 ``/<namespace>/<node name>/in/<name>``. Settings (``inputs``/``outputs``), the node, the launch
-file (one remap argument per topic), the demo, the docs tables and the tests read this table; a
-new input is one more :class:`Topic` in :data:`INPUTS` (with an extractor from
-:mod:`rot_convert.ros.messages`).
+file (one remap argument per topic), the demo, the docs tables and the tests read this table.
+Its data (names, type names, representations, contents) is
+:mod:`rot_convert.orientations.topics`, which imports no rclpy (the bag tool's ``--write`` reads
+it); this module adds what is bound to rclpy: the message class and the adapter of
+:mod:`rot_convert.ros.messages`. A new input is one more record there.
 
 """
 
 from dataclasses import dataclass
 
-from geometry_msgs.msg import (
-    PoseStamped,
-    PoseWithCovarianceStamped,
-    QuaternionStamped,
-    TransformStamped,
-    Vector3Stamped,
-)
-from nav_msgs.msg import Odometry
+from rot_convert.orientations import topics as data
+from rot_convert.orientations.fields import message_class
 from rot_convert.ros.messages import (
-    check_imu_orientation,
-    found_quaternion_input,
     quaternion_input,
     vector_input,
     write_pose,
     write_quaternion,
     write_vector,
 )
-from sensor_msgs.msg import Imu
 
 
 @dataclass(frozen=True, slots=True)
@@ -82,56 +75,30 @@ class Topic:
         return f'{module}/msg/{self.msg_type.__name__}'
 
 
-def _in(name, msg_type, representation, extract, carries_position, content):
-    return Topic(name, 'in', msg_type, representation, extract, carries_position, content)
+#: The writer of each output message type.
+_WRITERS = {'geometry_msgs/msg/QuaternionStamped': write_quaternion,
+            'geometry_msgs/msg/Vector3Stamped': write_vector,
+            'geometry_msgs/msg/PoseStamped': write_pose}
 
 
-def _out(name, msg_type, representation, write, carries_position, content):
-    return Topic(name, 'out', msg_type, representation, write, carries_position, content)
+def _adapter(topic):
+    if topic.direction == 'out':
+        return _WRITERS[topic.type_name]
+    if topic.vector is not None:
+        return vector_input(topic.vector)
+    return quaternion_input(topic.type_name, position=topic.position)
+
+
+def _topic(topic):
+    return Topic(topic.name, topic.direction, message_class(topic.type_name),
+                 topic.representation, _adapter(topic), topic.carries_position, topic.content)
 
 
 #: Input topics, in the order of the docs table (and of the ``inputs`` default).
-INPUTS = (
-    _in('pose', PoseStamped, 'quaternion',
-        quaternion_input('pose.orientation', position='pose.position'), True,
-        '`pose.orientation` (position kept for `~/out/pose`)'),
-    _in('quaternion', QuaternionStamped, 'quaternion', quaternion_input('quaternion'), False,
-        '`quaternion`'),
-    _in('euler', Vector3Stamped, 'euler', vector_input('vector'), False,
-        '`x, y, z` = the three angles of `euler_convention`, in its order'),
-    _in('rodrigues', Vector3Stamped, 'rodrigues', vector_input('vector'), False,
-        'Gibbs vector, axis * tan(angle / 2)'),
-    _in('rotation_vector', Vector3Stamped, 'rotation_vector', vector_input('vector'), False,
-        'axis * angle'),
-    _in('imu', Imu, 'quaternion', quaternion_input('orientation', check=check_imu_orientation),
-        False, '`orientation`'),
-    _in('odom', Odometry, 'quaternion',
-        quaternion_input('pose.pose.orientation', position='pose.pose.position'), True,
-        '`pose.pose.orientation` (position kept)'),
-    _in('transform', TransformStamped, 'quaternion',
-        quaternion_input('transform.rotation', position='transform.translation'), True,
-        '`transform.rotation` (translation kept)'),
-    _in('pose_cov', PoseWithCovarianceStamped, 'quaternion',
-        found_quaternion_input('geometry_msgs/msg/PoseWithCovarianceStamped',
-                               position='pose.pose.position'), True,
-        '`pose.pose.orientation` (position kept; the covariance is ignored)'),
-)
+INPUTS = tuple(map(_topic, data.INPUTS))
 
 #: Output topics, in the order of the docs table (and of the ``outputs`` default).
-OUTPUTS = (
-    _out('quaternion', QuaternionStamped, 'quaternion', write_quaternion, False,
-         'canonical unit quaternion (w >= 0); with `continuous`: the sign nearest the previous '
-         'output'),
-    _out('euler', Vector3Stamped, 'euler', write_vector, False,
-         'the three angles of `euler_convention`, in its order; with `continuous`: nearest the '
-         'previous output, may leave the principal ranges'),
-    _out('rodrigues', Vector3Stamped, 'rodrigues', write_vector, False, 'Gibbs vector'),
-    _out('rotation_vector', Vector3Stamped, 'rotation_vector', write_vector, False,
-         'axis * angle; with `continuous`: the angle goes on past 180 degrees'),
-    _out('pose', PoseStamped, 'quaternion', write_pose, True,
-         "position of a pose-like input (pose, pose_cov, odom, transform's translation; zero "
-         'for angle inputs), canonical orientation (also with `continuous`)'),
-)
+OUTPUTS = tuple(map(_topic, data.OUTPUTS))
 
 #: Every topic, inputs first.
 TOPICS = INPUTS + OUTPUTS

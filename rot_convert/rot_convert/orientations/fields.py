@@ -1,5 +1,5 @@
 """
-Where the orientations are in a ROS message type: one finder for echo, bag tool and node.
+The finder: where the orientations are in a ROS message type, for the node, echo and the bag tool.
 
 A message type is walked through its field definitions, recursively and through arrays, and
 every field of type ``geometry_msgs/msg/Quaternion`` is an orientation. The walk needs only a
@@ -7,16 +7,14 @@ function ``fields_of(type_name)`` that lists a type's fields, so the same finder
 generated classes (:func:`rclpy_fields_of`) and rosbags' typestore (which the bag tool adapts).
 
 Type names are normalised to ``package/msg/Type`` (rclpy spells ``std_msgs/Header``, rosbags
-``std_msgs/msg/Header``). Messages themselves are read by attribute, which rclpy messages and
-rosbags' dataclasses share. Quaternions come out in the core's order (x, y, z, w), as plain
-floats.
+``std_msgs/msg/Header``). Messages themselves are read by :mod:`rot_convert.orientations.reader`,
+by attribute, which rclpy messages and rosbags' dataclasses share.
 
 This module imports no rclpy; :func:`rclpy_fields_of` imports message packages on demand.
 """
 
 from dataclasses import dataclass
 import importlib
-import math
 import re
 
 #: The type whose fields are orientations.
@@ -104,48 +102,6 @@ def quaternion_paths(type_name, fields_of):
 
     walk(normalise_type(type_name), [])
     return tuple(found)
-
-
-def read_quaternions(msg, path):
-    """
-    Return ``[(label, (x, y, z, w)), ...]`` for one path in one message, one item per element.
-
-    ``label`` is the path with sequence indices filled in (``poses[2].orientation``). A sequence
-    that is empty in this message gives no items. Values are plain floats, unchecked: see
-    :func:`orientation_problem`.
-    """
-    items = [('', msg)]
-    for name, sequence in path.steps:
-        if sequence:
-            items = [(f'{label}.{name}[{i}]' if label else f'{name}[{i}]', element)
-                     for label, obj in items
-                     for i, element in enumerate(getattr(obj, name))]
-        else:
-            items = [(f'{label}.{name}' if label else name, getattr(obj, name))
-                     for label, obj in items]
-    return [(label, (float(q.x), float(q.y), float(q.z), float(q.w))) for label, q in items]
-
-
-def orientation_problem(msg, path, quaternion):
-    """
-    Return why ``quaternion`` (read at ``path`` in ``msg``) is no orientation, or None.
-
-    Reasons: a non-finite component; a zero quaternion; a sensor_msgs/Imu-style
-    ``orientation_covariance[0] == -1`` next to the field, which REP 145 defines as "this message
-    carries no orientation".
-    """
-    if not all(math.isfinite(v) for v in quaternion):
-        return 'non-finite quaternion component'
-    if not any(quaternion):
-        return 'zero quaternion'
-    if path.steps and not any(sequence for _, sequence in path.steps):
-        parent = msg
-        for name, _ in path.steps[:-1]:
-            parent = getattr(parent, name)
-        covariance = getattr(parent, path.steps[-1][0] + '_covariance', None)
-        if covariance is not None and len(covariance) and covariance[0] == -1:
-            return 'no orientation (orientation_covariance[0] = -1, REP 145)'
-    return None
 
 
 def _element_type(field_type):
