@@ -50,9 +50,11 @@ def worker(tree, count, repeats):
     import rclpy
     from rclpy.parameter import Parameter
 
+    import rot_convert
     from rot_convert.ros.node import ConverterNode
 
-    assert ConverterNode.__module__ == 'rot_convert.ros.node'
+    source = pathlib.Path(rot_convert.__file__).resolve()
+    assert source.is_relative_to(pathlib.Path(tree).resolve()), (source, tree)  # that tree's
     rclpy.init()
     result = {}
     try:

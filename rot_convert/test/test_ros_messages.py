@@ -24,8 +24,8 @@ from rot_convert.orientations.reader import reader_for
 from rot_convert.ros.messages import (
     fill_quaternion,
     MessageError,
-    QUATERNION_NORM_TOLERANCE,
     quaternion_input,
+    QUATERNION_NORM_TOLERANCE,
     write_pose,
     write_quaternion,
     write_vector,

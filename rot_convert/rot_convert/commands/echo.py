@@ -249,8 +249,10 @@ class VectorReader:
         xyz = (float(v.x), float(v.y), float(v.z))
         problem = None if all(math.isfinite(c) for c in xyz) else 'non-finite vector component'
         header = getattr(msg, 'header', None) if self.field else None
-        frame_id, stamp = ('', None) if header is None else (str(header.frame_id),
-                                                            stamp_ns(header))
+        if header is None:
+            frame_id, stamp = '', None
+        else:
+            frame_id, stamp = str(header.frame_id), stamp_ns(header)
         return [(self.field, xyz, problem,
                  (series_key(self.topic, frame_id, None, self.field), stamp))]
 
