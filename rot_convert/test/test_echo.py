@@ -342,7 +342,7 @@ YAW_STEP = 25.0     # degrees per message: every run of one frame_id crosses +-1
 FRAME_EVERY = 20    # messages per frame_id before the publisher switches to the other one
 
 
-def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
+def test_continuous_yaw_past_180_one_series_per_frame(start_process):
     start_publisher(start_process, [
         {'topic': '/spin/pose', 'type': 'geometry_msgs/msg/PoseStamped', 'index': 0,
          'quaternions': [[0.0, 0.0, 0.0, 1.0]], 'spin': [10.0, 20.0, YAW_STEP],
@@ -356,7 +356,8 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
     code, lines, _ = finish(child)
     assert code == 0 and len(lines) == 3 * FRAME_EVERY, child.output()
     previous = None
-    resets = crossings = 0
+    last = {}  # frame_id -> (message number, values) of that series' previous line
+    fresh = returns = crossings = 0
     for line in lines:
         record = json.loads(line)
         assert record['continuous'] is True
@@ -367,19 +368,28 @@ def test_continuous_yaw_past_180_and_reset_on_frame_change(start_process):
         np.testing.assert_allclose(
             oracles.matrix_of('euler', values, 'sxyz', degrees=True), oracle.as_matrix(),
             atol=1e-12)
-        if previous is None or record['frame_id'] != previous[0]:
-            resets += previous is not None
-            # Fresh state: the principal values.
+        frame_id = record['frame_id']
+        if frame_id not in last:
+            fresh += 1
+            # A new series (a frame not seen before): the principal values.
             np.testing.assert_allclose(
                 values, oracles.values_of('euler', oracle, 'sxyz', degrees=True), atol=1e-9)
+        elif previous[0] != frame_id:
+            # The frame's series again, after the other frame's run: it continues from its own
+            # previous output, to the nearest turn (500 degrees later: 140 degrees further).
+            j, before = last[frame_id]
+            returns += 1
+            step = (YAW_STEP * (i - j) + 180.0) % 360.0 - 180.0
+            np.testing.assert_allclose(values - before, [0.0, 0.0, step], atol=1e-9)
         else:
-            _, j, before = previous
+            j, before = last[frame_id]
             assert 0 < i - j < 180 / YAW_STEP, (i, j)  # nothing lost that makes it ambiguous
             np.testing.assert_allclose(values - before, [0.0, 0.0, YAW_STEP * (i - j)],
                                        atol=1e-9)
             crossings += abs(values[2]) > 180.0 >= abs(before[2])
-        previous = (record['frame_id'], i, values)
-    assert resets >= 2 and crossings >= 1, (resets, crossings)
+        previous = (frame_id, i, values)
+        last[frame_id] = (i, values)
+    assert fresh == 2 and returns >= 1 and crossings >= 1, (fresh, returns, crossings)
 
     code, lines, _ = finish(rated)
     assert code == 0 and len(lines) == 12, rated.output()
