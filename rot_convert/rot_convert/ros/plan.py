@@ -25,7 +25,7 @@ from rot_convert import ContinuityState, ConversionError, to_quaternion
 from rot_convert.core import representations
 from rot_convert.core.conversion import from_canonical_quaternion
 from rot_convert.orientations import topics as data
-from rot_convert.orientations.reader import NS
+from rot_convert.orientations.reader import stamp_ns
 from rot_convert.orientations.series import MAX_SERIES, SeriesState
 from rot_convert.orientations.topics import CONTINUOUS_OUTPUTS
 from rot_convert.ros.messages import input_reader
@@ -157,10 +157,9 @@ class Stream:
     def follow(self, msg):
         """Return the output rows of `msg`'s series, started afresh if its stamp went back."""
         header = msg.header
-        stamp = header.stamp
         child = self.child
         key = (self.name, header.frame_id, None if child is None else child(msg), self.field)
-        return self.series.follow(key, stamp.sec * NS + stamp.nanosec).loop
+        return self.series.follow(key, stamp_ns(header)).loop
 
     def reset(self):
         """Forget every previous output: the next message gives canonical values."""
