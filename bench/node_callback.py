@@ -82,6 +82,20 @@ def worker(tree, count, repeats):
     print(json.dumps(result))
 
 
+def _table(kind, values, args):
+    """Print one table: us per message per case and tree, and each tree's ratio to the first."""
+    first = args.trees[0]
+    print(f'node callback, us per message ({kind} of {args.rounds} rounds, each the best of '
+          f'{args.repeats} x {args.messages} messages)')
+    print(f'{"case":<22}' + ''.join(f'{pathlib.Path(t).name:>16}' for t in args.trees) +
+          ''.join(f'{"ratio " + pathlib.Path(t).name:>22}' for t in args.trees[1:]))
+    for case in values[first]:
+        line = f'{case:<22}' + ''.join(f'{values[t][case]:>16.2f}' for t in args.trees)
+        line += ''.join(f'{values[t][case] / values[first][case]:>22.3f}'
+                        for t in args.trees[1:])
+        print(line)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trees', nargs='+', default=[str(pathlib.Path(__file__).parents[1])],
@@ -108,21 +122,13 @@ def main():
             runs[tree].append(json.loads(done.stdout.strip().splitlines()[-1]))
         print(f'round {number + 1}/{args.rounds} done', file=sys.stderr)
     cases = list(runs[args.trees[0]][0])
-    medians = {tree: {case: statistics.median(r[case] for r in rounds) for case in cases}
-               for tree, rounds in runs.items()}
-    first = args.trees[0]
-    print(f'node callback, us per message (median of {args.rounds} rounds, each the best of '
-          f'{args.repeats} x {args.messages} messages)')
-    print(f'{"case":<22}' + ''.join(f'{pathlib.Path(t).name:>16}' for t in args.trees) +
-          ''.join(f'{"ratio " + pathlib.Path(t).name:>22}' for t in args.trees[1:]))
-    for case in cases:
-        line = f'{case:<22}' + ''.join(f'{medians[t][case]:>16.2f}' for t in args.trees)
-        line += ''.join(f'{medians[t][case] / medians[first][case]:>22.3f}'
-                        for t in args.trees[1:])
-        print(line)
+    summary = {}
+    for kind, reduce in (('median', statistics.median), ('min', min)):
+        summary[kind] = {tree: {case: reduce(r[case] for r in rounds) for case in cases}
+                         for tree, rounds in runs.items()}
+        _table(kind, summary[kind], args)
     if args.json:
-        pathlib.Path(args.json).write_text(json.dumps({'runs': runs, 'medians': medians},
-                                                      indent=1))
+        pathlib.Path(args.json).write_text(json.dumps({'runs': runs, **summary}, indent=1))
     return 0
 
 
