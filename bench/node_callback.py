@@ -127,6 +127,17 @@ def main():
         summary[kind] = {tree: {case: reduce(r[case] for r in rounds) for case in cases}
                          for tree, rounds in runs.items()}
         _table(kind, summary[kind], args)
+    # Each round's trees ran one after the other: the ratio within a round is the least
+    # exposed to the load of a shared machine, which changes from minute to minute.
+    first = args.trees[0]
+    summary['paired'] = {tree: {case: statistics.median(
+        r[case] / f[case] for r, f in zip(runs[tree], runs[first], strict=True))
+        for case in cases} for tree in args.trees[1:]}
+    print(f'ratio to {pathlib.Path(first).name}, median over the rounds of the ratio within '
+          'each round')
+    for case in cases:
+        print(f'{case:<22}' + ''.join(f'{summary["paired"][t][case]:>16.3f}'
+                                      for t in args.trees[1:]))
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps({'runs': runs, **summary}, indent=1))
     return 0

@@ -56,44 +56,45 @@ class SeriesState:
     of rows per series in one call, uses :meth:`state` and :meth:`went_back` for the same rule.
     """
 
-    __slots__ = ('_make', '_states', '_last', 'limit')
+    __slots__ = ('_make', '_series', 'limit')
 
     def __init__(self, make, limit=MAX_SERIES):
         self._make = make
-        self._states = {}
-        self._last = {}
+        self._series = {}  # key -> [state, last stamp or None]
         self.limit = limit
 
     def __len__(self):
-        return len(self._states)
+        return len(self._series)
+
+    def _entry(self, key):
+        entry = self._series.get(key)
+        if entry is None:
+            if self.limit is not None and len(self._series) >= self.limit:
+                del self._series[next(iter(self._series))]  # the oldest series
+            entry = self._series[key] = [self._make(key), None]
+        return entry
 
     def state(self, key):
         """Return the state of series ``key`` (a new one for a series not seen yet)."""
-        state = self._states.get(key)
-        if state is None:
-            if self.limit is not None and len(self._states) >= self.limit:
-                oldest = next(iter(self._states))
-                del self._states[oldest]
-                self._last.pop(oldest, None)
-            state = self._states[key] = self._make(key)
-        return state
+        return self._entry(key)[0]
 
     def went_back(self, key, stamp_ns):
         """Note ``stamp_ns`` (None: no stamp) of series ``key``; return whether it went back."""
         if stamp_ns is None:
             return False
-        last = self._last.get(key)
-        self._last[key] = stamp_ns
+        entry = self._entry(key)
+        last, entry[1] = entry[1], stamp_ns
         return last is not None and stamp_ns < last
 
     def follow(self, key, stamp_ns):
         """Return the state of series ``key`` for an orientation stamped ``stamp_ns``."""
-        state = self.state(key)
-        if self.went_back(key, stamp_ns):
-            state.reset()
-        return state
+        entry = self._series.get(key) or self._entry(key)  # the node's per-message path
+        if stamp_ns is not None:
+            last, entry[1] = entry[1], stamp_ns
+            if last is not None and stamp_ns < last:
+                entry[0].reset()
+        return entry[0]
 
     def reset(self):
         """Forget every series."""
-        self._states.clear()
-        self._last.clear()
+        self._series.clear()
