@@ -1,15 +1,17 @@
 """
 The converter node's in-process cost per message: its subscription callback, called directly.
 
-A ConverterNode (real rclpy, real DDS publishers with no subscriber) is made in a child process,
-and its callback of one input is called on prepared messages: the time per call is what the
-node spends on a message in Python (read, convert, write every output, publish), without the
-executor and the transport in front of it. Several source trees are compared side by side in
-one run, alternately, each in its own process (``--trees A B``: e.g. main and a branch), so a
-change of the message layer is measured against what it replaces on the same machine at the
-same time.
+Several source trees are compared side by side in one process (``--trees A B``: e.g. the commit
+before a change and after it). Each tree's ``rot_convert`` is imported in turn, under its own
+copy of the package's modules (swapped into ``sys.modules`` while that tree runs), and makes one
+ConverterNode per case (real rclpy, real DDS publishers with no subscriber). The trees' callbacks
+are then called on the same prepared messages, batch by batch, alternately: the calling
+thread's CPU time per call (``time.thread_time_ns``: time spent waiting for a core on a shared
+machine does not count) is what the node spends on a message in Python (read, convert, write
+every output, publish), without the executor and the transport in front of it. ``--rounds``
+repeats the whole in fresh processes; the ratios are per process, then their median.
 
-    python bench/node_callback.py --trees /work/main /work/wt/branch --rounds 7
+    python bench/node_callback.py --trees /tmp/before /work/wt/branch --rounds 5
 """
 
 import argparse
@@ -26,13 +28,15 @@ import time
 CASES = (('pose', False), ('quaternion', False), ('imu', False), ('pose', True))
 
 
-def _messages(name, count):
-    """Return `count` messages of input `name`, rotations about a tilted axis, stamps rising."""
-    from rot_convert.ros.topics import INPUT
+def _case_name(name, continuous):
+    return f'{name}{" continuous" if continuous else ""}'
 
+
+def _messages(msg_type, name, count):
+    """Return `count` messages of input `name`, rotations about a tilted axis, stamps rising."""
     messages = []
     for i in range(count):
-        msg = INPUT[name].msg_type()
+        msg = msg_type()
         half = 0.0137 * i  # past 180 degrees and around: continuity has work to do
         s = math.sin(half) / math.sqrt(3.0)
         q = {'pose': lambda m: m.pose.orientation, 'quaternion': lambda m: m.quaternion,
@@ -44,49 +48,72 @@ def _messages(name, count):
     return messages
 
 
-def worker(tree, count, repeats):
-    """Measure every case in this process with the source tree `tree`; print JSON."""
+def _own_modules():
+    return {name: module for name, module in sys.modules.items()
+            if name == 'rot_convert' or name.startswith('rot_convert.')}
+
+
+def _load(tree, count):
+    """Import `tree`'s rot_convert; return (its modules, {case: (node, callback, messages)})."""
+    for name in _own_modules():
+        del sys.modules[name]
     sys.path.insert(0, str(pathlib.Path(tree) / 'rot_convert'))
-    import rclpy
-    from rclpy.parameter import Parameter
+    try:
+        from rclpy.parameter import Parameter
 
-    import rot_convert
-    from rot_convert.ros.node import ConverterNode
-
+        import rot_convert
+        from rot_convert.ros.node import ConverterNode
+        from rot_convert.ros.topics import INPUT
+    finally:
+        sys.path.pop(0)
     source = pathlib.Path(rot_convert.__file__).resolve()
     assert source.is_relative_to(pathlib.Path(tree).resolve()), (source, tree)  # that tree's
+    cases = {}
+    for name, continuous in CASES:
+        node = ConverterNode(parameter_overrides=[
+            Parameter('continuous', value=continuous), Parameter('inputs', value=[name])])
+        callback = node.make_callback(name)
+        messages = _messages(INPUT[name].msg_type, name, count)
+        for msg in messages[:200]:  # warm up: every module the path needs is imported now
+            callback(msg)
+        node._plan = type(node._plan).build(node._plan.settings, node._outputs)  # fresh states
+        cases[_case_name(name, continuous)] = (node, callback, messages)
+    return _own_modules(), cases
+
+
+def worker(trees, count, repeats):
+    """Measure every case of every tree in this process, interleaved; print JSON."""
+    import rclpy
+
     rclpy.init()
-    result = {}
     try:
-        for name, continuous in CASES:
-            node = ConverterNode(parameter_overrides=[
-                Parameter('continuous', value=continuous),
-                Parameter('inputs', value=[name])])
-            callback = node.make_callback(name)
-            messages = _messages(name, count)
-            for msg in messages[:200]:  # warm up (first conversions, allocations)
-                callback(msg)
-            node._plan = type(node._plan).build(node._plan.settings, node._outputs)  # fresh
-            best = math.inf
-            for _ in range(repeats):
-                start = time.perf_counter_ns()
-                for msg in messages:
-                    callback(msg)
-                best = min(best, (time.perf_counter_ns() - start) / count)
-            stats = node._input_stats[name]
-            assert stats.rejected == 0, stats.last_rejection
-            result[f'{name}{" continuous" if continuous else ""}'] = best / 1000.0  # us
-            node.destroy_node()
+        loaded = [_load(tree, count) for tree in trees]
+        best = {tree: dict.fromkeys(loaded[0][1], math.inf) for tree in trees}
+        for repeat in range(repeats):
+            order = list(zip(trees, loaded, strict=True))
+            for tree, (modules, cases) in order if repeat % 2 == 0 else order[::-1]:
+                sys.modules.update(modules)  # the tree's own modules while its code runs
+                for case, (_, callback, messages) in cases.items():
+                    start = time.thread_time_ns()
+                    for msg in messages:
+                        callback(msg)
+                    per_message = (time.thread_time_ns() - start) / len(messages) / 1000.0
+                    best[tree][case] = min(best[tree][case], per_message)
+        for _, cases in loaded:
+            for case, (node, _, _) in cases.items():
+                stats = next(iter(node._input_stats.values()))
+                assert stats.rejected == 0, (case, stats.last_rejection)
+                node.destroy_node()
     finally:
         rclpy.try_shutdown()
-    print(json.dumps(result))
+    print(json.dumps(best))
 
 
 def _table(kind, values, args):
     """Print one table: us per message per case and tree, and each tree's ratio to the first."""
     first = args.trees[0]
-    print(f'node callback, us per message ({kind} of {args.rounds} rounds, each the best of '
-          f'{args.repeats} x {args.messages} messages)')
+    print(f'node callback, us of CPU per message ({kind} over {args.rounds} processes, each '
+          f'the best of {args.repeats} x {args.messages} messages per tree)')
     print(f'{"case":<22}' + ''.join(f'{pathlib.Path(t).name:>16}' for t in args.trees) +
           ''.join(f'{"ratio " + pathlib.Path(t).name:>22}' for t in args.trees[1:]))
     for case in values[first]:
@@ -100,43 +127,40 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trees', nargs='+', default=[str(pathlib.Path(__file__).parents[1])],
                         help='source trees (repository roots) to compare')
-    parser.add_argument('--rounds', type=int, default=5)
-    parser.add_argument('--messages', type=int, default=2000)
-    parser.add_argument('--repeats', type=int, default=5)
+    parser.add_argument('--rounds', type=int, default=5, help='processes, one after another')
+    parser.add_argument('--messages', type=int, default=1000)
+    parser.add_argument('--repeats', type=int, default=10)
     parser.add_argument('--json', metavar='FILE', default=None)
-    parser.add_argument('--worker', metavar='TREE', default=None, help=argparse.SUPPRESS)
+    parser.add_argument('--worker', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args()
-    if args.worker is not None:
-        worker(args.worker, args.messages, args.repeats)
+    if args.worker:
+        worker(args.trees, args.messages, args.repeats)
         return 0
-    runs = {tree: [] for tree in args.trees}
+    runs = []
     for number in range(args.rounds):
-        for tree in args.trees:  # alternately, so drift of the machine hits every tree alike
-            done = subprocess.run(
-                [sys.executable, __file__, '--worker', tree, '--messages', str(args.messages),
-                 '--repeats', str(args.repeats)],
-                capture_output=True, text=True, timeout=600, env=dict(os.environ))
-            if done.returncode != 0:
-                sys.stderr.write(done.stdout + done.stderr)
-                return 1
-            runs[tree].append(json.loads(done.stdout.strip().splitlines()[-1]))
+        done = subprocess.run(
+            [sys.executable, __file__, '--worker', '--trees', *args.trees, '--messages',
+             str(args.messages), '--repeats', str(args.repeats)],
+            capture_output=True, text=True, timeout=900, env=dict(os.environ))
+        if done.returncode != 0:
+            sys.stderr.write(done.stdout + done.stderr)
+            return 1
+        runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
         print(f'round {number + 1}/{args.rounds} done', file=sys.stderr)
-    cases = list(runs[args.trees[0]][0])
+    cases = list(runs[0][args.trees[0]])
     summary = {}
     for kind, reduce in (('median', statistics.median), ('min', min)):
-        summary[kind] = {tree: {case: reduce(r[case] for r in rounds) for case in cases}
-                         for tree, rounds in runs.items()}
+        summary[kind] = {tree: {case: reduce(r[tree][case] for r in runs) for case in cases}
+                         for tree in args.trees}
         _table(kind, summary[kind], args)
-    # Each round's trees ran one after the other: the ratio within a round is the least
-    # exposed to the load of a shared machine, which changes from minute to minute.
     first = args.trees[0]
-    summary['paired'] = {tree: {case: statistics.median(
-        r[case] / f[case] for r, f in zip(runs[tree], runs[first], strict=True))
-        for case in cases} for tree in args.trees[1:]}
-    print(f'ratio to {pathlib.Path(first).name}, median over the rounds of the ratio within '
-          'each round')
+    summary['ratios'] = {tree: {case: statistics.median(
+        r[tree][case] / r[first][case] for r in runs) for case in cases}
+        for tree in args.trees[1:]}
+    print(f'ratio to {pathlib.Path(first).name}: median over the processes of the ratio in '
+          'each')
     for case in cases:
-        print(f'{case:<22}' + ''.join(f'{summary["paired"][t][case]:>16.3f}'
+        print(f'{case:<22}' + ''.join(f'{summary["ratios"][t][case]:>16.3f}'
                                       for t in args.trees[1:]))
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps({'runs': runs, **summary}, indent=1))
