@@ -14,6 +14,7 @@ from geometry_msgs.msg import (
     PoseStamped,
     PoseWithCovarianceStamped,
     QuaternionStamped,
+    TransformStamped,
     Vector3Stamped,
 )
 import pytest
@@ -139,6 +140,40 @@ def test_a_frame_change_or_a_stamp_going_back_starts_afresh(ros, converter):
     assert yaw_after(400, sec=101 + i, frame='other') == pytest.approx(400.0, abs=1e-9)  # same
     assert yaw_after(400, sec=50, frame='other') == pytest.approx(40.0, abs=1e-9)  # back: reset
     assert yaw_after(200, sec=51, frame='other') == pytest.approx(200.0, abs=1e-9)
+
+
+def test_two_frames_on_one_topic_are_two_series(ros, converter):
+    # One series per (topic, frame_id, child_frame_id, field), as echo and the bag tool have:
+    # two sources interleaved on one topic each stay continuous (hand-derived yaws).
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
+    link = Link(ros, node, 'quaternion', ('euler',))
+    link.warm_up(quaternion_msg(Rotation.identity(), sec=1, frame='warm'))
+    for i, yaw in enumerate(range(0, 400, 40)):
+        for frame, offset in (('left', 0), ('right', 100)):
+            rotation = Rotation.from_euler('z', yaw + offset, degrees=True)
+            outs = link.send(quaternion_msg(rotation, sec=10 + i, frame=frame))
+            assert vec(outs['euler'])[2] == pytest.approx(yaw + offset, abs=1e-9), (frame, yaw)
+
+
+def test_a_transform_input_keys_its_series_by_child_frame_id(ros, converter):
+    node = converter(continuous=True, output_degrees=True, outputs=['euler'])
+    link = Link(ros, node, 'transform', ('euler',))
+
+    def transform(yaw, sec, child):
+        msg = TransformStamped()
+        msg.header.stamp.sec, msg.header.frame_id, msg.child_frame_id = sec, 'odom', child
+        r = msg.transform.rotation
+        r.x, r.y, r.z, r.w = map(float, Rotation.from_euler('z', yaw, degrees=True).as_quat())
+        return msg
+
+    link.warm_up(transform(0.0, 1, 'warm'))
+    for i, yaw in enumerate(range(0, 400, 40)):
+        assert vec(link.send(transform(yaw, 10 + i, 'wheel'))['euler'])[2] == pytest.approx(
+            yaw, abs=1e-9)
+    # Another child of the same parent: a new series, canonical; the first one goes on.
+    assert vec(link.send(transform(400, 20, 'arm'))['euler'])[2] == pytest.approx(40.0, abs=1e-9)
+    assert vec(link.send(transform(400, 21, 'wheel'))['euler'])[2] == pytest.approx(
+        400.0, abs=1e-9)
 
 
 def test_each_input_topic_has_its_own_state(ros, converter):

@@ -27,7 +27,6 @@ from rot_convert.core.conversion import from_canonical_quaternion
 from rot_convert.orientations import topics as data
 from rot_convert.orientations.reader import stamp_ns
 from rot_convert.orientations.series import MAX_SERIES, SeriesState
-from rot_convert.orientations.topics import CONTINUOUS_OUTPUTS
 from rot_convert.ros.messages import input_reader
 from rot_convert.ros.topics import INPUT, OUTPUT
 
@@ -118,7 +117,7 @@ class _Rows:
         loop = []
         for row in rows:
             name = row.output.name
-            if name in CONTINUOUS_OUTPUTS:
+            if name in data.CONTINUOUS_OUTPUTS:
                 representation = OUTPUT[name].representation
                 state = ContinuityState(
                     representation,
