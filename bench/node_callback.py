@@ -114,11 +114,13 @@ def _table(kind, values, args):
     first = args.trees[0]
     print(f'node callback, us of CPU per message ({kind} over {args.rounds} processes, each '
           f'the best of {args.repeats} x {args.messages} messages per tree)')
-    print(f'{"case":<22}' + ''.join(f'{pathlib.Path(t).name:>16}' for t in args.trees) +
-          ''.join(f'{"ratio " + pathlib.Path(t).name:>22}' for t in args.trees[1:]))
+    names = [pathlib.Path(t).name for t in args.trees]
+    width = max(12, *map(len, names)) + 2
+    print(f'{"case":<22}' + ''.join(f'{name:>{width}}' for name in names) +
+          ''.join(f'{"/ " + name:>{width + 2}}' for name in names[1:]))
     for case in values[first]:
-        line = f'{case:<22}' + ''.join(f'{values[t][case]:>16.2f}' for t in args.trees)
-        line += ''.join(f'{values[t][case] / values[first][case]:>22.3f}'
+        line = f'{case:<22}' + ''.join(f'{values[t][case]:>{width}.2f}' for t in args.trees)
+        line += ''.join(f'{values[t][case] / values[first][case]:>{width + 2}.3f}'
                         for t in args.trees[1:])
         print(line)
 
@@ -159,8 +161,9 @@ def main():
         for tree in args.trees[1:]}
     print(f'ratio to {pathlib.Path(first).name}: median over the processes of the ratio in '
           'each')
+    width = max(12, *(len(pathlib.Path(t).name) for t in args.trees)) + 4
     for case in cases:
-        print(f'{case:<22}' + ''.join(f'{summary["ratios"][t][case]:>16.3f}'
+        print(f'{case:<22}' + ''.join(f'{summary["ratios"][t][case]:>{width}.3f}'
                                       for t in args.trees[1:]))
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps({'runs': runs, **summary}, indent=1))
