@@ -117,7 +117,7 @@ def describe(path):
                 if transforms:
                     msg = bag.deserialise(raw, connection.msgtype)
                     for reader in transforms:
-                        for _, _, h, c, _ in reader.read(msg):
+                        for _, _, h, c, _ in reader.items(msg):
                             key = (h.frame_id if h is not None else '', c)
                             info.frames[key] = info.frames.get(key, 0) + 1
                 elif header:
