@@ -6,7 +6,7 @@ Usage::
     rot-convert bag BAG... [--topic T ...] [--field PATH] [--frames PARENT:CHILD ...]
                     [--start T] [--end T] [--to REPR] [--to-convention C] [--degrees]
                     [--continuous] [--with-position] [--csv FILE | --json [FILE]]
-                    [--parquet FILE] [--tum FILE] [--precision N]
+                    [--parquet FILE|DIR [--partition topic]] [--tum FILE] [--precision N]
                     [--plot FILE.png|.svg] [--write OUT_BAG] [--outputs NAMES]
                     [--jobs N] [--quiet]
     rot-convert bag info BAG... [--json]      (or --info: topics, counts, frames; no conversion)
@@ -51,7 +51,7 @@ from rot_convert.bag.blocks import (
     Row,
     value_names,
 )
-from rot_convert.bag.many import EXIT_SOME_FAILED, expand, run_many
+from rot_convert.bag.many import bag_name, EXIT_SOME_FAILED, expand, run_many
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
 from rot_convert.bag.source import Bag, BagError, CorruptBagError, NO_ORIENTATION
@@ -86,6 +86,7 @@ examples:
   rot-convert bag run.mcap --topic /tf --frames odom:base_link --degrees --continuous
   rot-convert bag info recording/                          (topics, counts, frames, TF pairs)
   rot-convert bag fleet/ --parquet out/ --jobs 4           (one out/<bag>.parquet per bag)
+  rot-convert bag fleet/ --parquet ds/ --partition topic   (ds/topic=%2Fodom/<bag>.parquet)
   rot-convert bag run.mcap --topic /odom --start +10s --end +20s --with-position --csv o.csv
   rot-convert bag run.mcap --topic /tf --frames odom:base_link --tum odom.tum
 
@@ -105,6 +106,8 @@ and renamed when complete; outputs never go into the input bag.
 several bags (or a folder holding bags): --csv/--json/--parquet name an existing or new
 directory, one output per bag (DIR/<bag name>.csv, ...), --jobs processes (default: the
 number of cores); --plot, --write and --tum take one bag.
+--parquet DIR --partition topic (one bag or several): a Hive dataset, DIR/topic=<topic
+percent-encoded>/<bag name>.parquet, DIR made or added to (a bag's files replace its earlier ones).
 """
 
 
@@ -165,6 +168,9 @@ def _parser():
     parser.add_argument('--parquet', metavar='FILE', default=None,
                         help='write Parquet to FILE (typed columns, a bag column; needs '
                              'pyarrow: pip install pyarrow)')
+    parser.add_argument('--partition', choices=['topic'], default=None,
+                        help='with --parquet DIR: a Hive-partitioned dataset, '
+                             'DIR/topic=<topic percent-encoded>/<bag name>.parquet')
     parser.add_argument('--tum', metavar='FILE', default=None,
                         help='write one trajectory as TUM lines "t x y z qx qy qz qw" (evo); '
                              'the rows must be one series of poses, transforms or odometry')
@@ -354,10 +360,15 @@ class _Run:
         if args.parquet is not None:
             from rot_convert.bag.parquet import require
             require()
+        partition = args.partition
+        if partition is not None and args.parquet in (None, '-'):
+            raise BagError('--partition needs --parquet DIR (the dataset directory)')
         for option, value in (('--csv', args.csv), ('--json', args.json),
                               ('--parquet', args.parquet), ('--tum', args.tum)):
             if value is not None and value != '-':
-                self.targets[option] = outputs.check(option, value, bag)
+                check = outputs.check_dataset if (
+                    option == '--parquet' and partition is not None) else outputs.check
+                self.targets[option] = check(option, value, bag)
         if args.parquet == '-':
             raise BagError('--parquet needs a file name (Parquet is not written to standard '
                            'output)')
@@ -392,7 +403,9 @@ class _Run:
                 self.files.append(stream)
             kind = JsonTable if args.json is not None else CsvTable
             self.tables.append(kind(stream, self.wide_names, self.euler, args.precision))
-        if args.parquet is not None:
+        if args.parquet is not None and args.partition is not None:
+            self.tables.append(self._dataset(topics))
+        elif args.parquet is not None:
             from rot_convert.bag.parquet import ParquetTable
             path = self.outputs.file(self.targets['--parquet'])
             self.tables.append(ParquetTable(path, args.bag, self.names, self.euler,
@@ -405,6 +418,18 @@ class _Run:
                 stream = open(self.outputs.file(self.targets['--tum']), 'w', encoding='utf-8')
                 self.files.append(stream)
             self.tables.append(TumTable(stream))
+
+    def _dataset(self, topics):
+        """Open ``--parquet DIR --partition topic``: the bag's files DIR/topic=.../NAME.parquet."""
+        from rot_convert.bag.parquet import ParquetDataset, partition_name
+        args = self.args
+        final = self.targets['--parquet']
+        name = bag_name(args.bag) + '.parquet'
+        for topic in topics:  # no file of the dataset may be (a hard link to) a file of the bag
+            outputs.check_dataset_file(
+                '--parquet', os.path.join(final, partition_name(topic.name), name), args.bag)
+        return ParquetDataset(self.outputs.dataset(final, name), name, args.bag, self.names,
+                              self.euler, args.with_position)
 
     def convert(self, block, messages):
         """Convert one block (``messages`` read) and hand it to every output."""
@@ -458,10 +483,10 @@ class _Run:
         """Delete every output not yet renamed (after an error or Ctrl-C; a second is held)."""
         with outputs.HeldInterrupts():
             for table in self.tables:
-                writer = getattr(table, 'writer', None)  # Parquet: close the file, unfinished
-                if writer is not None:
+                abandon = getattr(table, 'abandon', None)  # Parquet: close files, unfinished
+                if abandon is not None:
                     try:
-                        writer.close()
+                        abandon()
                     except OSError:
                         pass  # deleted next
             for stream in self.files:

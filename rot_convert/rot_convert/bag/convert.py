@@ -48,7 +48,7 @@ def convert_bag(path, *, topics=None, field=None, frames=None, to='euler', conve
         degrees=degrees, continuous=continuous, with_position=with_position,
         start=None if start is None else TimeBound(str(start)),
         end=None if end is None else TimeBound(str(end)),
-        csv=None, json=None, parquet=None, tum=None, plot=None, write=None,
+        csv=None, json=None, parquet=None, partition=None, tum=None, plot=None, write=None,
         outputs='quaternion,euler,rodrigues,rotation_vector', precision=None, quiet=True,
         jobs=None, info=False)
     euler = to == 'euler'

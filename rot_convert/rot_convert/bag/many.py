@@ -8,7 +8,9 @@ any is read), the same exit code per bag. ``--csv``, ``--json`` and ``--parquet`
 directory (made when it does not exist); bag ``NAME`` (``NAME/``, ``NAME.mcap``, ``NAME.bag``)
 goes to ``DIR/NAME.csv``, ``DIR/NAME.jsonl`` or ``DIR/NAME.parquet``. Every Parquet file has
 the ``bag`` column, so the directory reads as one table (``pandas.read_parquet(DIR)``,
-DuckDB's ``read_parquet('DIR/*.parquet')``).
+DuckDB's ``read_parquet('DIR/*.parquet')``). With ``--partition topic`` the directory is one
+Hive dataset that every bag adds its files to, ``DIR/topic=.../NAME.parquet``
+(:class:`rot_convert.bag.parquet.ParquetDataset`), each bag's files moved in when it is done.
 
 Bags are converted ``--jobs`` at a time (default: the number of cores) in the standard
 library's process pool (:class:`concurrent.futures.ProcessPoolExecutor`); beyond one machine,
@@ -105,10 +107,16 @@ def _targets(args, bags):
             except OSError as exc:
                 raise BagError(f'{option} {folder}: cannot make the directory: '
                                f'{exc.strerror}') from None
+    if args.partition is not None and 'parquet' in folders:
+        for bag in bags:  # each bag checks its own files in it (command._Run._dataset)
+            outputs.check_dataset('--parquet', folders['parquet'], bag)
     targets = {}
     for name, bag in names.items():
         mine = targets[bag] = {}
         for kind, folder in folders.items():
+            if kind == 'parquet' and args.partition is not None:
+                mine[kind] = folder  # the dataset, which every bag adds its files to
+                continue
             path = os.path.join(folder, name + SUFFIXES[kind])
             for other in bags:  # outside every input bag, and never one of its files
                 outputs.check(f'--{kind}', path, other)

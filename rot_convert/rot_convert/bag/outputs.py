@@ -16,6 +16,11 @@ named as they will be), and renames them to their final names only when every ou
 complete (:meth:`Outputs.commit`). After an error or Ctrl-C, :meth:`Outputs.discard` deletes
 them: nothing is ever left under a final name that was not finished. An existing file that is
 not a regular file (``/dev/null``, a named pipe) is written directly, as standard output is.
+
+A dataset (``--parquet DIR --partition topic``, :func:`check_dataset`) is a directory that
+may exist and may hold other bags' files: one bag's files ``DIR/topic=.../NAME.parquet`` are
+written under a hidden ``.DIR.partial-XXXXXXXX/`` folder beside it (with the same relative
+names) and moved into ``DIR`` on commit, replacing that bag's files of an earlier run.
 """
 
 import os
@@ -63,17 +68,8 @@ def _input_files(bag):
     return identities
 
 
-def check(option, path, bag, directory=False):
-    """
-    Return the real path ``option`` (e.g. ``--csv``) may write ``path`` to; OutputError if not.
-
-    ``directory``: the output is a new directory (``--write``), which must not exist.
-    """
-    text = os.fspath(path)
-    if not text:
-        raise OutputError(f'{option}: an empty file name')
-    where = f'{option} {text}'
-    real = _real(text)
+def _refuse_the_bag(where, real, bag):
+    """Raise OutputError when the real path ``real`` is the input ``bag`` or inside it."""
     source = _real(bag)
     if real == source:
         raise OutputError(f'{where} is the input bag {bag}; an output never replaces the '
@@ -86,6 +82,21 @@ def check(option, path, bag, directory=False):
             _inside(real, folder)):
         raise OutputError(f'{where} is inside the rosbag2 directory {folder} of the input '
                           f'{bag}; outputs never go into the recording')
+    return source
+
+
+def check(option, path, bag, directory=False):
+    """
+    Return the real path ``option`` (e.g. ``--csv``) may write ``path`` to; OutputError if not.
+
+    ``directory``: the output is a new directory (``--write``), which must not exist.
+    """
+    text = os.fspath(path)
+    if not text:
+        raise OutputError(f'{option}: an empty file name')
+    where = f'{option} {text}'
+    real = _real(text)
+    source = _refuse_the_bag(where, real, bag)
     try:
         info = os.stat(real)
     except OSError:
@@ -110,6 +121,45 @@ def check(option, path, bag, directory=False):
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputError(f'{where}: the folder {folder} is not writable')
     return real
+
+
+def check_dataset(option, path, bag):
+    """
+    Return the real path of the dataset directory ``path`` (``--parquet DIR --partition``).
+
+    It may exist (a directory, writable) or not (made on commit); its parent folder, which
+    holds the temporary folder, must be writable. OutputError if not, or inside the bag.
+    """
+    text = os.fspath(path)
+    if not text:
+        raise OutputError(f'{option}: an empty directory name')
+    where = f'{option} {text}'
+    real = _real(text)
+    _refuse_the_bag(where, real, bag)
+    if os.path.lexists(real) and not os.path.isdir(real):
+        raise OutputError(f'{where} is not a directory; --partition writes a directory')
+    if os.path.isdir(real) and not os.access(real, os.W_OK | os.X_OK):
+        raise OutputError(f'{where} is not writable')
+    folder = os.path.dirname(real)
+    if not os.path.isdir(folder):
+        raise OutputError(f'{where}: no such folder {folder}')
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f'{where}: the folder {folder} is not writable')
+    return real
+
+
+def check_dataset_file(option, path, bag):
+    """Raise OutputError when the dataset file ``path`` is the bag, in it or one of its files."""
+    where = f'{option} {os.fspath(path)}'
+    real = _real(path)
+    source = _refuse_the_bag(where, real, bag)
+    try:
+        info = os.stat(real)
+    except OSError:
+        return
+    if (info.st_dev, info.st_ino) in _input_files(source):
+        raise OutputError(f'{where} is a file of the input bag {bag} (a hard link); an '
+                          'output never replaces the recording')
 
 
 def check_distinct(named):
@@ -140,7 +190,7 @@ class Outputs:
     """The outputs of one run under their temporary names; :meth:`commit` or :meth:`discard`."""
 
     def __init__(self):
-        self.pending = []  # (temporary path, final path, is a directory)
+        self.pending = []  # (temporary path, final path, kind: file, directory or a file name)
 
     def _name(self, final, directory):
         final = Path(final)
@@ -169,11 +219,10 @@ class Outputs:
                 continue
             except OSError as exc:
                 raise OutputError(f'cannot write {temporary}: {exc.strerror}') from None
-            self.pending.append((temporary, Path(final), False))
+            self.pending.append((temporary, Path(final), _FILE))
             return temporary
 
-    def directory(self, final):
-        """Return the path of the new directory to make for ``final`` (not yet existing)."""
+    def _holder(self, final):
         while True:
             holder = self._name(final, True)
             try:
@@ -182,19 +231,36 @@ class Outputs:
                 continue
             except OSError as exc:
                 raise OutputError(f'cannot write {holder}: {exc.strerror}') from None
-            inner = holder / Path(final).name
-            self.pending.append((inner, Path(final), True))
-            return inner
+            return holder
+
+    def directory(self, final):
+        """Return the path of the new directory to make for ``final`` (not yet existing)."""
+        inner = self._holder(final) / Path(final).name
+        self.pending.append((inner, Path(final), _DIRECTORY))
+        return inner
+
+    def dataset(self, final, name):
+        """
+        Return the temporary folder of this run's files named ``name`` in the dataset ``final``.
+
+        Files written at ``FOLDER/PART/name`` are moved to ``final/PART/name`` on commit; the
+        files ``final/*/name`` of an earlier run that this one did not write are deleted then.
+        """
+        holder = self._holder(final)
+        self.pending.append((holder, Path(final), name))
+        return holder
 
     def commit(self):
         """Rename every output to its final name (outputs written in place stay as they are)."""
         with HeldInterrupts():
             pending, self.pending = self.pending, []
-            for number, (temporary, final, directory) in enumerate(pending):
+            for number, (temporary, final, kind) in enumerate(pending):
                 try:
-                    if directory:
+                    if kind is _DIRECTORY:
                         os.rename(temporary, final)  # refuses an existing non-empty directory
                         os.rmdir(temporary.parent)
+                    elif kind is not _FILE:
+                        _merge(temporary, final, kind)
                     elif temporary != final:
                         os.replace(temporary, final)
                 except OSError as exc:
@@ -207,11 +273,37 @@ class Outputs:
         """Delete every output that is not committed."""
         with HeldInterrupts():
             pending, self.pending = self.pending, []
-            for temporary, final, directory in pending:
-                if directory:
+            for temporary, final, kind in pending:
+                if kind is _DIRECTORY:
                     shutil.rmtree(temporary.parent, ignore_errors=True)
+                elif kind is not _FILE:
+                    shutil.rmtree(temporary, ignore_errors=True)
                 elif temporary != final:
                     try:
                         os.unlink(temporary)
                     except OSError:
                         pass  # already gone
+
+
+_FILE = object()  # the kinds of pending outputs; a dataset's kind is its files' name
+_DIRECTORY = object()
+
+
+def _merge(holder, final, name):
+    """Move ``holder/PART/name`` to ``final/PART/name``; delete the other ``final/*/name``."""
+    os.makedirs(final, exist_ok=True)
+    written = set()
+    for part in sorted(os.listdir(holder)):
+        os.makedirs(final / part, exist_ok=True)
+        os.replace(holder / part / name, final / part / name)
+        os.rmdir(holder / part)
+        written.add(part)
+    for part in sorted(os.listdir(final)):
+        old = final / part / name
+        if part not in written and not part.startswith('.') and os.path.isfile(old):
+            os.unlink(old)  # this bag's file of an earlier run, for a part not written now
+            try:
+                os.rmdir(final / part)
+            except OSError:
+                pass  # other bags' files are there
+    os.rmdir(holder)

@@ -12,9 +12,19 @@ first, typed:
   a problem, as the CSV cells are empty; a position is NaN where the type has none);
 - ``gimbal_lock`` (Euler only): bool, null for a row with a problem.
 
+``--parquet DIR --partition topic`` (:class:`ParquetDataset`) writes a Hive-partitioned
+dataset instead: bag ``NAME``'s rows of topic ``T`` go to ``DIR/topic=E/NAME.parquet``, where
+``E`` is ``T`` percent-encoded (:func:`partition_name`: every byte but ASCII letters, digits and
+``-._~``, so ``/imu/data`` is ``topic=%2Fimu%2Fdata``), the files without the ``topic`` column,
+which the directory names hold. Hive readers decode it back exactly (pyarrow's and pandas'
+``partitioning='hive'``, DuckDB's ``hive_partitioning``).
+
 pyarrow is an optional dependency of the bag tool (``pip install pyarrow``): :func:`require`
 says so when it is missing.
 """
+
+from pathlib import Path
+from urllib.parse import quote
 
 import numpy as np
 
@@ -24,6 +34,8 @@ from rot_convert.bag.source import BagError
 #: Rows gathered before a Parquet row group is written (bounds memory: about 1 MB of columns).
 ROW_GROUP = 16384
 _NS = 1_000_000_000
+#: The column ``--partition`` splits the rows by (the only one offered).
+PARTITION = 'topic'
 
 
 def require(option='--parquet'):
@@ -192,6 +204,94 @@ class ParquetTable:
             self._flush()
             self.writer.close()
             self.writer = None
+
+    def abandon(self):
+        """Close the file unfinished (it is deleted next)."""
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+
+
+def partition_name(topic):
+    """Return the Hive directory name of ``topic``'s rows: ``topic=`` and it percent-encoded."""
+    return f'{PARTITION}={quote(topic, safe="")}'
+
+
+class ParquetDataset:
+    """
+    ``--parquet DIR --partition topic`` (the command only): one Parquet file per topic.
+
+    ``folder``: where ``topic=E/file_name`` files are made (the command's temporary folder).
+    Row groups are written when ROW_GROUP rows are gathered over all topics, so memory does not
+    grow with the number of topics.
+    """
+
+    def __init__(self, folder, file_name, bag_name, names, euler, positions=False):
+        self.batches = Batches(bag_name, names, euler, positions)
+        whole = self.batches.schema
+        self.topic_index = whole.get_field_index(PARTITION)
+        self.schema = whole.remove(self.topic_index)
+        self.folder = Path(folder)
+        self.file_name = file_name
+        self.writers = {}  # topic -> its ParquetWriter
+        self.pending = {}  # topic -> record batches not yet written
+        self.rows = 0
+        import pyarrow.parquet as pq
+        self.pq = pq
+
+    def write(self, block, values, locks, problems):
+        """Add one converted block, split by topic; write row groups when enough are gathered."""
+        count = len(block.meta)
+        if not count:
+            return
+        batch = self.batches.batch(block, values, problems, locks)
+        topics = batch.column(self.topic_index)
+        batch = batch.remove_column(self.topic_index)
+        codes = topics.indices.to_numpy()
+        first = codes[0]
+        if (codes == first).all():
+            self._add(topics.dictionary[first].as_py(), batch)
+        else:
+            pa = self.batches.pa
+            order = np.argsort(codes, kind='stable')  # each topic's rows together, in order
+            batch = batch.take(pa.Array.from_buffers(pa.int64(), count,
+                                                     [None, pa.py_buffer(order)]))
+            sorted_codes = codes[order]
+            starts = np.flatnonzero(np.diff(sorted_codes)) + 1
+            bounds = [0, *starts.tolist(), count]
+            for begin, end in zip(bounds, bounds[1:], strict=False):
+                code = sorted_codes[begin]
+                self._add(topics.dictionary[code].as_py(), batch.slice(begin, end - begin))
+        self.rows += count
+        if self.rows >= ROW_GROUP:
+            self._flush()
+
+    def _add(self, topic, batch):
+        self.pending.setdefault(topic, []).append(batch)
+
+    def _flush(self):
+        pa = self.batches.pa
+        for topic, batches in self.pending.items():
+            writer = self.writers.get(topic)
+            if writer is None:
+                folder = self.folder / partition_name(topic)
+                folder.mkdir(exist_ok=True)
+                writer = self.writers[topic] = self.pq.ParquetWriter(
+                    str(folder / self.file_name), self.schema, compression='zstd')
+            writer.write_table(pa.Table.from_batches(batches), row_group_size=None)
+        self.pending = {}
+        self.rows = 0
+
+    def close(self):
+        """Write what is left and every file's footer."""
+        self._flush()
+        self.abandon()
+
+    def abandon(self):
+        """Close every file (unfinished after an error: they are deleted next)."""
+        writers, self.writers = self.writers, {}
+        for writer in writers.values():
+            writer.close()
 
 
 class ArrowTable:

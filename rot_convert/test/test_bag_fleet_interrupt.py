@@ -1,0 +1,110 @@
+"""
+Ctrl-C during ``rot-convert bag FOLDER --parquet DIR --jobs 2``, in a real child process.
+
+The child runs in a session of its own and SIGINT goes to its whole process group, as a
+terminal's Ctrl-C does (the pool's workers get it too). Checked: exit 130; every output left
+under a final name is a complete bag that stderr counts as converted, the interrupted bags left
+nothing; no ``.partial`` file or folder is left; the input bags hash the same; and no process of
+the child's session (workers, the resource tracker) outlives it. Every wait is bounded.
+"""
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from rot_convert.testing import foreign_bags
+from rot_convert.testing.bag_runs import InputGuard, REPO
+
+pytest.importorskip('mcap')  # no rosdep key: `pip install mcap`
+pq = pytest.importorskip('pyarrow.parquet')
+
+#: Messages per bag: several seconds of converting each, so that Ctrl-C lands mid-bag.
+MESSAGES = 150_000
+BAGS = ('a', 'b', 'c', 'd')
+#: Bound of every wait, seconds.
+TIMEOUT = 120
+
+
+@pytest.fixture(scope='module')
+def fleet(tmp_path_factory):
+    """Return a folder of four Imu bags: one MCAP file (the mcap writer) under four names."""
+    folder = tmp_path_factory.mktemp('interrupt')
+    _, msgtype, _, raw = next(r for r in foreign_bags.humble_sensor_records(1) if r[0] == '/imu')
+    source = foreign_bags.write_mcap(folder / 'imu.mcap', [
+        ('/imu', msgtype, foreign_bags.START_NS + i * 5_000_000, raw) for i in range(MESSAGES)])
+    fleet = folder / 'fleet'
+    fleet.mkdir()
+    for name in BAGS:
+        os.link(source, fleet / f'{name}.mcap')
+    return fleet
+
+
+def session_processes(session):
+    """Return the pids of the live processes of ``session`` (from /proc)."""
+    found = []
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            fields = Path(f'/proc/{entry}/stat').read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue  # gone meanwhile
+        if int(fields[3]) == session and fields[0] != 'Z':  # fields: state, ppid, pgrp, sid
+            found.append(int(entry))
+    return found
+
+
+def wait_for(condition, what):
+    deadline = time.monotonic() + TIMEOUT
+    while not condition():
+        assert time.monotonic() < deadline, f'timed out waiting for {what}'
+        time.sleep(0.05)
+
+
+def test_ctrl_c_stops_every_worker_and_leaves_no_partial_output(fleet, tmp_path):
+    out = tmp_path / 'out'
+    guard = InputGuard(fleet)
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(
+        p for p in (str(REPO / 'rot_convert'), env.get('PYTHONPATH')) if p)
+    child = subprocess.Popen(
+        [sys.executable, '-m', 'rot_convert.cli', 'bag', str(fleet), '--parquet', str(out),
+         '--jobs', '2'], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        cwd=tmp_path, start_new_session=True)
+    try:
+        def converting():
+            assert child.poll() is None, f'the child ended early: {child.communicate()}'
+            return out.is_dir() and any('.partial-' in n for n in os.listdir(out))
+
+        wait_for(converting, 'a worker writing its output')
+        workers = [p for p in session_processes(child.pid) if p != child.pid]
+        assert workers  # the pool's processes
+        time.sleep(0.3)
+        os.killpg(child.pid, signal.SIGINT)  # Ctrl-C: the parent and every worker
+        _, err = child.communicate(timeout=TIMEOUT)
+    finally:
+        if child.poll() is None:
+            os.killpg(child.pid, signal.SIGKILL)
+            child.wait(timeout=TIMEOUT)
+    assert child.returncode == 130, err
+    assert 'Traceback' not in err, err
+    wait_for(lambda: not session_processes(child.pid), 'the workers to exit')
+    guard.check()
+    left = sorted(os.listdir(out))
+    assert not [n for n in left if '.partial' in n], left
+    assert not [n for n in os.listdir(tmp_path) if '.partial' in n]
+    summary = err.strip().splitlines()[-1]
+    assert 'interrupted, nothing written' in summary, err
+    converted = int(summary.split('rot-convert bag: ')[1].split(' of ')[0])
+    assert converted < len(BAGS)
+    assert len(left) == converted  # finished bags are kept, each one whole
+    for name in left:
+        assert pq.ParquetFile(out / name).metadata.num_rows == MESSAGES
+        assert f'{Path(name).stem}.mcap' not in summary.split('interrupted')[1]
+    stopped = summary.split('interrupted, nothing written: ')[1].split(';')[0].split(', ')
+    assert sorted(stopped + [str(fleet / n.replace('.parquet', '.mcap')) for n in left]) == [
+        str(fleet / f'{b}.mcap') for b in BAGS]
