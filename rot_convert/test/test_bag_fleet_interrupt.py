@@ -1,11 +1,12 @@
 """
-Ctrl-C during ``rot-convert bag FOLDER --parquet DIR --jobs 2``, in a real child process.
+Ctrl-C during ``rot-convert bag A B C D --parquet DIR --jobs 2`` (and 1), in a child process.
 
 The child runs in a session of its own and SIGINT goes to its whole process group, as a
-terminal's Ctrl-C does (the pool's workers get it too). Checked: exit 130; every output left
-under a final name is a complete bag that stderr counts as converted, the interrupted bags left
-nothing; no ``.partial`` file or folder is left; the input bags hash the same; and no process of
-the child's session (workers, the resource tracker) outlives it. Every wait is bounded.
+terminal's Ctrl-C does (the pool's workers get it too), or to the parent alone (``kill -INT``).
+Checked: exit 130; no bag starts after the signal (the outputs under final names are those of
+the bags finished before it, each complete); no ``.partial`` file or folder is left; the input
+bags hash the same; and no process of the child's session (workers, the resource tracker)
+outlives it. Every wait is bounded.
 """
 
 import os
@@ -23,7 +24,7 @@ pytest.importorskip('mcap')  # no rosdep key: `pip install mcap`
 pq = pytest.importorskip('pyarrow.parquet')
 
 #: Messages per bag: several seconds of converting each, so that Ctrl-C lands mid-bag.
-MESSAGES = 150_000
+MESSAGES = 100_000
 BAGS = ('a', 'b', 'c', 'd')
 #: Bound of every wait, seconds.
 TIMEOUT = 120
@@ -65,15 +66,17 @@ def wait_for(condition, what):
         time.sleep(0.05)
 
 
-def test_ctrl_c_stops_every_worker_and_leaves_no_partial_output(fleet, tmp_path):
+@pytest.mark.parametrize('jobs, to', [(2, 'group'), (2, 'parent'), (1, 'group')])
+def test_ctrl_c_stops_every_bag_and_leaves_no_partial_output(fleet, tmp_path, jobs, to):
     out = tmp_path / 'out'
     guard = InputGuard(fleet)
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join(
         p for p in (str(REPO / 'rot_convert'), env.get('PYTHONPATH')) if p)
     child = subprocess.Popen(
-        [sys.executable, '-m', 'rot_convert.cli', 'bag', str(fleet), '--parquet', str(out),
-         '--jobs', '2'], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        [sys.executable, '-m', 'rot_convert.cli', 'bag',
+         *(str(fleet / f'{name}.mcap') for name in BAGS), '--parquet', str(out),
+         '--jobs', str(jobs)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
         cwd=tmp_path, start_new_session=True)
     try:
         def converting():
@@ -81,10 +84,14 @@ def test_ctrl_c_stops_every_worker_and_leaves_no_partial_output(fleet, tmp_path)
             return out.is_dir() and any('.partial-' in n for n in os.listdir(out))
 
         wait_for(converting, 'a worker writing its output')
-        workers = [p for p in session_processes(child.pid) if p != child.pid]
-        assert workers  # the pool's processes
+        if jobs > 1:
+            assert [p for p in session_processes(child.pid) if p != child.pid]  # the workers
         time.sleep(0.3)
-        os.killpg(child.pid, signal.SIGINT)  # Ctrl-C: the parent and every worker
+        finished = sorted(n for n in os.listdir(out) if not n.startswith('.'))
+        if to == 'group':
+            os.killpg(child.pid, signal.SIGINT)  # Ctrl-C: the parent and every worker
+        else:
+            os.kill(child.pid, signal.SIGINT)
         _, err = child.communicate(timeout=TIMEOUT)
     finally:
         if child.poll() is None:
@@ -101,10 +108,10 @@ def test_ctrl_c_stops_every_worker_and_leaves_no_partial_output(fleet, tmp_path)
     assert 'interrupted, nothing written' in summary, err
     converted = int(summary.split('rot-convert bag: ')[1].split(' of ')[0])
     assert converted < len(BAGS)
-    assert len(left) == converted  # finished bags are kept, each one whole
+    assert left == finished and len(left) == converted  # no bag started after Ctrl-C
     for name in left:
         assert pq.ParquetFile(out / name).metadata.num_rows == MESSAGES
         assert f'{Path(name).stem}.mcap' not in summary.split('interrupted')[1]
     stopped = summary.split('interrupted, nothing written: ')[1].split(';')[0].split(', ')
     assert sorted(stopped + [str(fleet / n.replace('.parquet', '.mcap')) for n in left]) == [
-        str(fleet / f'{b}.mcap') for b in BAGS]
+        str(fleet / f'{b}.mcap') for b in BAGS], err

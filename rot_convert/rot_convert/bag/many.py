@@ -124,8 +124,19 @@ def _targets(args, bags):
     return targets
 
 
-def _worker_start():
-    """Each worker ignores Ctrl-C between bags; during one, it stops that bag (see _convert)."""
+#: In a pool's worker: the pool's stop event, set by the parent at Ctrl-C (see _worker_start).
+_stop = None
+
+
+def _worker_start(stop):
+    """
+    Each worker ignores Ctrl-C between bags; during one, it stops that bag (see _convert).
+
+    ``stop``: set by the parent at Ctrl-C, so that a bag the pool had already queued is not
+    started (its future can no longer be cancelled).
+    """
+    global _stop
+    _stop = stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
@@ -143,8 +154,12 @@ def _convert(convert_one, interrupt, args, bag, files):
         setattr(mine, kind, path)
     err = io.StringIO()
     stats = {}
-    previous = signal.signal(signal.SIGINT, interrupt)
+    previous = signal.getsignal(signal.SIGINT)
     try:
+        # The handler first, then the event: a Ctrl-C is either seen here or stops the bag.
+        signal.signal(signal.SIGINT, interrupt)
+        if _stop is not None and _stop.is_set():
+            raise KeyboardInterrupt
         code = convert_one(mine, io.StringIO(), err, stats)
     except KeyboardInterrupt:  # before its bag was opened
         err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
@@ -193,24 +208,35 @@ def run_many(args, bags, err, convert_one, interrupt):
     try:
         if jobs == 1:
             for bag in bags:
-                report(_convert(convert_one, interrupt, args, bag, targets[bag]))
+                result = _convert(convert_one, interrupt, args, bag, targets[bag])
+                report(result)
+                if result[1] == EXIT_INTERRUPTED:  # Ctrl-C stopped it: no other bag starts
+                    interrupted = True
+                    break
         else:
             from concurrent.futures import as_completed, ProcessPoolExecutor  # only for a pool
             import multiprocessing
             # spawn: no fork of a parent that may hold threads, and the workers get the
             # parent's sys.path (forkserver's do not in Python 3.11).
             context = multiprocessing.get_context('spawn')
-            with ProcessPoolExecutor(jobs, mp_context=context,
-                                     initializer=_worker_start) as pool:
+            stop = context.Event()
+            with ProcessPoolExecutor(jobs, mp_context=context, initializer=_worker_start,
+                                     initargs=(stop,)) as pool:
                 futures = [pool.submit(_convert, convert_one, interrupt, args, bag, targets[bag])
                            for bag in bags]
                 try:
                     for future in as_completed(futures):
                         report(future.result())
-                except KeyboardInterrupt:  # the workers got it too: each stops its bag
+                except KeyboardInterrupt:  # a terminal's Ctrl-C reaches the workers too
                     interrupted = True
+                    stop.set()  # then the signal: see _convert
                     for future in futures:
                         future.cancel()
+                    for worker in multiprocessing.active_children():  # SIGINT to the parent
+                        try:  # alone (kill -INT) stops the bags in progress too
+                            os.kill(worker.pid, signal.SIGINT)
+                        except OSError:
+                            pass  # already gone
                     for future in futures:  # what the running ones say (where they stopped)
                         if not future.cancelled() and future.result() is not None and (
                                 future.result()[0] not in results):

@@ -391,7 +391,10 @@ class Bag:
     def __exit__(self, *exc_info):
         if self.reader is not None:
             reader, self.reader = self.reader, None
-            reader.close()
+            try:
+                reader.close()
+            except (ReaderError, Reader1Error):
+                pass  # 'Reader is not open': Ctrl-C came while opening, which is what is told
         return False
 
     def _storage_name(self):
