@@ -42,11 +42,31 @@ def require(option='--parquet'):
     """Return the pyarrow module; BagError (exit 2) naming ``pip install pyarrow`` if absent."""
     try:
         import pyarrow
-        import pyarrow.parquet  # noqa: F401 - the Parquet writer is a separate module
+        import pyarrow._parquet  # noqa: F401 - the Parquet writer is a separate module
     except ImportError:
         raise BagError(f'{option} needs pyarrow, which is not installed: pip install pyarrow '
                        '(pinned in requirements/tools.txt)') from None
     return pyarrow
+
+
+def _writer(path, schema):
+    """
+    Return a Parquet writer of ``schema`` to the file ``path``: zstd, format 2.6.
+
+    The text columns (dictionary arrays) are written dictionary-encoded, the numbers plain: a
+    dictionary tried on float64 values and ns times, nearly all distinct, costs CPU and a hash
+    table per column until the writer gives it up.
+
+    It is the Cython writer that ``pyarrow.parquet.ParquetWriter`` wraps, given the same
+    settings: ``import pyarrow.parquet`` also loads ``pyarrow.fs`` and its S3, GCS, Azure and
+    HDFS modules, about 8 MiB resident per process, which a local file does not need.
+    """
+    from pyarrow._parquet import ParquetWriter
+    pa = require()
+    text = [f.name for f in schema if pa.types.is_dictionary(f.type)]
+    return ParquetWriter(str(path), schema, version='2.6', compression='zstd',
+                         use_dictionary=text, write_statistics=True,
+                         writer_engine_version='V2', data_page_version='1.0')
 
 
 def schema(names, euler, positions=False):
@@ -116,13 +136,16 @@ class Batches:
             topics, receive, secs, nanos, frames, children, fields = zip(*block.meta, strict=True)
         else:
             topics = receive = secs = nanos = frames = children = fields = ()
-        stamped = np.array([s is not None for s in secs], dtype=bool)
-        if stamped.all():
+        # The common cases (every row stamped, no problem) are told by C-speed scans.
+        if None not in secs:
+            stamped = None
             stamps = np.array(secs, np.int64) * _NS + np.array(nanos, np.int64)
         else:
+            stamped = np.array([s is not None for s in secs], dtype=bool)
             stamps = np.array([0 if s is None else s * _NS + n
                                for s, n in zip(secs, nanos, strict=True)], np.int64)
-        good = np.array([p is None for p in problems], dtype=bool)
+        good = None if problems.count(None) == count else np.array(
+            [p is None for p in problems], dtype=bool)
         numbers = self._numbers
         text = self._text
         columns = [text('bag', (self.bag_name,) * count), text('topic', topics),
@@ -181,8 +204,7 @@ class ParquetTable:
         self.batches = Batches(bag_name, names, euler, positions)
         self.pending = []
         self.rows = 0
-        import pyarrow.parquet as pq
-        self.writer = pq.ParquetWriter(str(path), self.batches.schema, compression='zstd')
+        self.writer = _writer(path, self.batches.schema)
 
     def write(self, block, values, locks, problems):
         """Add one converted block; write a row group when enough rows are gathered."""
@@ -236,8 +258,6 @@ class ParquetDataset:
         self.writers = {}  # topic -> its ParquetWriter
         self.pending = {}  # topic -> record batches not yet written
         self.rows = 0
-        import pyarrow.parquet as pq
-        self.pq = pq
 
     def write(self, block, values, locks, problems):
         """Add one converted block, split by topic; write row groups when enough are gathered."""
@@ -276,8 +296,7 @@ class ParquetDataset:
             if writer is None:
                 folder = self.folder / partition_name(topic)
                 folder.mkdir(exist_ok=True)
-                writer = self.writers[topic] = self.pq.ParquetWriter(
-                    str(folder / self.file_name), self.schema, compression='zstd')
+                writer = self.writers[topic] = _writer(folder / self.file_name, self.schema)
             writer.write_table(pa.Table.from_batches(batches), row_group_size=None)
         self.pending = {}
         self.rows = 0
