@@ -17,10 +17,12 @@ for later runs. Then, alternating side by side in fresh processes:
 
 Wall and CPU times (user + system) are the best of ``--repeats``, process start-up included in
 both; on a loaded machine the CPU ratio is the steadier one. Peak memory is each process's
-maximum resident set size (``os.wait4``). The target of issues #16 and #20: the tool (CSV at
-full precision, written under a temporary name and renamed, as every output is) within 1.5x of
-the floor; peak memory that does not grow with the bag's length. Issue #23: Parquet within 1.2x
-of the floor at 1e6 messages, at most 100 MB per worker. Figures: docs/speed.md.
+maximum resident set size (``os.wait4``), in MiB and MB (10^6 bytes). The load average is
+printed before and after; the last lines give the targets' figures. The target of issues #16
+and #20: the tool (CSV at full precision, written under a temporary name and renamed, as every
+output is) within 1.5x of the floor; peak memory that does not grow with the bag's length.
+Issue #23: Parquet within 1.2x of the floor at 1e6 messages, at most 100 MB per worker.
+Figures: docs/speed.md.
 """
 
 import argparse
@@ -120,7 +122,7 @@ def main():
     print(f'# python {sys.version.split()[0]}, {os.cpu_count()} cpus, load '
           f'{os.getloadavg()[0]:.1f}; best of {args.repeats}, fresh process each')
     print(f'{"messages":>9} {"run":<6} {"wall s":>8} {"msg/s":>10} {"x floor":>8} '
-          f'{"CPU s":>8} {"x floor":>8} {"peak MiB":>9}')
+          f'{"CPU s":>8} {"x floor":>8} {"peak MiB":>9} {"peak MB":>8}')
     for count in args.messages:
         bag = args.dir / f'rot_convert_bench_imu_{count}'
         if not (bag / 'metadata.yaml').exists():
@@ -158,11 +160,20 @@ def main():
             if name == 'pool':  # twice the messages: ratios per message, as the others'
                 wall, cpu = wall / 2, cpu / 2
             print(f'{count:>9} {name:<6} {wall:>8.2f} {count / wall:>10,.0f} '
-                  f'{wall / floor_wall:>8.2f} {cpu:>8.2f} {cpu / floor_cpu:>8.2f} {rss:>9.1f}',
-                  flush=True)
+                  f'{wall / floor_wall:>8.2f} {cpu:>8.2f} {cpu / floor_cpu:>8.2f} {rss:>9.1f} '
+                  f'{rss * 2**20 / 1e6:>8.1f}', flush=True)
+        for name, target in (('csv', 1.5), ('parquet', 1.2), ('pool', 1.2)):
+            if name in best:
+                wall, cpu, rss = best[name]
+                per = 2 if name == 'pool' else 1  # the pool converts the bag twice
+                print(f'# {count} messages, {name}: {cpu / per / floor_cpu:.2f}x the floor CPU '
+                      f'time (wall {wall / per / floor_wall:.2f}x; target {target}x), peak '
+                      f'{rss:.1f} MiB = {rss * 2**20 / 1e6:.1f} MB'
+                      + (' (target 100 MB per worker)' if name != 'csv' else ''), flush=True)
         out.unlink(missing_ok=True)
         Path(str(out) + '.parquet').unlink(missing_ok=True)
         shutil.rmtree(args.dir / f'rot_convert_bench_imu_{count}_pool', ignore_errors=True)
+    print(f'# load average at the end {os.getloadavg()[0]:.1f}')
 
 
 if __name__ == '__main__':

@@ -29,6 +29,8 @@ where reading stopped); 141 the reader of standard output went away.
 """
 
 import argparse
+import contextlib
+import gc
 import os
 import signal
 import sys
@@ -667,6 +669,37 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
+#: Allocations between two young-generation collections while converting (CPython's: 700).
+GC_THRESHOLD = (10_000, 20, 20)
+
+
+def collect_less():
+    """
+    Run CPython's cyclic garbage collector less often from now on; return the old threshold.
+
+    Reading keeps a block of rows (tuples of ints and strings) alive, so the collector, which
+    counts allocations, ran about 4000 times per 1e6 Imu messages, and each full collection
+    scanned every object of the imported modules: 1.3 s of 15 s CPU. With those objects frozen
+    (:func:`gc.freeze`) and :data:`GC_THRESHOLD`, 0.3 s. The rows and messages are freed by
+    reference counting; the collector only finds reference cycles, of which reading makes none.
+    """
+    threshold = gc.get_threshold()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLD)
+    return threshold
+
+
+@contextlib.contextmanager
+def collecting_less():
+    """:func:`collect_less` for the duration of a ``with`` block (a command run in process)."""
+    threshold = collect_less()
+    try:
+        yield
+    finally:
+        gc.set_threshold(*threshold)
+        gc.unfreeze()
+
+
 def main(argv=None):
     """Run ``rot-convert bag``; return the exit code (see :data:`EXIT_CODES`)."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -682,13 +715,14 @@ def main(argv=None):
         # This process (and each pool worker, which inherits it) writes Parquet: Arrow's
         # default allocator (mimalloc) keeps about 20 MB of freed blocks, the system's does not.
         os.environ.setdefault('ARROW_DEFAULT_MEMORY_POOL', 'system')
-    if threading.current_thread() is not threading.main_thread():
-        return _main(args)
-    previous = signal.signal(signal.SIGINT, _interrupt)
-    try:
-        return _main(args)
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    with collecting_less():
+        if threading.current_thread() is not threading.main_thread():
+            return _main(args)
+        previous = signal.signal(signal.SIGINT, _interrupt)
+        try:
+            return _main(args)
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _main(args):

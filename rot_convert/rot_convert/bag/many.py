@@ -138,6 +138,8 @@ def _worker_start(stop):
     global _stop
     _stop = stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from rot_convert.bag.command import collect_less  # imported here: it imports this module
+    collect_less()  # for the worker's whole life
 
 
 def _convert(convert_one, interrupt, args, bag, files):
