@@ -161,7 +161,7 @@ def _convert(convert_one, interrupt, args, bag, files):
         # The handler first, then the event: a Ctrl-C is either seen here or stops the bag.
         signal.signal(signal.SIGINT, interrupt)
         if _stop is not None and _stop.is_set():
-            raise KeyboardInterrupt
+            interrupt(signal.SIGINT, None)  # as the signal would: ignores the next, raises
         code = convert_one(mine, io.StringIO(), err, stats)
     except KeyboardInterrupt:  # before its bag was opened
         err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
