@@ -115,3 +115,24 @@ def test_ctrl_c_stops_every_bag_and_leaves_no_partial_output(fleet, tmp_path, jo
     stopped = summary.split('interrupted, nothing written: ')[1].split(';')[0].split(', ')
     assert sorted(stopped + [str(fleet / n.replace('.parquet', '.mcap')) for n in left]) == [
         str(fleet / f'{b}.mcap') for b in BAGS], err
+
+
+def test_an_in_process_run_restores_the_garbage_collector(fleet, tmp_path, capsys,
+                                                          monkeypatch):
+    import gc
+    from rot_convert.bag import command
+    from rot_convert.testing.bag_runs import run
+    before = gc.get_threshold()
+    seen = []
+    real = command._main
+
+    def spy(args):
+        seen.append((gc.get_threshold(), gc.get_freeze_count() > 0))
+        return real(args)
+
+    monkeypatch.setattr(command, '_main', spy)
+    code, _, err = run([fleet / 'a.mcap', '--parquet', tmp_path / 'a.parquet'], capsys)
+    assert code == 0, err
+    assert seen == [(command.GC_THRESHOLD, True)]  # collecting less while converting
+    assert gc.get_threshold() == before and gc.get_freeze_count() == 0
+    assert pq.ParquetFile(tmp_path / 'a.parquet').metadata.num_rows == MESSAGES

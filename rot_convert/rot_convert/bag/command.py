@@ -715,9 +715,9 @@ def main(argv=None):
         # This process (and each pool worker, which inherits it) writes Parquet: Arrow's
         # default allocator (mimalloc) keeps about 20 MB of freed blocks, the system's does not.
         os.environ.setdefault('ARROW_DEFAULT_MEMORY_POOL', 'system')
+    if threading.current_thread() is not threading.main_thread():
+        return _main(args)  # the collector and the signals are the process's: left alone
     with collecting_less():
-        if threading.current_thread() is not threading.main_thread():
-            return _main(args)
         previous = signal.signal(signal.SIGINT, _interrupt)
         try:
             return _main(args)
