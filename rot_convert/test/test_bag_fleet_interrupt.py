@@ -6,7 +6,8 @@ terminal's Ctrl-C does (the pool's workers get it too), or to the parent alone (
 Checked: exit 130; no bag starts after the signal (the outputs under final names are those of
 the bags finished before it, each complete); no ``.partial`` file or folder is left; the input
 bags hash the same; and no process of the child's session (workers, the resource tracker)
-outlives it. Every wait is bounded.
+outlives it. Every wait is bounded. Also: a run in process (as the tests make) converts with
+the garbage collector tuned (command.collect_less) and leaves it as it found it.
 """
 
 import os
