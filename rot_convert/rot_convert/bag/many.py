@@ -8,7 +8,9 @@ any is read), the same exit code per bag. ``--csv``, ``--json`` and ``--parquet`
 directory (made when it does not exist); bag ``NAME`` (``NAME/``, ``NAME.mcap``, ``NAME.bag``)
 goes to ``DIR/NAME.csv``, ``DIR/NAME.jsonl`` or ``DIR/NAME.parquet``. Every Parquet file has
 the ``bag`` column, so the directory reads as one table (``pandas.read_parquet(DIR)``,
-DuckDB's ``read_parquet('DIR/*.parquet')``).
+DuckDB's ``read_parquet('DIR/*.parquet')``). With ``--partition topic`` the directory is one
+Hive dataset that every bag adds its files to, ``DIR/topic=.../NAME.parquet``
+(:class:`rot_convert.bag.parquet.ParquetDataset`), each bag's files moved in when it is done.
 
 Bags are converted ``--jobs`` at a time (default: the number of cores) in the standard
 library's process pool (:class:`concurrent.futures.ProcessPoolExecutor`); beyond one machine,
@@ -105,10 +107,16 @@ def _targets(args, bags):
             except OSError as exc:
                 raise BagError(f'{option} {folder}: cannot make the directory: '
                                f'{exc.strerror}') from None
+    if args.partition is not None and 'parquet' in folders:
+        for bag in bags:  # each bag checks its own files in it (command._Run._dataset)
+            outputs.check_dataset('--parquet', folders['parquet'], bag)
     targets = {}
     for name, bag in names.items():
         mine = targets[bag] = {}
         for kind, folder in folders.items():
+            if kind == 'parquet' and args.partition is not None:
+                mine[kind] = folder  # the dataset, which every bag adds its files to
+                continue
             path = os.path.join(folder, name + SUFFIXES[kind])
             for other in bags:  # outside every input bag, and never one of its files
                 outputs.check(f'--{kind}', path, other)
@@ -116,9 +124,22 @@ def _targets(args, bags):
     return targets
 
 
-def _worker_start():
-    """Each worker ignores Ctrl-C between bags; during one, it stops that bag (see _convert)."""
+#: In a pool's worker: the pool's stop event, set by the parent at Ctrl-C (see _worker_start).
+_stop = None
+
+
+def _worker_start(stop):
+    """
+    Each worker ignores Ctrl-C between bags; during one, it stops that bag (see _convert).
+
+    ``stop``: set by the parent at Ctrl-C, so that a bag the pool had already queued is not
+    started (its future can no longer be cancelled).
+    """
+    global _stop
+    _stop = stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from rot_convert.bag.command import collect_less  # imported here: it imports this module
+    collect_less()  # for the worker's whole life
 
 
 def _convert(convert_one, interrupt, args, bag, files):
@@ -135,8 +156,12 @@ def _convert(convert_one, interrupt, args, bag, files):
         setattr(mine, kind, path)
     err = io.StringIO()
     stats = {}
-    previous = signal.signal(signal.SIGINT, interrupt)
+    previous = signal.getsignal(signal.SIGINT)
     try:
+        # The handler first, then the event: a Ctrl-C is either seen here or stops the bag.
+        signal.signal(signal.SIGINT, interrupt)
+        if _stop is not None and _stop.is_set():
+            interrupt(signal.SIGINT, None)  # as the signal would: ignores the next, raises
         code = convert_one(mine, io.StringIO(), err, stats)
     except KeyboardInterrupt:  # before its bag was opened
         err.write('rot-convert bag: interrupted (Ctrl-C) before reading; nothing written\n')
@@ -185,24 +210,35 @@ def run_many(args, bags, err, convert_one, interrupt):
     try:
         if jobs == 1:
             for bag in bags:
-                report(_convert(convert_one, interrupt, args, bag, targets[bag]))
+                result = _convert(convert_one, interrupt, args, bag, targets[bag])
+                report(result)
+                if result[1] == EXIT_INTERRUPTED:  # Ctrl-C stopped it: no other bag starts
+                    interrupted = True
+                    break
         else:
             from concurrent.futures import as_completed, ProcessPoolExecutor  # only for a pool
             import multiprocessing
             # spawn: no fork of a parent that may hold threads, and the workers get the
             # parent's sys.path (forkserver's do not in Python 3.11).
             context = multiprocessing.get_context('spawn')
-            with ProcessPoolExecutor(jobs, mp_context=context,
-                                     initializer=_worker_start) as pool:
+            stop = context.Event()
+            with ProcessPoolExecutor(jobs, mp_context=context, initializer=_worker_start,
+                                     initargs=(stop,)) as pool:
                 futures = [pool.submit(_convert, convert_one, interrupt, args, bag, targets[bag])
                            for bag in bags]
                 try:
                     for future in as_completed(futures):
                         report(future.result())
-                except KeyboardInterrupt:  # the workers got it too: each stops its bag
+                except KeyboardInterrupt:  # a terminal's Ctrl-C reaches the workers too
                     interrupted = True
+                    stop.set()  # then the signal: see _convert
                     for future in futures:
                         future.cancel()
+                    for worker in multiprocessing.active_children():  # SIGINT to the parent
+                        try:  # alone (kill -INT) stops the bags in progress too
+                            os.kill(worker.pid, signal.SIGINT)
+                        except OSError:
+                            pass  # already gone
                     for future in futures:  # what the running ones say (where they stopped)
                         if not future.cancelled() and future.result() is not None and (
                                 future.result()[0] not in results):
