@@ -42,7 +42,6 @@ def require(option='--parquet'):
     """Return the pyarrow module; BagError (exit 2) naming ``pip install pyarrow`` if absent."""
     try:
         import pyarrow
-        import pyarrow._parquet  # noqa: F401 - the Parquet writer is a separate module
     except ImportError:
         raise BagError(f'{option} needs pyarrow, which is not installed: pip install pyarrow '
                        '(pinned in requirements/tools.txt)') from None
@@ -59,10 +58,15 @@ def _writer(path, schema):
 
     It is the Cython writer that ``pyarrow.parquet.ParquetWriter`` wraps, given the same
     settings: ``import pyarrow.parquet`` also loads ``pyarrow.fs`` and its S3, GCS, Azure and
-    HDFS modules, about 8 MiB resident per process, which a local file does not need.
+    HDFS modules, about 8 MiB resident per process, which a local file does not need. That class
+    is private to pyarrow (checked with the pinned version): any other pyarrow whose private
+    module lacks it gets the public writer, with the same settings.
     """
-    from pyarrow._parquet import ParquetWriter
     pa = require()
+    try:
+        from pyarrow._parquet import ParquetWriter
+    except ImportError:
+        from pyarrow.parquet import ParquetWriter
     text = [f.name for f in schema if pa.types.is_dictionary(f.type)]
     return ParquetWriter(str(path), schema, version='2.6', compression='zstd',
                          use_dictionary=text, write_statistics=True,
