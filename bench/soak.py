@@ -28,6 +28,7 @@ under 1 MB from the end of the warm-up (the first minute, or a tenth of a shorte
 import argparse
 import array
 import datetime
+import gc
 import json
 import os
 import pathlib
@@ -164,9 +165,31 @@ class NodeCounters:
                 'converted': int(kv.get('in/pose converted', -1)), 'published': published}
 
 
+class GcClock:
+    """Time this process spends in the cyclic garbage collector, per generation (seconds)."""
+
+    def __init__(self):
+        self.seconds = [0.0, 0.0, 0.0]
+        self.count = [0, 0, 0]
+        self._t0 = 0.0
+        gc.callbacks.append(self._callback)
+
+    def _callback(self, phase, info):
+        if phase == 'start':
+            self._t0 = time.perf_counter()
+        else:
+            generation = info['generation']
+            self.seconds[generation] += time.perf_counter() - self._t0
+            self.count[generation] += 1
+
+    def close(self):
+        gc.callbacks.remove(self._callback)
+
+
 def soak(driver, node, seconds, rate, log):
     """Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU)."""
     total = int(rate * seconds)
+    gc_clock = GcClock()
     counters = NodeCounters(driver)
     driver.spin_until(lambda: counters.values, 5.0)
     before = counters.snapshot()
@@ -181,11 +204,16 @@ def soak(driver, node, seconds, rate, log):
             latencies.append(clock() - sent_at[seq])
 
     sent = [0]
+    lateness = [0.0]  # the sender's worst lateness behind its schedule since the last sample
 
     def sender():
         start = clock()
         while sent[0] < total:
-            due = min(total, int((clock() - start) * rate) + 1)
+            now = clock()
+            due = min(total, int((now - start) * rate) + 1)
+            late = now - start - sent[0] / rate
+            if late > lateness[0]:
+                lateness[0] = late
             while sent[0] < due:
                 sent_at[sent[0]] = clock()
                 node.send(sent[0])
@@ -195,20 +223,35 @@ def soak(driver, node, seconds, rate, log):
 
     warm_up = min(60.0, seconds / 10)
     samples = []  # (seconds, node RSS MB, node CPU s)
+    trace = []  # per second: what the 30 s notes and the report's trace are made of
     node.on_reply = on_reply
     thread = threading.Thread(target=sender, daemon=True)
     t0 = time.monotonic()
     cpu0 = node.child.cpu_seconds()
+    own0 = sum(os.times()[:2])
     thread.start()
     next_note = 30.0
+    noted = {'t': 0.0, 'cpu': 0.0, 'own': 0.0, 'gc': 0.0, 'sent': 0, 'in': 0, 'out': 0}
     try:
         while thread.is_alive():
             driver.spin_until(lambda: not thread.is_alive(), 1.0)
             t = time.monotonic() - t0
             samples.append((t, node.child.rss_mb(), node.child.cpu_seconds() - cpu0))
+            row = {'t': t, 'cpu': samples[-1][2], 'own': sum(os.times()[:2]) - own0,
+                   'gc': sum(gc_clock.seconds), 'sent': sent[0],
+                   'in': counters.snapshot()['received'] - before['received'],
+                   'out': node.counts[last], 'late': lateness[0]}
+            lateness[0] = 0.0
+            trace.append(row)
             if t >= next_note:
-                log('  %4.0f s: sent %d, out/pose %d, node RSS %.2f MB'
-                    % (t, sent[0], node.counts[last], samples[-1][1]))
+                span = t - noted['t']
+                log('  %4.0f s: sent %d, node got %d, out/pose %d; last %.0f s: node CPU %.0f %%,'
+                    ' driver CPU %.0f %% (gc %.2f s), sender %.3f s late at worst; RSS %.2f MB'
+                    % (t, row['sent'], row['in'], row['out'], span,
+                       100 * (row['cpu'] - noted['cpu']) / span,
+                       100 * (row['own'] - noted['own']) / span, row['gc'] - noted['gc'],
+                       max(r['late'] for r in trace if r['t'] > noted['t']), samples[-1][1]))
+                noted = row
                 next_note += 30.0
         thread.join()
         elapsed = sent[1]
@@ -217,6 +260,7 @@ def soak(driver, node, seconds, rate, log):
         driver.spin_until(lambda: False, 1.5)  # duplicates would come now; and a last report
     finally:
         node.on_reply = None
+        gc_clock.close()
     after = counters.snapshot()
     driver.node.destroy_subscription(counters.sub)
     counts = dict(zip(node.topics_out, node.counts, strict=True))
@@ -244,6 +288,11 @@ def soak(driver, node, seconds, rate, log):
         'node_published': {k: v - before['published'].get(k, 0)
                            for k, v in after['published'].items()},
         'node_rss_every_30_s_mb': [round(rss, 2) for t, rss, _ in samples[29::30]],
+        'driver_gc_seconds': [round(x, 3) for x in gc_clock.seconds],
+        'driver_gc_collections': gc_clock.count,
+        # every 10 s: seconds, sent, node received, ~/out/pose received, the sender's lateness
+        'trace_every_10_s': [[round(r['t']), r['sent'], r['in'], r['out'], round(r['late'], 3)]
+                             for r in trace[9::10]],
     }
 
 
@@ -278,7 +327,7 @@ def client_figures(clients):
     return out
 
 
-def run(minutes, fraction, call_rate, log, search_window=10.0):
+def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
     import rosbench
     from rot_convert.testing import processes
 
@@ -301,13 +350,20 @@ def run(minutes, fraction, call_rate, log, search_window=10.0):
         for c in clients:
             if not c.wait_output('READY', 40.0):
                 raise RuntimeError('a service client did not start:\n' + c.output())
-        log('searching the loss-free rate (service clients calling) ...')
-        search = node.max_rate(search_window, 0.5, 500, 3)
+        if fixed_rate:
+            log('no rate search (diagnostic run): soaking at the given rate')
+            search = {'max_rate_hz': fixed_rate / fraction, 'first_failing_hz': None,
+                      'driver_limited': None, 'trials': [], 'cpu': []}
+            out['rate_given_hz'] = fixed_rate
+        else:
+            log('searching the loss-free rate (service clients calling) ...')
+            search = node.max_rate(search_window, 0.5, 500, 3)
         out['search_window_s'] = search_window
         out['loss_free_rate_hz'] = search['max_rate_hz']
         out['first_failing_hz'] = search['first_failing_hz']
         out['driver_limited'] = search['driver_limited']
         out['search_trials'] = search['trials']
+        out['search_cpu'] = search['cpu']
         rate = fraction * search['max_rate_hz']
         seconds = minutes * 60.0
         log('loss-free %.0f msg/s; soaking %.0f s at %.0f msg/s, %d clients calling ...'
@@ -357,13 +413,15 @@ def main(argv=None):
                         help='calls per second of each client to each service (default 10)')
     parser.add_argument('--search-window', type=float, default=10.0,
                         help='seconds per trial of the loss-free rate search (default 10)')
+    parser.add_argument('--rate', type=float, default=None,
+                        help='diagnostics only: soak at this rate, no search (not the soak)')
     parser.add_argument('--json', metavar='FILE', help='also write the report here')
     args = parser.parse_args(argv)
 
     def log(text):
         print(text, file=sys.stderr, flush=True)
 
-    out = run(args.minutes, args.fraction, args.call_rate, log, args.search_window)
+    out = run(args.minutes, args.fraction, args.call_rate, log, args.search_window, args.rate)
     text = json.dumps(out, indent=1)
     print(text)
     if args.json:
