@@ -32,10 +32,12 @@ import gc
 import json
 import os
 import pathlib
+import select
 import signal
 import statistics
+import subprocess
 import sys
-import threading
+import tempfile
 import time
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -118,6 +120,84 @@ def run_client(rate, services):
     return 0
 
 
+# -- the publisher child: python bench/soak.py publish TOPIC --------------------------------------
+
+def run_publisher(topic):
+    """
+    Publish PoseStamped on `topic` at paced rates, as told on stdin, until EOF or SIGINT.
+
+    Each stdin line ``PHASE TOTAL RATE`` sends TOTAL messages at RATE per second: message `seq`
+    is due ``seq / RATE`` s after the start and carries ``header.stamp = (PHASE, seq)`` and its
+    send time (``time.monotonic()``, a clock every process on the host shares) in
+    ``pose.position.x``, which the node keeps on ``~/out/pose``. A stall is caught up at once
+    (every message already due goes out back to back) and measured: each message's lateness
+    behind its due time. Once a second it prints ``PROGRESS sent worst_lateness``, at the end
+    ``DONE {json}``. Nothing but the publishing runs here, so the driver's receiving and
+    spinning can neither delay it nor be delayed by it.
+    """
+    import rclpy
+    from geometry_msgs.msg import PoseStamped
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.signals import SignalHandlerOptions
+
+    stop = {'now': False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('soak_publisher_%d' % os.getpid())
+    qos = QoSProfile(depth=SOAK_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+    publisher = node.create_publisher(PoseStamped, topic, qos)
+    msg = PoseStamped()
+    msg.header.frame_id = 'bench'
+    msg.pose.orientation.x, msg.pose.orientation.w = 0.1, 0.99498743710662
+    stamp, position = msg.header.stamp, msg.pose.position
+    deadline = time.monotonic() + 30.0
+    while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    gc.freeze()  # nothing made so far is ever collected; the loop below allocates no containers
+    print('READY' if publisher.get_subscription_count() else 'NOT MATCHED', flush=True)
+    clock = time.monotonic
+    for line in sys.stdin:
+        if stop['now']:
+            break
+        phase, total, rate = line.split()
+        total, rate = int(total), float(rate)
+        lateness = array.array('d', bytes(8 * total))
+        stamp.sec = int(phase)
+        start = clock()
+        next_progress = start + 1.0
+        worst = 0.0
+        seq = 0
+        while seq < total and not stop['now']:
+            now = clock()
+            due = min(total, int((now - start) * rate) + 1)
+            while seq < due:
+                now = clock()
+                late = now - start - seq / rate
+                lateness[seq] = late
+                worst = max(worst, late)
+                stamp.nanosec = seq
+                position.x = now
+                publisher.publish(msg)
+                seq += 1
+            if now >= next_progress:
+                print('PROGRESS %d %.6f' % (seq, worst), flush=True)
+                worst, next_progress = 0.0, now + 1.0
+            wait = start + seq / rate - clock()
+            if wait > 0:
+                time.sleep(wait)
+        elapsed = clock() - start
+        late = sorted(lateness[:seq])
+        print('DONE ' + json.dumps({
+            'sent': seq, 'seconds': elapsed,
+            'lateness_p50_ms': _percentile(late, 0.5) * 1e3 if late else None,
+            'lateness_p99_ms': _percentile(late, 0.99) * 1e3 if late else None,
+            'lateness_max_ms': late[-1] * 1e3 if late else None}), flush=True)
+    node.destroy_publisher(publisher)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
 # -- the soak -------------------------------------------------------------------------------------
 
 def _percentile(sorted_values, fraction):
@@ -186,81 +266,212 @@ class GcClock:
         gc.callbacks.remove(self._callback)
 
 
-def soak(driver, node, seconds, rate, log):
-    """Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU)."""
+class Publisher:
+    """The publisher child (:func:`run_publisher`): paced sends on the node's ~/in/pose."""
+
+    def __init__(self, topic, env):
+        self._log = tempfile.NamedTemporaryFile(prefix='soak_publisher_', suffix='.log')
+        self.proc = subprocess.Popen(
+            [sys.executable, str(pathlib.Path(__file__).resolve()), 'publish', topic],
+            env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._log,
+            text=True, start_new_session=True)
+        os.set_blocking(self.proc.stdout.fileno(), False)
+        self._partial = b''  # read from the pipe itself: a buffered reader would hold lines back
+        self.sent, self.worst = 0, 0.0  # from the latest PROGRESS line
+        self.done = None  # the latest DONE report
+        self.ready = False
+
+    def cpu_seconds(self):
+        """Return the child's user + system CPU time so far, in s."""
+        with open(f'/proc/{self.proc.pid}/stat') as f:
+            fields = f.read().rsplit(')', 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+    def poll(self):
+        """Read what the child printed so far (without blocking); return whether it lives."""
+        while select.select([self.proc.stdout], [], [], 0)[0]:
+            chunk = os.read(self.proc.stdout.fileno(), 65536)
+            if not chunk:
+                return False
+            *lines, self._partial = (self._partial + chunk).split(b'\n')
+            for line in lines:
+                self._line(line.decode())
+        return self.proc.poll() is None
+
+    def _line(self, line):
+        word, _, rest = line.strip().partition(' ')
+        if word == 'READY':
+            self.ready = True
+        elif word == 'PROGRESS':
+            sent, worst = rest.split()
+            self.sent, self.worst = int(sent), max(self.worst, float(worst))
+        elif word == 'DONE':
+            self.done = json.loads(rest)
+
+    def start(self, phase, total, rate):
+        """Start sending `total` messages of `phase` at `rate`; :attr:`done` is set at the end."""
+        self.done, self.sent, self.worst = None, 0, 0.0
+        self.proc.stdin.write('%d %d %r\n' % (phase, total, rate))
+        self.proc.stdin.flush()
+
+    def take_worst(self):
+        """Return the worst lateness (s) reported since the last call, and forget it."""
+        worst, self.worst = self.worst, 0.0
+        return worst
+
+    def stop(self, timeout=10.0):
+        """End the child (EOF on stdin, then SIGINT, then SIGKILL); return (exit code, output)."""
+        try:
+            self.proc.stdin.close()
+        except OSError:
+            pass
+        try:
+            code = self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                code = self.proc.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                code = self.proc.wait(timeout=5)
+        with open(self._log.name, errors='replace') as f:
+            output = f.read()
+        self._log.close()
+        return code, output
+
+
+def soak_classes(rosbench):
+    """Return (SoakDriver, SoakTarget): rosbench's Driver and Target with the soak's changes."""
+
+    class SoakDriver(rosbench.Driver):
+        """
+        rosbench's driver, spun in slices of 50 ms that stay in the executor.
+
+        ``spin_once`` dispatches one callback per call (a round trip through Python per message,
+        at 5 x the rate); a slice of ``spin_until_future_complete`` on a future that never
+        completes dispatches everything that arrives within it.
+        """
+
+        def __init__(self):
+            from rclpy.task import Future
+
+            super().__init__()
+            self._never = Future()
+
+        def spin_until(self, predicate, timeout, step=0.05):
+            deadline = time.monotonic() + timeout
+            while not predicate():
+                remaining = deadline - time.monotonic()
+                if remaining <= 0:
+                    return False
+                self.executor.spin_until_future_complete(
+                    self._never, timeout_sec=min(step, remaining))
+            return True
+
+    class SoakTarget(rosbench.Target):
+        """rosbench's view of the node, its paced sends made by the publisher child."""
+
+        def __init__(self, driver, child, publisher):
+            self.publisher = publisher
+            self.send_reports = []
+            super().__init__(driver, 'node', child, rosbench.NODE_IN + 'pose',
+                             [rosbench.NODE_OUT + o for o in rosbench.ALL_OUTPUTS])
+
+        def _callback(self, index):
+            clock = time.monotonic
+
+            def callback(msg):
+                stamp = msg.header.stamp
+                if stamp.sec != self.phase:
+                    return
+                self.counts[index] += 1
+                if self.on_reply is not None:
+                    self.on_reply(index, stamp.nanosec, msg, clock())
+            return callback
+
+        def paced_send(self, total, rate, timeout):
+            """Have the publisher child send `total` at `rate` while spinning; return seconds."""
+            pub = self.publisher
+            if not pub.poll():
+                raise RuntimeError('the publisher child exited')
+            pub.start(self.phase, total, rate)
+            if not self.driver.spin_until(lambda: not pub.poll() or pub.done, timeout):
+                raise RuntimeError('the publisher child did not finish in %.0f s' % timeout)
+            if pub.done is None:
+                raise RuntimeError('the publisher child exited')
+            self.send_reports.append(pub.done)
+            return pub.done['seconds']
+
+    return SoakDriver, SoakTarget
+
+
+def soak(driver, node, seconds, rate, log, others):
+    """
+    Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU).
+
+    `others` maps a label to a list of objects with ``cpu_seconds()``: the CPU they use beside
+    the node and the driver is reported per label.
+    """
     total = int(rate * seconds)
     gc_clock = GcClock()
     counters = NodeCounters(driver)
     driver.spin_until(lambda: counters.values, 5.0)
     before = counters.snapshot()
     node.new_phase()
-    sent_at = array.array('d', bytes(8 * total))
     latencies = array.array('d')
-    last = len(node.topics_out) - 1  # ~/out/pose: the node publishes it last
-    clock = time.perf_counter
+    last = len(node.topics_out) - 1  # ~/out/pose: it carries the send time
 
-    def on_reply(index, seq):
-        if index == last and seq < total:
-            latencies.append(clock() - sent_at[seq])
-
-    sent = [0]
-    lateness = [0.0]  # the sender's worst lateness behind its schedule since the last sample
-
-    def sender():
-        start = clock()
-        while sent[0] < total:
-            now = clock()
-            due = min(total, int((now - start) * rate) + 1)
-            late = now - start - sent[0] / rate
-            if late > lateness[0]:
-                lateness[0] = late
-            while sent[0] < due:
-                sent_at[sent[0]] = clock()
-                node.send(sent[0])
-                sent[0] += 1
-            time.sleep(0.0005)
-        sent.append(clock() - start)
+    def on_reply(index, seq, msg, now):
+        if index == last:
+            latencies.append(now - msg.pose.position.x)
 
     warm_up = min(60.0, seconds / 10)
     samples = []  # (seconds, node RSS MB, node CPU s)
     trace = []  # per second: what the 30 s notes and the report's trace are made of
+    pub = node.publisher
+
+    def cpu_of_others():
+        return {label: sum(p.cpu_seconds() for p in procs) for label, procs in others.items()}
+
     node.on_reply = on_reply
-    thread = threading.Thread(target=sender, daemon=True)
     t0 = time.monotonic()
-    cpu0 = node.child.cpu_seconds()
-    own0 = sum(os.times()[:2])
-    thread.start()
+    cpu0, own0, others0 = node.child.cpu_seconds(), sum(os.times()[:2]), cpu_of_others()
+    pub.start(node.phase, total, rate)
     next_note = 30.0
-    noted = {'t': 0.0, 'cpu': 0.0, 'own': 0.0, 'gc': 0.0, 'sent': 0, 'in': 0, 'out': 0}
+    noted = {'t': 0.0, 'cpu': 0.0, 'own': 0.0, 'gc': 0.0, 'late': 0.0}
     try:
-        while thread.is_alive():
-            driver.spin_until(lambda: not thread.is_alive(), 1.0)
+        while pub.poll() and pub.done is None:
+            driver.spin_until(lambda: not pub.poll() or pub.done, 1.0)
             t = time.monotonic() - t0
             samples.append((t, node.child.rss_mb(), node.child.cpu_seconds() - cpu0))
             row = {'t': t, 'cpu': samples[-1][2], 'own': sum(os.times()[:2]) - own0,
-                   'gc': sum(gc_clock.seconds), 'sent': sent[0],
+                   'gc': sum(gc_clock.seconds), 'sent': pub.sent,
                    'in': counters.snapshot()['received'] - before['received'],
-                   'out': node.counts[last], 'late': lateness[0]}
-            lateness[0] = 0.0
+                   'out': node.counts[last], 'late': pub.take_worst()}
             trace.append(row)
             if t >= next_note:
                 span = t - noted['t']
                 log('  %4.0f s: sent %d, node got %d, out/pose %d; last %.0f s: node CPU %.0f %%,'
-                    ' driver CPU %.0f %% (gc %.2f s), sender %.3f s late at worst; RSS %.2f MB'
+                    ' driver CPU %.0f %% (gc %.2f s), publisher %.3f s late at worst; RSS %.2f MB'
                     % (t, row['sent'], row['in'], row['out'], span,
                        100 * (row['cpu'] - noted['cpu']) / span,
                        100 * (row['own'] - noted['own']) / span, row['gc'] - noted['gc'],
                        max(r['late'] for r in trace if r['t'] > noted['t']), samples[-1][1]))
                 noted = row
                 next_note += 30.0
-        thread.join()
-        elapsed = sent[1]
+        if pub.done is None:
+            raise RuntimeError('the publisher child exited during the soak')
+        elapsed = pub.done['seconds']
         driver.spin_until(lambda: min(node.counts) >= total, 30.0)  # the last in flight
         lag = time.monotonic() - t0 - elapsed
         driver.spin_until(lambda: False, 1.5)  # duplicates would come now; and a last report
     finally:
         node.on_reply = None
         gc_clock.close()
+    wall = time.monotonic() - t0
+    cpu_others = {label: round(100 * (v - others0[label]) / wall, 1)
+                  for label, v in cpu_of_others().items()}
+    own_cpu = 100 * (sum(os.times()[:2]) - own0) / wall
     after = counters.snapshot()
     driver.node.destroy_subscription(counters.sub)
     counts = dict(zip(node.topics_out, node.counts, strict=True))
@@ -268,8 +479,11 @@ def soak(driver, node, seconds, rate, log):
     after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
     lat_ms = sorted(x * 1e3 for x in latencies)
     return {
-        'rate_hz': rate, 'seconds': seconds, 'sent': total,
-        'send_rate_held_hz': total / elapsed, 'received': counts,
+        'rate_hz': rate, 'seconds': seconds, 'sent': pub.done['sent'],
+        'send_rate_held_hz': pub.done['sent'] / elapsed,
+        'publisher_lateness_ms': {k[9:-3]: pub.done[k] for k in pub.done
+                                  if k.startswith('lateness_')},
+        'received': counts,
         'lost': {topic: total - n for topic, n in counts.items()},
         'latency_p50_ms': _percentile(lat_ms, 0.5) if lat_ms else None,
         'latency_p99_ms': _percentile(lat_ms, 0.99) if lat_ms else None,
@@ -281,6 +495,8 @@ def soak(driver, node, seconds, rate, log):
         'node_rss_end_mb': samples[-1][1], 'node_rss_max_mb': max(s[1] for s in samples),
         'node_rss_growth_after_warm_up_mb': samples[-1][1] - after_warm_up,
         'node_cpu_percent_mean': 100.0 * samples[-1][2] / samples[-1][0],
+        # CPU (% of one core, mean over the soak) of the benchmark's own processes
+        'cpu_percent_mean': {'driver (receiving 5 outputs)': round(own_cpu, 1), **cpu_others},
         # The node's own counts over the soak (its /diagnostics): what reached it and what it
         # published; a loss between these and `received` above is the driver's side.
         'node_received': after['received'] - before['received'],
@@ -290,9 +506,10 @@ def soak(driver, node, seconds, rate, log):
         'node_rss_every_30_s_mb': [round(rss, 2) for t, rss, _ in samples[29::30]],
         'driver_gc_seconds': [round(x, 3) for x in gc_clock.seconds],
         'driver_gc_collections': gc_clock.count,
-        # every 10 s: seconds, sent, node received, ~/out/pose received, the sender's lateness
-        'trace_every_10_s': [[round(r['t']), r['sent'], r['in'], r['out'], round(r['late'], 3)]
-                             for r in trace[9::10]],
+        # every 10 s: seconds, sent, node received, ~/out/pose received, publisher's lateness
+        'trace_every_10_s': [[round(r['t']), r['sent'], r['in'], r['out'],
+                              round(max(x['late'] for x in trace[i - 9:i + 1]), 3)]
+                             for i, r in enumerate(trace) if i % 10 == 9],
     }
 
 
@@ -336,16 +553,19 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
            'minutes': minutes, 'fraction': fraction, 'clients_per_service': CLIENTS,
            'calls_per_second_per_client': call_rate, 'cpus': os.cpu_count(),
            'load_average_start': os.getloadavg()}
-    driver = rosbench.Driver()
+    soak_driver, soak_target = soak_classes(rosbench)
+    driver = soak_driver()
     child = start_node(rosbench)
     bare = processes.ChildProcess([sys.executable, str(HERE / 'bare_service.py'),
                                    '--service', BARE_SERVICE], rosbench.child_env('events'))
+    publisher = Publisher(rosbench.NODE_IN + 'pose', processes.process_env())
     node = None
     clients = []
     try:
-        node = rosbench.Target(driver, 'node', child, rosbench.NODE_IN + 'pose',
-                               [rosbench.NODE_OUT + o for o in rosbench.ALL_OUTPUTS])
+        node = soak_target(driver, child, publisher)
         node.ready()
+        if not driver.spin_until(lambda: not publisher.poll() or publisher.ready, 30.0):
+            raise RuntimeError('the publisher child did not match the node')
         clients = start_clients(call_rate, processes)
         for c in clients:
             if not c.wait_output('READY', 40.0):
@@ -370,7 +590,9 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
             % (search['max_rate_hz'], seconds, rate, CLIENTS))
         for c in clients:
             c.proc.send_signal(signal.SIGUSR1)  # the counts start with the soak
-        out['topics'] = soak(driver, node, seconds, rate, log)
+        others = {'publisher': [publisher], 'service clients (%d)' % CLIENTS: clients,
+                  'bare service': [bare]}
+        out['topics'] = soak(driver, node, seconds, rate, log, others)
         out['services'] = client_figures(clients)
         out['load_average_end'] = os.getloadavg()
     finally:
@@ -381,6 +603,11 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
                 driver.node.destroy_subscription(sub)
         node_code, _ = child.stop()
         bare_code, _ = bare.stop()
+        publisher_code, publisher_output = publisher.stop()
+        out['publisher_exit'] = publisher_code
+        out['publisher_crash_free'] = publisher_code == 0 and 'Traceback' not in publisher_output
+        if not out['publisher_crash_free']:
+            out['publisher_output_tail'] = publisher_output[-3000:]
         out['node_exit'] = node_code
         out['bare_service_exit'] = bare_code
         out['node_crash_free'] = _crash_free(child, node_code)
@@ -394,6 +621,7 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
     out['verdict'] = {
         'zero_loss': all(v == 0 for v in topics['lost'].values()),
         'zero_crashes': (out['node_crash_free'] and out['bare_service_crash_free']
+                         and out['publisher_crash_free']
                          and out['services']['clients_crashed'] == 0),
         'rss_growth_under_1_mb': topics['node_rss_growth_after_warm_up_mb'] < RSS_LIMIT_MB,
     }
@@ -405,6 +633,8 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if argv[:1] == ['client']:
         return run_client(float(argv[1]), argv[2:])
+    if argv[:1] == ['publish']:
+        return run_publisher(argv[1])
     parser = argparse.ArgumentParser(description=__doc__.split('\n', 2)[1])
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--fraction', type=float, default=0.8,
