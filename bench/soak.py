@@ -62,7 +62,7 @@ def run_client(rate, services):
     (the soak window begins); SIGINT ends the loop and prints one RESULT line per service.
     """
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
 
     from rot_convert.testing import processes
@@ -73,7 +73,7 @@ def run_client(rate, services):
     signal.signal(signal.SIGUSR1, lambda *_: flags.update(reset=True))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('soak_client_%d' % os.getpid())
-    executor = SingleThreadedExecutor()
+    executor = EventsExecutor()  # waits in C++: a SingleThreadedExecutor cost 8 x 5 % of a core
     executor.add_node(node)
     clients = [node.create_client(ConvertRotation, name) for name in services]
     ready = all(processes.spin_until(executor, c.service_is_ready, 30.0, step=0.02)
@@ -101,7 +101,8 @@ def run_client(rate, services):
             t0 = time.perf_counter()
             future = client.call_async(request)
             count['sent'] += 1
-            if processes.spin_until(executor, future.done, CALL_TIMEOUT, step=0.01):
+            executor.spin_until_future_complete(future, timeout_sec=CALL_TIMEOUT)
+            if future.done():
                 count['latencies'].append(time.perf_counter() - t0)
                 count['answered'] += 1
                 count['failed_answers'] += not future.result().success
