@@ -1,18 +1,32 @@
 """
 Soak (issue 24): 10 minutes at 80 % of the loss-free rate measured in the same run, five outputs.
 
-Not part of any test run: ``python bench/soak.py [--minutes 10] [--fraction 0.8] [--json F]``
-(``--minutes 0.5`` for a quick look). It uses bench/rosbench.py's driver and rate search:
+Not part of any test run. One command, about 17 minutes (the search 5 to 7, the soak 10):
+``python bench/soak.py`` (``--minutes 10 --fraction 0.8 --search-window 20``; the report is
+JSON on stdout and in ``--json`` (default bench/soak_results.json), a summary on stderr at the
+end, a progress line every 30 s). ``--minutes 1 --search-window 5`` for a quick look;
+``--rate HZ`` skips the search (diagnostics only: not the soak the issue asks for).
 
-1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, queues 10 000
-   deep) is started and its highest loss-free rate is searched as rosbench does (steps of 1.5x,
-   then bisections), but in windows of ``--search-window`` s (default 10, grace 0.5 s): with
-   queues 10 000 deep a 2 s window measures what the queues absorb, not a rate the node and the
-   driver sustain (a 2 s search gave 2287 msg/s, and 80 % of it lost half the messages).
-2. PoseStamped messages go to ~/in/pose at `fraction` of that rate for `minutes`; the driver
-   counts every output topic per message and times each message from its publication to its
-   ~/out/pose (the node's last output of a message): latency p50 / p99. The node's RSS and CPU
-   are sampled from /proc every second.
+Processes: the node; a publisher child (``soak.py publish``: the paced sends and nothing else);
+this driver (counts the five outputs and the node's /diagnostics, samples /proc); a bare rclpy
+service (bench/bare_service.py); 8 service clients (``soak.py client``). The driver once also
+published, from a thread beside its executor: one GIL for 1.6k sends and 7.9k receptions a
+second, so every stall of one delayed the other and the sends came in bursts.
+
+1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, every queue
+   ``--depth`` deep, 10 000 by default: the node's documented ``qos_overrides`` parameters) is
+   started and its highest loss-free rate is searched as rosbench does (steps of 1.5x, then
+   bisections; a failed trial is retried once), in windows of ``--search-window`` s (grace
+   0.5 s): a trial passes when every output got every message within the window plus the
+   grace, so it needs the whole pipeline to sustain the rate for the window; short windows
+   pass on a moment of free CPU (5 s windows found 3797 msg/s on the loaded machine, the soak
+   at 80 % of it lost 83 %).
+2. PoseStamped messages go to ~/in/pose at `fraction` of that rate for `minutes`; each carries
+   its send time (CLOCK_MONOTONIC, shared by all processes) in ``pose.position.x``, which the
+   node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
+   reports its own lateness behind the schedule (a stall is caught up at once, and measured).
+   The node's RSS and CPU are sampled from /proc every second; the CPU of every process of the
+   benchmark and the driver's garbage-collection time are reported.
 3. From before the rate search to the end, 8 client processes each call the node's ~/convert
    and a bare rclpy service (bench/bare_service.py) in turn, each `--call-rate` times a second,
    waiting up to 3 s per call and not re-sending; their counts start afresh with the soak
@@ -21,8 +35,9 @@ Not part of any test run: ``python bench/soak.py [--minutes 10] [--fraction 0.8]
    stack's, ros2/rmw#372). The loss-free rate is thus measured with the service load on.
 
 Required (the verdict in the report): zero messages lost on every output, no process crashed
-(the node, the bare service and every client exit 0 on SIGINT, no traceback), node RSS growth
-under 1 MB from the end of the warm-up (the first minute, or a tenth of a shorter run) to the end.
+(the node, the publisher, the bare service and every client exit 0, no traceback), node RSS
+growth under 1 MB from the end of the warm-up (the first minute, or a tenth of a shorter run)
+to the end.
 """
 
 import argparse
@@ -123,7 +138,7 @@ def run_client(rate, services):
 
 # -- the publisher child: python bench/soak.py publish TOPIC --------------------------------------
 
-def run_publisher(topic):
+def run_publisher(topic, depth):
     """
     Publish PoseStamped on `topic` at paced rates, as told on stdin, until EOF or SIGINT.
 
@@ -145,7 +160,7 @@ def run_publisher(topic):
     signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('soak_publisher_%d' % os.getpid())
-    qos = QoSProfile(depth=SOAK_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+    qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
     publisher = node.create_publisher(PoseStamped, topic, qos)
     msg = PoseStamped()
     msg.header.frame_id = 'bench'
@@ -273,7 +288,8 @@ class Publisher:
     def __init__(self, topic, env):
         self._log = tempfile.NamedTemporaryFile(prefix='soak_publisher_', suffix='.log')
         self.proc = subprocess.Popen(
-            [sys.executable, str(pathlib.Path(__file__).resolve()), 'publish', topic],
+            [sys.executable, str(pathlib.Path(__file__).resolve()), 'publish', topic,
+             str(SOAK_DEPTH)],
             env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._log,
             text=True, start_new_session=True)
         os.set_blocking(self.proc.stdout.fileno(), False)
@@ -545,7 +561,7 @@ def client_figures(clients):
     return out
 
 
-def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
+def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
     import rosbench
     from rot_convert.testing import processes
 
@@ -553,6 +569,7 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
     out = {'date': datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds'),
            'minutes': minutes, 'fraction': fraction, 'clients_per_service': CLIENTS,
            'calls_per_second_per_client': call_rate, 'cpus': os.cpu_count(),
+           'depth': SOAK_DEPTH,
            'load_average_start': os.getloadavg()}
     soak_driver, soak_target = soak_classes(rosbench)
     driver = soak_driver()
@@ -629,25 +646,65 @@ def run(minutes, fraction, call_rate, log, search_window=10.0, fixed_rate=None):
     return out
 
 
+def summary(out):
+    """Return the lines of the report the README's Reliability section quotes."""
+    t, services = out['topics'], out['services']
+    rows = ['soak: %s' % ', '.join('%s %s' % (k.replace('_', ' '), 'yes' if v else 'NO')
+                                   for k, v in out['verdict'].items()),
+            '%s, soak %.0f msg/s for %.0f s, %d sent'
+            ' (held %.1f msg/s; publisher late p99 %.1f ms, max %.1f ms)'
+            % ('no search: rate given' if out.get('rate_given_hz') else 'loss-free rate %.0f msg/s'
+               ' (%g s windows)' % (out['loss_free_rate_hz'], out['search_window_s']),
+               t['rate_hz'], t['seconds'],
+               t['sent'], t['send_rate_held_hz'], t['publisher_lateness_ms']['p99'],
+               t['publisher_lateness_ms']['max'])]
+    rows += ['  %s: received %d, lost %d' % (topic, n, t['lost'][topic])
+             for topic, n in t['received'].items()]
+    rows += ['node received %d, converted %d, published %s; node CPU %.0f %% of a core'
+             % (t['node_received'], t['node_converted'],
+                sorted(set(t['node_published'].values())), t['node_cpu_percent_mean']),
+             'latency p50 %.2f ms, p99 %.2f ms, max %.1f ms (publication to ~/out/pose)'
+             % (t['latency_p50_ms'] or 0, t['latency_p99_ms'] or 0, t['latency_max_ms'] or 0),
+             'node RSS %.2f MB after the %.0f s warm-up, %.2f MB at the end: %+.2f MB'
+             % (t['node_rss_after_warm_up_mb'], t['warm_up_s'], t['node_rss_end_mb'],
+                t['node_rss_growth_after_warm_up_mb']),
+             'CPU %% of a core: %s' % ', '.join('%s %.0f' % kv
+                                               for kv in t['cpu_percent_mean'].items())]
+    for label in ('node', 'bare'):
+        s = services[label]
+        rows.append('service %s: %d of %d answered (%.2f %%), %d failed answers'
+                    % (s['service'], s['calls_answered'], s['calls_sent'],
+                       100 * (s['answered_fraction'] or 0), s['failed_answers']))
+    rows.append('load average %s at the start, %s at the end' % (
+        '/'.join('%.1f' % x for x in out['load_average_start']),
+        '/'.join('%.1f' % x for x in out.get('load_average_end', ()))))
+    return rows
+
+
 def main(argv=None):
     """Run the soak (or, as ``client RATE SERVICE...``, one client child); return 0 or 1."""
     argv = sys.argv[1:] if argv is None else argv
     if argv[:1] == ['client']:
         return run_client(float(argv[1]), argv[2:])
     if argv[:1] == ['publish']:
-        return run_publisher(argv[1])
+        return run_publisher(argv[1], int(argv[2]))
     parser = argparse.ArgumentParser(description=__doc__.split('\n', 2)[1])
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--fraction', type=float, default=0.8,
                         help='fraction of the loss-free rate to soak at (default 0.8)')
     parser.add_argument('--call-rate', type=float, default=10.0,
                         help='calls per second of each client to each service (default 10)')
-    parser.add_argument('--search-window', type=float, default=10.0,
-                        help='seconds per trial of the loss-free rate search (default 10)')
+    parser.add_argument('--search-window', type=float, default=20.0,
+                        help='seconds per trial of the loss-free rate search (default 20)')
     parser.add_argument('--rate', type=float, default=None,
                         help='diagnostics only: soak at this rate, no search (not the soak)')
-    parser.add_argument('--json', metavar='FILE', help='also write the report here')
+    parser.add_argument('--depth', type=int, default=SOAK_DEPTH,
+                        help='history depth of ~/in/pose, the outputs and the driver (default %d)'
+                        % SOAK_DEPTH)
+    parser.add_argument('--json', metavar='FILE', default=str(HERE / 'soak_results.json'),
+                        help='also write the report here (default bench/soak_results.json)')
     args = parser.parse_args(argv)
+    globals()['SOAK_DEPTH'] = args.depth
 
     def log(text):
         print(text, file=sys.stderr, flush=True)
@@ -657,6 +714,8 @@ def main(argv=None):
     print(text)
     if args.json:
         pathlib.Path(args.json).write_text(text + '\n')
+    for line in summary(out):
+        log(line)
     return 0 if all(out['verdict'].values()) else 1
 
 
