@@ -15,12 +15,12 @@ second, so every stall of one delayed the other and the sends came in bursts.
 
 1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, every queue
    ``--depth`` deep, 10 000 by default: the node's documented ``qos_overrides`` parameters) is
-   started and its highest loss-free rate is searched as rosbench does (steps of 1.5x, then
-   bisections; a failed trial is retried once), in windows of ``--search-window`` s (grace
-   0.5 s): a trial passes when every output got every message within the window plus the
-   grace, so it needs the whole pipeline to sustain the rate for the window; short windows
-   pass on a moment of free CPU (5 s windows found 3797 msg/s on the loaded machine, the soak
-   at 80 % of it lost 83 %).
+   started and its highest loss-free rate is searched as rosbench does (steps of 1.5x, then 3
+   bisections), but strictly (a rate passes only if its one trial does: no retry) and in
+   windows of ``--search-window`` s (grace 0.5 s): a trial passes when every output got every
+   message within the window plus the grace, so it needs the whole pipeline to sustain the
+   rate for the window; short windows pass on a moment of free CPU (5 s windows found 3797
+   msg/s on the loaded machine, and the soak at 80 % of it lost 83 %).
 2. PoseStamped messages go to ~/in/pose at `fraction` of that rate for `minutes`; each carries
    its send time (CLOCK_MONOTONIC, shared by all processes) in ``pose.position.x``, which the
    node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
@@ -53,6 +53,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -365,24 +366,25 @@ def soak_classes(rosbench):
         rosbench's driver, spun in slices of 50 ms that stay in the executor.
 
         ``spin_once`` dispatches one callback per call (a round trip through Python per message,
-        at 5 x the rate); a slice of ``spin_until_future_complete`` on a future that never
-        completes dispatches everything that arrives within it.
+        at 5 x the rate); a slice of ``spin_until_future_complete`` dispatches everything that
+        arrives within it. The slice's future is completed by a timer thread: rclpy's
+        EventsExecutor (7.1) returns at its timeout only once its queue is empty, so while the
+        driver is behind a timeout alone would not end the slice (seen: 68 s without a sample).
         """
 
-        def __init__(self):
+        def spin_until(self, predicate, timeout, step=0.05):
             from rclpy.task import Future
 
-            super().__init__()
-            self._never = Future()
-
-        def spin_until(self, predicate, timeout, step=0.05):
             deadline = time.monotonic() + timeout
             while not predicate():
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
                     return False
-                self.executor.spin_until_future_complete(
-                    self._never, timeout_sec=min(step, remaining))
+                end = Future()  # no executor: its done callbacks run in the timer's thread
+                timer = threading.Timer(min(step, remaining), end.set_result, (None,))
+                timer.start()
+                self.executor.spin_until_future_complete(end, timeout_sec=min(step, remaining))
+                timer.cancel()
             return True
 
     class SoakTarget(rosbench.Target):
@@ -405,6 +407,35 @@ def soak_classes(rosbench):
                 if self.on_reply is not None:
                     self.on_reply(index, stamp.nanosec, msg, clock())
             return callback
+
+        def rate_search(self, window, grace, start_rate, bisections):
+            """
+            Search the highest loss-free rate as rosbench does, but strictly (generator).
+
+            A rate passes only if its one trial does. Rosbench retries a failed trial once (a
+            hiccup should not end a speed search); for a rate to soak at, a pass after a failure
+            at the same rate is luck, not a rate the pipeline sustains. A trial in which the
+            publisher fell 3 % behind fails too. Steps of 1.5x until a trial fails, then
+            `bisections` bisections.
+            """
+            self.trial_log, self.cpu_log = [], []
+            best, fail, rate = 0.0, None, start_rate
+            while fail is None:
+                ok, achieved = yield rate
+                if ok and achieved >= 0.97 * rate:
+                    best, rate = rate, rate * 1.5
+                else:
+                    fail = rate
+            lo, hi = best, fail
+            for _ in range(bisections if lo > 0 else 0):
+                mid = (lo * hi) ** 0.5
+                ok, achieved = yield mid
+                if ok and achieved >= 0.97 * mid:
+                    lo = mid
+                else:
+                    hi = mid
+            return {'max_rate_hz': lo, 'first_failing_hz': hi, 'driver_limited': False,
+                    'trials': self.trial_log, 'cpu': self.cpu_log}
 
         def paced_send(self, total, rate, timeout):
             """Have the publisher child send `total` at `rate` while spinning; return seconds."""
