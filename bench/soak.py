@@ -699,8 +699,8 @@ def summary(out):
              'node RSS %.2f MB after the %.0f s warm-up, %.2f MB at the end: %+.2f MB'
              % (t['node_rss_after_warm_up_mb'], t['warm_up_s'], t['node_rss_end_mb'],
                 t['node_rss_growth_after_warm_up_mb']),
-             'CPU %% of a core: %s' % ', '.join('%s %.0f' % kv
-                                               for kv in t['cpu_percent_mean'].items())]
+             'CPU %% of a core: %s' % ', '.join(
+                 '%s %.0f' % kv for kv in t['cpu_percent_mean'].items())]
     for label in ('node', 'bare'):
         s = services[label]
         rows.append('service %s: %d of %d answered (%.2f %%), %d failed answers'
