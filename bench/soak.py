@@ -215,7 +215,116 @@ def run_publisher(topic, depth):
     return 0
 
 
+# -- the receiver child: python bench/soak.py receive TOPIC TYPE DEPTH ----------------------------
+
+def spin_slices(executor, predicate, timeout, step=0.05):
+    """
+    Spin `executor` in slices of `step` s until predicate() is true; return whether it was.
+
+    A slice of ``spin_until_future_complete`` dispatches everything that arrives within it in
+    the executor (``spin_once`` returns to Python after every callback). Its future is completed
+    by a timer thread: rclpy's EventsExecutor (7.1) returns at its timeout only once its queue is
+    empty, so while the process is behind a timeout alone would not end the slice.
+    """
+    from rclpy.task import Future
+
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return False
+        end = Future()  # no executor: its done callbacks run in the timer's thread
+        timer = threading.Timer(min(step, remaining), end.set_result, (None,))
+        timer.start()
+        executor.spin_until_future_complete(end, timeout_sec=min(step, remaining))
+        timer.cancel()
+    return True
+
+
+def run_receiver(depth, topics):
+    """
+    Count the messages per phase (``header.stamp.sec``) on each of `topics` until stdin ends.
+
+    `topics` alternate names and types (``package/msg/Name``). Prints ``READY`` once the node
+    publishes on all of them, then ``COUNT index phase n`` whenever a count changed (at most
+    every 50 ms). A PoseStamped topic (~/out/pose) is also timed: now minus the send time the
+    publisher put in ``pose.position.x``; stdin ``LATENCY phase`` prints ``LATENCY {json}`` with
+    that phase's percentiles. SIGINT ends it too.
+    """
+    import importlib
+
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.signals import SignalHandlerOptions
+
+    stop = {'now': False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('soak_receiver_%d' % os.getpid())
+    counts = [{} for _ in topics[::2]]  # per topic: phase -> messages
+    latency = {'phase': None, 'values': array.array('d')}
+    clock = time.monotonic
+
+    def make_callback(count, timed):
+        def callback(msg):
+            now = clock()
+            phase = msg.header.stamp.sec
+            count[phase] = count.get(phase, 0) + 1
+            if timed:
+                if phase != latency['phase']:
+                    latency['phase'], latency['values'] = phase, array.array('d')
+                latency['values'].append(now - msg.pose.position.x)
+        return callback
+
+    qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+    subs = []
+    for count, topic, type_name in zip(counts, topics[::2], topics[1::2], strict=True):
+        package, _, name = type_name.split('/')
+        msg_type = getattr(importlib.import_module(package + '.msg'), name)
+        subs.append(node.create_subscription(
+            msg_type, topic, make_callback(count, name == 'PoseStamped'), qos))
+    executor = EventsExecutor()
+    executor.add_node(node)
+    matched = spin_slices(executor, lambda: all(s.get_publisher_count() for s in subs), 30.0)
+    gc.freeze()
+    print('READY' if matched else 'NOT MATCHED', flush=True)
+    os.set_blocking(sys.stdin.fileno(), False)
+    reported, partial = {}, b''
+    while not stop['now']:
+        spin_slices(executor, lambda: False, 0.05)
+        for index, count in enumerate(counts):
+            for phase, n in list(count.items()):
+                if reported.get((index, phase)) != n:
+                    reported[index, phase] = n
+                    print('COUNT %d %d %d' % (index, phase, n), flush=True)
+        if not select.select([sys.stdin], [], [], 0)[0]:
+            continue
+        chunk = os.read(sys.stdin.fileno(), 4096)
+        if not chunk:
+            break
+        *lines, partial = (partial + chunk).split(b'\n')
+        for line in lines:
+            word, _, phase = line.decode().partition(' ')
+            if word == 'LATENCY':
+                values = sorted(latency['values']) if latency['phase'] == int(phase) else []
+                print('LATENCY ' + json.dumps({
+                    'samples': len(values),
+                    'p50_ms': _percentile(values, 0.5) * 1e3 if values else None,
+                    'p99_ms': _percentile(values, 0.99) * 1e3 if values else None,
+                    'max_ms': values[-1] * 1e3 if values else None}), flush=True)
+    executor.shutdown(timeout_sec=2.0)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
 # -- the soak -------------------------------------------------------------------------------------
+
+def _type_name(msg_type):
+    """Return 'package/msg/Name' of a message class."""
+    return '%s/msg/%s' % (msg_type.__module__.split('.')[0], msg_type.__name__)
+
 
 def _percentile(sorted_values, fraction):
     last = len(sorted_values) - 1
@@ -283,20 +392,17 @@ class GcClock:
         gc.callbacks.remove(self._callback)
 
 
-class Publisher:
-    """The publisher child (:func:`run_publisher`): paced sends on the node's ~/in/pose."""
+class LineChild:
+    """A child of this script, told what to do on stdin, that answers in lines on stdout."""
 
-    def __init__(self, topic, env):
-        self._log = tempfile.NamedTemporaryFile(prefix='soak_publisher_', suffix='.log')
+    def __init__(self, args, env, prefix):
+        self._log = tempfile.NamedTemporaryFile(prefix=prefix, suffix='.log')
         self.proc = subprocess.Popen(
-            [sys.executable, str(pathlib.Path(__file__).resolve()), 'publish', topic,
-             str(SOAK_DEPTH)],
+            [sys.executable, str(pathlib.Path(__file__).resolve()), *args],
             env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._log,
             text=True, start_new_session=True)
         os.set_blocking(self.proc.stdout.fileno(), False)
         self._partial = b''  # read from the pipe itself: a buffered reader would hold lines back
-        self.sent, self.worst = 0, 0.0  # from the latest PROGRESS line
-        self.done = None  # the latest DONE report
         self.ready = False
 
     def cpu_seconds(self):
@@ -316,26 +422,13 @@ class Publisher:
                 self._line(line.decode())
         return self.proc.poll() is None
 
-    def _line(self, line):
-        word, _, rest = line.strip().partition(' ')
-        if word == 'READY':
-            self.ready = True
-        elif word == 'PROGRESS':
-            sent, worst = rest.split()
-            self.sent, self.worst = int(sent), max(self.worst, float(worst))
-        elif word == 'DONE':
-            self.done = json.loads(rest)
-
-    def start(self, phase, total, rate):
-        """Start sending `total` messages of `phase` at `rate`; :attr:`done` is set at the end."""
-        self.done, self.sent, self.worst = None, 0, 0.0
-        self.proc.stdin.write('%d %d %r\n' % (phase, total, rate))
+    def tell(self, line):
+        """Send one command line to the child."""
+        self.proc.stdin.write(line + '\n')
         self.proc.stdin.flush()
 
-    def take_worst(self):
-        """Return the worst lateness (s) reported since the last call, and forget it."""
-        worst, self.worst = self.worst, 0.0
-        return worst
+    def _line(self, line):
+        raise NotImplementedError
 
     def stop(self, timeout=10.0):
         """End the child (EOF on stdin, then SIGINT, then SIGKILL); return (exit code, output)."""
@@ -358,55 +451,131 @@ class Publisher:
         return code, output
 
 
+class Publisher(LineChild):
+    """The publisher child (:func:`run_publisher`): paced sends on the node's ~/in/pose."""
+
+    def __init__(self, topic, env):
+        super().__init__(['publish', topic, str(SOAK_DEPTH)], env, 'soak_publisher_')
+        self.sent, self.worst = 0, 0.0  # from the latest PROGRESS line
+        self.done = None  # the latest DONE report
+
+    def _line(self, line):
+        word, _, rest = line.strip().partition(' ')
+        if word == 'READY':
+            self.ready = True
+        elif word == 'PROGRESS':
+            sent, worst = rest.split()
+            self.sent, self.worst = int(sent), max(self.worst, float(worst))
+        elif word == 'DONE':
+            self.done = json.loads(rest)
+
+    def start(self, phase, total, rate):
+        """Start sending `total` messages of `phase` at `rate`; :attr:`done` is set at the end."""
+        self.done, self.sent, self.worst = None, 0, 0.0
+        self.tell('%d %d %r' % (phase, total, rate))
+
+    def take_worst(self):
+        """Return the worst lateness (s) reported since the last call, and forget it."""
+        worst, self.worst = self.worst, 0.0
+        return worst
+
+
+class Receiver(LineChild):
+    """A receiver child (:func:`run_receiver`): some of the node's output topics, counted."""
+
+    def __init__(self, topics, env):
+        args = [str(SOAK_DEPTH)] + [x for topic in topics for x in topic]
+        super().__init__(['receive', *args], env, 'soak_receiver_')
+        self.topics = [name for name, _ in topics]
+        self.counts = [{} for _ in topics]  # per topic: phase -> messages received
+        self.latency = None  # the latest LATENCY report
+
+    def _line(self, line):
+        word, _, rest = line.strip().partition(' ')
+        if word == 'READY':
+            self.ready = True
+        elif word == 'COUNT':
+            index, phase, n = rest.split()
+            self.counts[int(index)][int(phase)] = int(n)
+        elif word == 'LATENCY':
+            self.latency = json.loads(rest)
+
+
 def soak_classes(rosbench):
     """Return (SoakDriver, SoakTarget): rosbench's Driver and Target with the soak's changes."""
 
     class SoakDriver(rosbench.Driver):
         """
-        rosbench's driver, spun in slices of 50 ms that stay in the executor.
+        rosbench's driver, spun in slices (:func:`spin_slices`), polling the children each slice.
 
-        ``spin_once`` dispatches one callback per call (a round trip through Python per message,
-        at 5 x the rate); a slice of ``spin_until_future_complete`` dispatches everything that
-        arrives within it. The slice's future is completed by a timer thread: rclpy's
-        EventsExecutor (7.1) returns at its timeout only once its queue is empty, so while the
-        driver is behind a timeout alone would not end the slice (seen: 68 s without a sample).
+        It takes only the node's /diagnostics; the outputs go to the receiver children.
         """
 
-        def spin_until(self, predicate, timeout, step=0.05):
-            from rclpy.task import Future
+        def __init__(self):
+            super().__init__()
+            self.pollers = []
 
-            deadline = time.monotonic() + timeout
-            while not predicate():
-                remaining = deadline - time.monotonic()
-                if remaining <= 0:
-                    return False
-                end = Future()  # no executor: its done callbacks run in the timer's thread
-                timer = threading.Timer(min(step, remaining), end.set_result, (None,))
-                timer.start()
-                self.executor.spin_until_future_complete(end, timeout_sec=min(step, remaining))
-                timer.cancel()
-            return True
+        def spin_until(self, predicate, timeout, step=0.05):
+            def polled():
+                for poll in self.pollers:
+                    poll()
+                return predicate()
+            return spin_slices(self.executor, polled, timeout, step)
 
     class SoakTarget(rosbench.Target):
-        """rosbench's view of the node, its paced sends made by the publisher child."""
+        """
+        rosbench's view of the node: sends by the publisher child, counts by the receivers.
 
-        def __init__(self, driver, child, publisher):
-            self.publisher = publisher
-            self.send_reports = []
-            super().__init__(driver, 'node', child, rosbench.NODE_IN + 'pose',
-                             [rosbench.NODE_OUT + o for o in rosbench.ALL_OUTPUTS])
+        The five outputs are shared out over ``--receivers`` children (1 to 5): one process
+        taking all five costs the least CPU; on the loaded machine it fell behind while the node
+        kept up, so it can be spread.
+        """
 
-        def _callback(self, index):
-            clock = time.monotonic
+        def __init__(self, driver, child, publisher, receivers):
+            self.driver, self.label, self.child = driver, 'node', child
+            self.publisher, self.receivers = publisher, receivers
+            self.slots = [(r, i) for r in receivers for i in range(len(r.topics))]
+            self.topics_out = [r.topics[i] for r, i in self.slots]
+            self.phase = 0
+            self.counts = [0] * len(self.slots)
+            self.on_reply = None
+            self.trial_log, self.cpu_log, self.send_reports, self.subs = [], [], [], []
+            driver.pollers.append(self._poll)
 
-            def callback(msg):
-                stamp = msg.header.stamp
-                if stamp.sec != self.phase:
+        def _poll(self):
+            for receiver in self.receivers:
+                if not receiver.poll():
+                    raise RuntimeError('a receiver child exited: %s' % receiver.topics)
+            for index, (receiver, slot) in enumerate(self.slots):
+                self.counts[index] = receiver.counts[slot].get(self.phase, 0)
+
+        def ready(self, timeout=30.0):
+            """Wait for every child to match the node, then for one full round trip."""
+            children = [self.publisher, *self.receivers]
+
+            def all_ready():
+                self.publisher.poll()  # the receivers are polled by the driver
+                return all(c.ready for c in children)
+
+            if not self.driver.spin_until(all_ready, timeout):
+                raise RuntimeError('the publisher or a receiver did not match the node\n%s'
+                                   % self.child.output())
+            deadline = time.monotonic() + timeout
+            while time.monotonic() < deadline:
+                self.new_phase()
+                self.paced_send(1, 100.0, 10.0)
+                if self.driver.spin_until(lambda: min(self.counts) >= 1, 1.0):
+                    self.new_phase()
                     return
-                self.counts[index] += 1
-                if self.on_reply is not None:
-                    self.on_reply(index, stamp.nanosec, msg, clock())
-            return callback
+            raise RuntimeError('node: no reply\n%s' % self.child.output())
+
+        def latency(self, timeout=30.0):
+            """Return the ~/out/pose receiver's latency report of this phase."""
+            pose = self.slots[self.topics_out.index(rosbench.NODE_OUT + 'pose')][0]
+            pose.latency = None
+            pose.tell('LATENCY %d' % self.phase)
+            self.driver.spin_until(lambda: pose.latency is not None, timeout)
+            return pose.latency or {}
 
         def rate_search(self, window, grace, start_rate, bisections):
             """
@@ -466,12 +635,7 @@ def soak(driver, node, seconds, rate, log, others):
     driver.spin_until(lambda: counters.values, 5.0)
     before = counters.snapshot()
     node.new_phase()
-    latencies = array.array('d')
-    last = len(node.topics_out) - 1  # ~/out/pose: it carries the send time
-
-    def on_reply(index, seq, msg, now):
-        if index == last:
-            latencies.append(now - msg.pose.position.x)
+    last = [t.rsplit('/', 1)[1] for t in node.topics_out].index('pose')  # ~/out/pose
 
     warm_up = min(60.0, seconds / 10)
     samples = []  # (seconds, node RSS MB, node CPU s)
@@ -481,7 +645,6 @@ def soak(driver, node, seconds, rate, log, others):
     def cpu_of_others():
         return {label: sum(p.cpu_seconds() for p in procs) for label, procs in others.items()}
 
-    node.on_reply = on_reply
     t0 = time.monotonic()
     cpu0, own0, others0 = node.child.cpu_seconds(), sum(os.times()[:2]), cpu_of_others()
     pub.start(node.phase, total, rate)
@@ -513,19 +676,19 @@ def soak(driver, node, seconds, rate, log, others):
         driver.spin_until(lambda: min(node.counts) >= total, 30.0)  # the last in flight
         lag = time.monotonic() - t0 - elapsed
         driver.spin_until(lambda: False, 1.5)  # duplicates would come now; and a last report
+        latency = node.latency()
     finally:
-        node.on_reply = None
         gc_clock.close()
     wall = time.monotonic() - t0
     cpu_others = {label: round(100 * (v - others0[label]) / wall, 1)
                   for label, v in cpu_of_others().items()}
     own_cpu = 100 * (sum(os.times()[:2]) - own0) / wall
+    cpu_others['receivers (%d)' % len(node.receivers)] = cpu_others.pop('receivers')
     after = counters.snapshot()
     driver.node.destroy_subscription(counters.sub)
     counts = dict(zip(node.topics_out, node.counts, strict=True))
     node.new_phase()
     after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
-    lat_ms = sorted(x * 1e3 for x in latencies)
     return {
         'rate_hz': rate, 'seconds': seconds, 'sent': pub.done['sent'],
         'send_rate_held_hz': pub.done['sent'] / elapsed,
@@ -533,10 +696,8 @@ def soak(driver, node, seconds, rate, log, others):
                                   if k.startswith('lateness_')},
         'received': counts,
         'lost': {topic: total - n for topic, n in counts.items()},
-        'latency_p50_ms': _percentile(lat_ms, 0.5) if lat_ms else None,
-        'latency_p99_ms': _percentile(lat_ms, 0.99) if lat_ms else None,
-        'latency_max_ms': lat_ms[-1] if lat_ms else None,
-        'latency_samples': len(lat_ms),
+        'latency_p50_ms': latency.get('p50_ms'), 'latency_p99_ms': latency.get('p99_ms'),
+        'latency_max_ms': latency.get('max_ms'), 'latency_samples': latency.get('samples'),
         'last_output_after_last_input_s': round(lag, 2),
         'warm_up_s': warm_up,
         'node_rss_start_mb': samples[0][1], 'node_rss_after_warm_up_mb': after_warm_up,
@@ -544,7 +705,7 @@ def soak(driver, node, seconds, rate, log, others):
         'node_rss_growth_after_warm_up_mb': samples[-1][1] - after_warm_up,
         'node_cpu_percent_mean': 100.0 * samples[-1][2] / samples[-1][0],
         # CPU (% of one core, mean over the soak) of the benchmark's own processes
-        'cpu_percent_mean': {'driver (receiving 5 outputs)': round(own_cpu, 1), **cpu_others},
+        'cpu_percent_mean': {'driver': round(own_cpu, 1), **cpu_others},
         # The node's own counts over the soak (its /diagnostics): what reached it and what it
         # published; a loss between these and `received` above is the driver's side.
         'node_received': after['received'] - before['received'],
@@ -592,7 +753,8 @@ def client_figures(clients):
     return out
 
 
-def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
+def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None,
+        n_receivers=1):
     import rosbench
     from rot_convert.testing import processes
 
@@ -600,21 +762,24 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
     out = {'date': datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds'),
            'minutes': minutes, 'fraction': fraction, 'clients_per_service': CLIENTS,
            'calls_per_second_per_client': call_rate, 'cpus': os.cpu_count(),
-           'depth': SOAK_DEPTH,
+           'depth': SOAK_DEPTH, 'receivers': n_receivers,
            'load_average_start': os.getloadavg()}
+    from rot_convert.ros.topics import OUTPUTS
+
     soak_driver, soak_target = soak_classes(rosbench)
     driver = soak_driver()
     child = start_node(rosbench)
     bare = processes.ChildProcess([sys.executable, str(HERE / 'bare_service.py'),
                                    '--service', BARE_SERVICE], rosbench.child_env('events'))
     publisher = Publisher(rosbench.NODE_IN + 'pose', processes.process_env())
+    topics = [(rosbench.NODE_OUT + topic.name, _type_name(topic.msg_type)) for topic in OUTPUTS]
+    receivers = [Receiver(topics[i::n_receivers], processes.process_env())
+                 for i in range(n_receivers)]
     node = None
     clients = []
     try:
-        node = soak_target(driver, child, publisher)
+        node = soak_target(driver, child, publisher, receivers)
         node.ready()
-        if not driver.spin_until(lambda: not publisher.poll() or publisher.ready, 30.0):
-            raise RuntimeError('the publisher child did not match the node')
         clients = start_clients(call_rate, processes)
         for c in clients:
             if not c.wait_output('READY', 40.0):
@@ -639,8 +804,8 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
             % (search['max_rate_hz'], seconds, rate, CLIENTS))
         for c in clients:
             c.proc.send_signal(signal.SIGUSR1)  # the counts start with the soak
-        others = {'publisher': [publisher], 'service clients (%d)' % CLIENTS: clients,
-                  'bare service': [bare]}
+        others = {'publisher': [publisher], 'receivers': receivers,
+                  'service clients (%d)' % CLIENTS: clients, 'bare service': [bare]}
         out['topics'] = soak(driver, node, seconds, rate, log, others)
         out['services'] = client_figures(clients)
         out['load_average_end'] = os.getloadavg()
@@ -652,11 +817,13 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
                 driver.node.destroy_subscription(sub)
         node_code, _ = child.stop()
         bare_code, _ = bare.stop()
-        publisher_code, publisher_output = publisher.stop()
-        out['publisher_exit'] = publisher_code
-        out['publisher_crash_free'] = publisher_code == 0 and 'Traceback' not in publisher_output
-        if not out['publisher_crash_free']:
-            out['publisher_output_tail'] = publisher_output[-3000:]
+        for label, children in (('publisher', [publisher]), ('receivers', receivers)):
+            stopped = [c.stop() for c in children]
+            out[label + '_exit'] = [code for code, _ in stopped]
+            out[label + '_crash_free'] = all(code == 0 and 'Traceback' not in output
+                                             for code, output in stopped)
+            if not out[label + '_crash_free']:
+                out[label + '_output_tail'] = [output[-3000:] for _, output in stopped]
         out['node_exit'] = node_code
         out['bare_service_exit'] = bare_code
         out['node_crash_free'] = _crash_free(child, node_code)
@@ -670,7 +837,7 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None):
     out['verdict'] = {
         'zero_loss': all(v == 0 for v in topics['lost'].values()),
         'zero_crashes': (out['node_crash_free'] and out['bare_service_crash_free']
-                         and out['publisher_crash_free']
+                         and out['publisher_crash_free'] and out['receivers_crash_free']
                          and out['services']['clients_crashed'] == 0),
         'rss_growth_under_1_mb': topics['node_rss_growth_after_warm_up_mb'] < RSS_LIMIT_MB,
     }
@@ -719,6 +886,8 @@ def main(argv=None):
         return run_client(float(argv[1]), argv[2:])
     if argv[:1] == ['publish']:
         return run_publisher(argv[1], int(argv[2]))
+    if argv[:1] == ['receive']:
+        return run_receiver(int(argv[1]), argv[2:])
     parser = argparse.ArgumentParser(description=__doc__.split('\n', 2)[1])
     parser.add_argument('--minutes', type=float, default=10.0)
     parser.add_argument('--fraction', type=float, default=0.8,
@@ -732,6 +901,8 @@ def main(argv=None):
     parser.add_argument('--depth', type=int, default=SOAK_DEPTH,
                         help='history depth of ~/in/pose, the outputs and the driver (default %d)'
                         % SOAK_DEPTH)
+    parser.add_argument('--receivers', type=int, choices=range(1, 6), default=1,
+                        help='processes the five outputs are counted in (default 1)')
     parser.add_argument('--json', metavar='FILE', default=str(HERE / 'soak_results.json'),
                         help='also write the report here (default bench/soak_results.json)')
     args = parser.parse_args(argv)
@@ -740,7 +911,8 @@ def main(argv=None):
     def log(text):
         print(text, file=sys.stderr, flush=True)
 
-    out = run(args.minutes, args.fraction, args.call_rate, log, args.search_window, args.rate)
+    out = run(args.minutes, args.fraction, args.call_rate, log, args.search_window, args.rate,
+              args.receivers)
     text = json.dumps(out, indent=1)
     print(text)
     if args.json:
