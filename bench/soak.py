@@ -8,10 +8,12 @@ end, a progress line every 30 s). ``--minutes 1 --search-window 5`` for a quick 
 ``--rate HZ`` skips the search (diagnostics only: not the soak the issue asks for).
 
 Processes: the node; a publisher child (``soak.py publish``: the paced sends and nothing else);
-this driver (counts the five outputs and the node's /diagnostics, samples /proc); a bare rclpy
-service (bench/bare_service.py); 8 service clients (``soak.py client``). The driver once also
-published, from a thread beside its executor: one GIL for 1.6k sends and 7.9k receptions a
-second, so every stall of one delayed the other and the sends came in bursts.
+``--receivers`` receiver children (``soak.py receive``: the five outputs counted, ~/out/pose
+timed; default 1 process for all five); this driver (the node's /diagnostics, /proc, the rate
+search's bookkeeping); a bare rclpy service (bench/bare_service.py); 8 service clients
+(``soak.py client``). The driver once also published, from a thread beside the executor that
+took the five outputs: one GIL for 1.6k sends and 7.9k receptions a second, so every stall of
+one delayed the other and the sends came in bursts.
 
 1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, every queue
    ``--depth`` deep, 10 000 by default: the node's documented ``qos_overrides`` parameters) is
