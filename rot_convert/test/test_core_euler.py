@@ -432,7 +432,7 @@ def test_generated_functions_match_the_reference(spelling):
                                      rng.uniform(-3, 3, 10)]),
                     'euler', 'quaternion', from_convention=spelling)
     for row in np.vstack([q, near, exact]).tolist():
-        ref = euler_module.reference_euler(row, conv)
+        ref = oracles.reference_euler(row, conv)
         fast = euler_module.from_unit_quaternion(tuple(row), conv, False)
         raw_euler = euler_generated.FROM_RAW_QUATERNION[conv.index]
         raw = raw_euler([2.0 * v for v in row], conv, False)

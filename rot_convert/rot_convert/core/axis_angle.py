@@ -19,7 +19,6 @@ import numpy as np
 
 from rot_convert.core.angles import R2D, radians, radians_rows
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import (
     canonical,
     canonical_rows,
@@ -40,13 +39,7 @@ _ZERO_AXIS = 'axis_angle has a zero axis (norm 0); the axis must be a non-zero 3
 
 def to_unit_quaternion(values, conv, degrees):
     """Convert axis-angle (ax, ay, az, angle) to a canonical unit quaternion (x, y, z, w)."""
-    try:
-        ax, ay, az, angle = values
-    except (TypeError, ValueError):
-        ax = None
-    if not (ax.__class__ is float and ay.__class__ is float and az.__class__ is float
-            and angle.__class__ is float and ax * 0.0 + ay * 0.0 + az * 0.0 + angle * 0.0 == 0.0):
-        ax, ay, az, angle = clean(values, 4, 'axis_angle')
+    ax, ay, az, angle = values
     n2 = ax * ax + ay * ay + az * az
     if not 1e-300 < n2 < 1e300:
         big = max(abs(ax), abs(ay), abs(az))

@@ -10,15 +10,15 @@ converting row i alone within 4 ulp of max(the row's largest |component|, pi) (1
 1 for unitless values), bit for bit where numpy's ``arctan2`` and ``arctan`` are libm's (see
 :mod:`rot_convert.testing.asserts`).
 
-There is one fast path, for one rotation given as a list or tuple whose first value is a plain
-float: one lookup of the four names (nested dicts) gives the functions to call (the two
-hooks, composed). Each hook checks that all its values are plain finite floats (``__class__ is
-float``, see docs/speed.md) and cleans anything else itself
-(:func:`rot_convert.core.inputs.clean`), so the fast path gives exactly what the careful path
-gives, including its errors. For quaternion -> Euler, the commonest pair, that function is the
-generated one, which needs no normalisation (its equations are homogeneous in q); batches of that
-pair take its array form, :func:`rot_convert.core.euler.from_quaternion_rows`. Everything else
-takes :func:`_convert_careful`.
+:func:`convert` is the hub, the one place that looks a route up, checks the values and calls the
+hooks; :func:`to_quaternion`, :func:`from_quaternion` and :func:`from_canonical_quaternion` call it
+with a private route key of their own (one rotation only). Its guard lets one rotation given as a
+list or tuple of plain finite floats (``__class__ is float``, see docs/speed.md) go straight to the
+hooks; anything else takes :func:`_convert_careful`: a batch, or one rotation cleaned first
+(:func:`rot_convert.core.inputs.clean`). So the one-rotation hooks only ever see plain finite
+floats, and check nothing themselves. For quaternion -> Euler, the commonest pair, the route is the
+generated function alone, which needs no normalisation (its equations are homogeneous in q);
+batches of that pair take its array form, :func:`rot_convert.core.euler.from_quaternion_rows`.
 
 """
 
@@ -78,39 +78,133 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
     array([[0., 0., 0.]])
 
     """
+    # The hub (see the module docstring): the one route lookup and the one guard.
     try:
-        first, second, cin, cout = _ROUTES[from_repr][to_repr][from_convention][to_convention]
+        route = _ROUTES[from_repr][to_repr][from_convention][to_convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        first, second, cin, cout = _route(from_repr, to_repr, from_convention, to_convention)
+        route = _route(from_repr, to_repr, from_convention, to_convention)
+    first, second, cin, cout, count = route
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
-        value = values[0]
-    except Exception:  # noqa: BLE001 - no first value: not the fast path's input
-        value = None
-    try:
-        # The fast path (see the module docstring).
-        if value.__class__ is float and (values.__class__ is list
-                                         or values.__class__ is tuple):
-            if second is None:
-                return first(values, cout, degrees)
-            return second(first(values, cin, degrees), cout, degrees)
-        return _convert_careful(values, from_repr, to_repr, (first, second, cin, cout), degrees)
+        # The guard: a list or tuple of `count` plain floats, all finite (their sum times 0.0
+        # is 0.0 only then; a sum that overflows merely takes the careful path), unpacked into
+        # names count by count: the fastest test in Python.
+        plain = False
+        if values.__class__ is list or values.__class__ is tuple:
+            if count == 4:
+                try:
+                    a, b, c, d = values
+                except ValueError:  # another count: clean() says so
+                    a = b = c = d = None
+                plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
+                         and d.__class__ is float and (a + b + c + d) * 0.0 == 0.0)
+            elif count == 3:
+                try:
+                    a, b, c = values
+                except ValueError:
+                    a = b = c = None
+                plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
+                         and (a + b + c) * 0.0 == 0.0)
+            elif count == 9:
+                try:
+                    a, b, c, d, e, f, g, h, i = values
+                except ValueError:
+                    a = b = c = d = e = f = g = h = i = None
+                plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
+                         and d.__class__ is float and e.__class__ is float and f.__class__ is float
+                         and g.__class__ is float and h.__class__ is float and i.__class__ is float
+                         and (a + b + c + d + e + f + g + h + i) * 0.0 == 0.0)
+        if not plain:
+            return _convert_careful(values, from_repr, to_repr, route, degrees)
+        if second is None:
+            return first(values, cout, degrees)
+        return second(first(values, cin, degrees), cout, degrees)
     except ConversionError:
         raise
     except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
         raise ConversionError('cannot convert %s %s to %s: %s: %s'
-                              % (from_repr, describe(values), to_repr, type(exc).__name__, exc)
-                              ) from exc
+                              % (_name(from_repr), describe(values), _name(to_repr),
+                                 type(exc).__name__, exc)) from exc
 
 
-# _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout),
-# filled by _route() as combinations are first used; only valid names get in, and at most
-# _MAX_ROUTES. The lookup is written out in convert(), to_quaternion() and from_quaternion()
-# (each a function call or one dict of 4-tuples would cost more, see docs/speed.md); _route()
-# is the one place a route is made.
-# The fast path returns second(first(values, cin, degrees), cout, degrees): the two hooks, or
-# for quaternion -> Euler first(values, cout, degrees), the generated function, alone.
+class _OneRotation:
+    """A route key no caller can pass, for the one-rotation entry points (no batches)."""
+
+    def __init__(self, meaning):
+        self.meaning = meaning
+
+    def __repr__(self):
+        return '<%s>' % self.meaning
+
+
+#: The route keys of to_quaternion() (to the canonical unit quaternion, a tuple: its route is
+#: the to-unit hook alone), from_quaternion() (a quaternion, one rotation) and
+#: from_canonical_quaternion() (from a canonical unit quaternion: the from-unit hook alone).
+_UNIT = _OneRotation('the canonical unit quaternion')
+_QUATERNION = _OneRotation('one quaternion')
+_CANONICAL = _OneRotation('a canonical unit quaternion')
+
+
+def to_quaternion(values, from_repr, *, convention=None, degrees=False):
+    """
+    Convert one rotation to its canonical unit quaternion (x, y, z, w); pure :mod:`math`.
+
+    Return a tuple of plain floats (which :func:`from_canonical_quaternion` takes as it is).
+    Raise ConversionError for bad input, like :func:`convert`.
+
+    >>> to_quaternion([0.0, 0.0, 180.0], 'euler', degrees=True)
+    (0.0, 0.0, 1.0, 6.123233995736766e-17)
+
+    """
+    return convert(values, from_repr, _UNIT, from_convention=convention, degrees=degrees)
+
+
+def from_quaternion(q, to_repr, *, convention=None, degrees=False):
+    """
+    Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
+
+    Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
+    bad input (a zero quaternion, ...). For a quaternion from :func:`to_quaternion`,
+    :func:`from_canonical_quaternion` skips the normalisation.
+
+    >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
+    [1.0, 0.0, 0.0, 0.0]
+
+    """
+    return convert(q, _QUATERNION, to_repr, to_convention=convention, degrees=degrees)
+
+
+def from_canonical_quaternion(q, to_repr, *, convention=None, degrees=False):
+    """
+    Convert a quaternion that :func:`to_quaternion` returned to ``to_repr``; pure :mod:`math`.
+
+    ``q`` must be such a result (a canonical unit quaternion of plain floats): it is used as it
+    is, without the normalisation of :func:`from_quaternion` (for converting one rotation to
+    several outputs, as the node does per message); only its values are checked, as everywhere.
+    Anything but a canonical unit quaternion is the caller's error and may give a wrong answer:
+    this is why it is not public API (not in ``rot_convert.__all__``, whose functions check
+    every input). Return a list of floats.
+
+    >>> q = to_quaternion([0.0, 0.0, 90.0], 'euler', degrees=True)
+    >>> from_canonical_quaternion(q, 'axis_angle', degrees=True)
+    [0.0, 0.0, 1.0, 90.0]
+
+    """
+    return convert(q, _CANONICAL, to_repr, to_convention=convention, degrees=degrees)
+
+
+def _name(rep):
+    """Return the representation name of a route key, for messages."""
+    return 'quaternion' if rep.__class__ is _OneRotation else rep
+
+
+# _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout,
+# count), filled by _route() as combinations are first used; only valid names get in, and at
+# most _MAX_ROUTES. convert() returns second(first(values, cin, degrees), cout, degrees), or
+# where second is None first(values, cout, degrees) alone: the generated function for
+# quaternion -> Euler, the to-unit hook for to_quaternion (whose cout is its cin), the from-unit
+# hook for from_canonical_quaternion. count is the number of values of the input.
 _ROUTES = {}
 _MAX_ROUTES = 4096
 _route_count = 0
@@ -118,13 +212,24 @@ _route_count = 0
 
 def _route(from_repr, to_repr, from_convention, to_convention):
     """Look the names up (ConversionError for a bad one) and return the route."""
-    to_unit = representations.hooks(representations.get(from_repr).name).to_unit_quaternion
-    from_unit = representations.hooks(representations.get(to_repr).name).from_unit_quaternion
     cin, cout = parse_convention(from_convention), parse_convention(to_convention)
-    if to_unit is _QUATERNION_IN and from_unit is _EULER_OUT:
-        route = (FROM_RAW_QUATERNION[cout.index], None, cin, cout)
+    if from_repr is _CANONICAL:
+        to_unit, count = None, 4
     else:
-        route = (to_unit, from_unit, cin, cout)
+        record = representations.get(_name(from_repr))
+        to_unit, count = representations.hooks(record.name).to_unit_quaternion, record.count
+    if to_repr is _UNIT:
+        route = (to_unit, None, cin, cin, count)
+    else:
+        from_unit = representations.hooks(representations.get(to_repr).name).from_unit_quaternion
+        if from_unit is _EULER_OUT:  # the generated function itself: one call fewer
+            from_unit = FROM_UNIT_QUATERNION[cout.index]
+            if to_unit is _QUATERNION_IN:  # fused: the raw generated function alone
+                to_unit, from_unit = FROM_RAW_QUATERNION[cout.index], None
+        if to_unit is None or from_unit is None:
+            route = (to_unit or from_unit, None, cin, cout, count)
+        else:
+            route = (to_unit, from_unit, cin, cout, count)
     global _route_count
     if _route_count < _MAX_ROUTES:
         by_from = _ROUTES.setdefault(from_repr, {}).setdefault(to_repr, {})
@@ -144,14 +249,15 @@ representations.on_change(_forget_routes)
 
 
 def _convert_careful(values, from_repr, to_repr, route, degrees):
-    """Convert anything but the fast path's input: a batch, or one rotation of any kind."""
-    if _is_batch(values, from_repr):
+    """Convert anything but the guard's plain floats: a batch, or one rotation of any kind."""
+    if (from_repr.__class__ is not _OneRotation and to_repr.__class__ is not _OneRotation
+            and _is_batch(values, from_repr)):
         return _convert_rows(values, from_repr, to_repr, route[2], route[3], degrees)
-    first, second, cin, cout = route
-    vals = clean(values, representations.get(from_repr).count, from_repr)
-    if second is None:  # the fused quaternion -> Euler route, as the fast path
-        return first(vals, cout, degrees)
-    return second(first(vals, cin, degrees), cout, degrees)
+    first, second, cin, cout, count = route
+    values = clean(values, count, _name(from_repr))  # plain floats, or ConversionError
+    if second is None:
+        return first(values, cout, degrees)
+    return second(first(values, cin, degrees), cout, degrees)
 
 
 def _is_batch(values, rep):
@@ -190,100 +296,3 @@ def _convert_rows(values, from_repr, to_repr, cin, cout, degrees):
         from_rows(to_rows(arr, cin, degrees), cout, degrees)  # again, whole: global row numbers
         raise
     return out
-
-
-def _plain(values, what):
-    """Return values if the fast path may take them (first value a plain float), else clean."""
-    if (values.__class__ is list or values.__class__ is tuple) and values \
-            and values[0].__class__ is float:
-        return values
-    return clean(values, representations.get(what).count, what)
-
-
-def to_quaternion(values, from_repr, *, convention=None, degrees=False):
-    """
-    Convert one rotation to its canonical unit quaternion (x, y, z, w); pure :mod:`math`.
-
-    Return a tuple of plain floats (which :func:`from_canonical_quaternion` takes as it is).
-    Raise ConversionError for bad input, like :func:`convert`.
-
-    >>> to_quaternion([0.0, 0.0, 180.0], 'euler', degrees=True)
-    (0.0, 0.0, 1.0, 6.123233995736766e-17)
-
-    """
-    try:
-        to_unit, _, cin, _ = _ROUTES[from_repr]['quaternion'][convention][None]
-    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        to_unit, _, cin, _ = _route(from_repr, 'quaternion', convention, None)
-    if degrees is not False and degrees is not True:
-        degrees = flag(degrees, 'degrees')
-    try:
-        return to_unit(_plain(values, from_repr), cin, degrees)
-    except ConversionError:
-        raise
-    except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
-        raise ConversionError('cannot convert %s %s: %s' % (from_repr, describe(values), exc)
-                              ) from exc
-
-
-def from_quaternion(q, to_repr, *, convention=None, degrees=False):
-    """
-    Convert one quaternion (x, y, z, w) of any non-zero norm to ``to_repr``; pure :mod:`math`.
-
-    Return a list of floats, as :func:`convert` does for one rotation. Raise ConversionError for
-    bad input (a zero quaternion, ...). For a quaternion from :func:`to_quaternion`,
-    :func:`from_canonical_quaternion` skips the check and the normalisation.
-
-    >>> from_quaternion([0.0, 0.0, 0.0, 2.0], 'axis_angle')
-    [1.0, 0.0, 0.0, 0.0]
-
-    """
-    # Called per output and message: the route lookup and the input check are inlined (a
-    # function call costs as much as either); quaternion.to_unit_quaternion checks and cleans its
-    # input itself, only the generated quaternion -> Euler route needs a plain first float (see
-    # the module docstring).
-    try:
-        first, second, cin, cout = _ROUTES['quaternion'][to_repr][None][convention]
-    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        first, second, cin, cout = _route('quaternion', to_repr, None, convention)
-    if degrees is not False and degrees is not True:
-        degrees = flag(degrees, 'degrees')
-    try:
-        if second is not None:
-            return second(first(q, cin, degrees), cout, degrees)
-        if not ((q.__class__ is tuple or q.__class__ is list) and q and q[0].__class__ is float):
-            q = clean(q, 4, 'quaternion')
-        return first(q, cout, degrees)
-    except ConversionError:
-        raise
-    except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
-        raise ConversionError('cannot convert quaternion %s: %s' % (describe(q), exc)) from exc
-
-
-def from_canonical_quaternion(q, to_repr, *, convention=None, degrees=False):
-    """
-    Convert a quaternion that :func:`to_quaternion` returned to ``to_repr``; pure :mod:`math`.
-
-    ``q`` must be such a result (a canonical unit quaternion of plain floats): it is used as it
-    is, without the check and normalisation of :func:`from_quaternion` (for converting one
-    rotation to several outputs, as the node does per message). Anything else is the caller's
-    error and may give a wrong answer: this is why it is not public API (not in
-    ``rot_convert.__all__``, whose functions check every input). Return a list of floats.
-
-    >>> q = to_quaternion([0.0, 0.0, 90.0], 'euler', degrees=True)
-    >>> from_canonical_quaternion(q, 'axis_angle', degrees=True)
-    [0.0, 0.0, 1.0, 90.0]
-
-    """
-    try:
-        _, second, _, cout = _ROUTES['quaternion'][to_repr][None][convention]
-    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
-        _, second, _, cout = _route('quaternion', to_repr, None, convention)
-    if degrees is not False and degrees is not True:
-        degrees = flag(degrees, 'degrees')
-    try:
-        if second is None:
-            return FROM_UNIT_QUATERNION[cout.index](q, degrees)
-        return second(q, cout, degrees)
-    except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
-        raise ConversionError('cannot convert quaternion %s: %s' % (describe(q), exc)) from exc

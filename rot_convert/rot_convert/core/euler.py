@@ -61,13 +61,7 @@ GIMBAL_LOCK_TOLERANCE = 1e-9
 
 def to_unit_quaternion(values, conv, degrees):
     """Convert Euler angles (a, b, c) to a canonical unit quaternion (x, y, z, w)."""
-    try:
-        a, b, c = values
-    except (TypeError, ValueError):
-        a = None
-    if not (a.__class__ is float and b.__class__ is float and c.__class__ is float
-            and a * 0.0 + b * 0.0 + c * 0.0 == 0.0):  # plain finite floats, or clean them
-        a, b, c = clean(values, 3, 'euler')
+    a, b, c = values
     proper, extrinsic, i, j, m, e = conv.parts
     if degrees:
         a = radians(a)
@@ -114,61 +108,7 @@ def to_unit_quaternion(values, conv, degrees):
 
 def from_unit_quaternion(q, conv, degrees):
     """Convert a canonical unit quaternion (x, y, z, w) to [a, b, c] (Bernardes-Viollet)."""
-    return FROM_UNIT_QUATERNION[conv.index](q, degrees)
-
-
-def reference_euler(q, conv):
-    """
-    Return Euler angles [a, b, c] (radians) of a unit quaternion, plainly, for any convention.
-
-    The readable form of the method of Bernardes and Viollet (2022) in the equations of the
-    module docstring, with the same exact-lock rule. The fast, per-convention functions of
-    :mod:`rot_convert.core.euler_generated` compute the same angles (tests compare them, to
-    rounding); this one is not used by :func:`rot_convert.convert`.
-
-    >>> q = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))  # 90 degrees about z
-    >>> round(reference_euler(q, parse_convention('sxyz'))[2], 12)  # yaw
-    1.570796326795
-
-    """
-    x, y, z, w = q
-    v = (x, y, z)
-    i, j, m, eps = conv.i, conv.j, conv.m, conv.eps
-    if conv.proper:
-        # w = cos B cos(A + C), q_i = cos B sin(A + C), q_j = sin B cos(A - C),
-        # eps q_m = sin B sin(A - C); half angles A, B, C of the intrinsic form.
-        hp = math.hypot(w, v[i])  # |cos B|
-        hm = math.hypot(v[j], v[m])  # |sin B|
-        b = 2.0 * math.atan2(hm, hp)
-        plus = math.atan2(v[i], w)  # A + C
-        minus = math.atan2(eps * v[m], v[j])  # A - C
-        locked_b = (0.0, math.pi)
-        lock_m = hm <= LOCK_RATIO * hp
-        lock_p = hp <= LOCK_RATIO * hm
-    else:
-        # With C' = eps C: w + q_j = (cos B + sin B) cos(A + C'),
-        # q_i + eps q_k = (cos B + sin B) sin(A + C'), w - q_j = (cos B - sin B) cos(A - C'),
-        # q_i - eps q_k = (cos B - sin B) sin(A - C').
-        hp = math.hypot(w + v[j], v[i] + eps * v[m])  # cos B + sin B
-        hm = math.hypot(w - v[j], v[i] - eps * v[m])  # cos B - sin B
-        t = (hp - hm) / (hp + hm)  # tan B
-        b = 2.0 * math.atan(t)
-        plus = math.atan2(v[i] + eps * v[m], w + v[j])  # A + C'
-        minus = math.atan2(v[i] - eps * v[m], w - v[j])  # A - C'
-        locked_b = (HALF_PI, -HALF_PI)
-        lock_m = t >= LOCK_TAN
-        lock_p = t <= -LOCK_TAN
-    # At an exact lock only one of A + C, A - C is defined: the third named angle is set to 0.
-    sign = -1.0 if conv.extrinsic else 1.0
-    if lock_m:
-        minus, b = sign * plus, locked_b[0]
-    elif lock_p:
-        plus, b = sign * minus, locked_b[1]
-    first = plus + minus
-    third = plus - minus if conv.proper else eps * (plus - minus)
-    if conv.extrinsic:
-        first, third = third, first
-    return [_wrap(first), b, _wrap(third)]
+    return FROM_UNIT_QUATERNION[conv.index](q, conv, degrees)
 
 
 def _wrap(angle):

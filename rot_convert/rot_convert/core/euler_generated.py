@@ -6,14 +6,14 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 :mod:`rot_convert.core.euler`; ``test_core_euler.py`` regenerates this file and fails if it
 differs. Each convention ``name`` has two functions:
 
-- ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), of any norm: the equations are homogeneous in q, so the
-  quaternion is only given its canonical sign, not normalised (``conv`` is unused, it is there
-  so that the hub calls every route alike); values that are not plain floats are cleaned
-  (:func:`rot_convert.core.inputs.clean`) first; a squared norm outside (1e-200, 1e200) (zero,
-  nan, inf included) goes through :func:`rot_convert.core.quaternion.to_unit_quaternion`, which
-  normalises carefully or raises ConversionError.
+- ``_unit_<name>(q, conv, degrees)``: from a canonical unit quaternion (x, y, z, w);
+- ``_raw_<name>(q, conv, degrees)``: from 4 plain finite floats (the hub checks them) of any
+  norm: the equations are homogeneous in q, so the quaternion is only given its canonical sign,
+  not normalised; a squared norm outside (1e-200, 1e200) (zero included) goes through
+  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
+  ConversionError.
+
+``conv`` is unused: it is there so that the hub calls every route alike.
 
 The array path (:func:`rot_convert.core.euler.from_quaternion_rows`) evaluates the same
 expressions in the same order. :data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold
@@ -24,7 +24,6 @@ them in :attr:`Convention.index` order.
 import math
 
 from rot_convert.core.angles import R2D
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
@@ -45,7 +44,7 @@ LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
 LOCK_RATIO = EXACT_LOCK
 
 
-def _unit_sxyz(q, degrees):
+def _unit_sxyz(q, conv, degrees):
     """Return [a, b, c] (sxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -88,13 +87,8 @@ def _unit_sxyz(q, degrees):
 
 
 def _raw_sxyz(q, conv, degrees):
-    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -104,7 +98,7 @@ def _raw_sxyz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -138,7 +132,7 @@ def _raw_sxyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxyz(q, degrees):
+def _unit_rxyz(q, conv, degrees):
     """Return [a, b, c] (rxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -181,13 +175,8 @@ def _unit_rxyz(q, degrees):
 
 
 def _raw_rxyz(q, conv, degrees):
-    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -197,7 +186,7 @@ def _raw_rxyz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -231,7 +220,7 @@ def _raw_rxyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxzy(q, degrees):
+def _unit_sxzy(q, conv, degrees):
     """Return [a, b, c] (sxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -274,13 +263,8 @@ def _unit_sxzy(q, degrees):
 
 
 def _raw_sxzy(q, conv, degrees):
-    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -290,7 +274,7 @@ def _raw_sxzy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -324,7 +308,7 @@ def _raw_sxzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxzy(q, degrees):
+def _unit_rxzy(q, conv, degrees):
     """Return [a, b, c] (rxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -367,13 +351,8 @@ def _unit_rxzy(q, degrees):
 
 
 def _raw_rxzy(q, conv, degrees):
-    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -383,7 +362,7 @@ def _raw_rxzy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -417,7 +396,7 @@ def _raw_rxzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syxz(q, degrees):
+def _unit_syxz(q, conv, degrees):
     """Return [a, b, c] (syxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -460,13 +439,8 @@ def _unit_syxz(q, degrees):
 
 
 def _raw_syxz(q, conv, degrees):
-    """Return [a, b, c] (syxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syxz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -476,7 +450,7 @@ def _raw_syxz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -510,7 +484,7 @@ def _raw_syxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryxz(q, degrees):
+def _unit_ryxz(q, conv, degrees):
     """Return [a, b, c] (ryxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -553,13 +527,8 @@ def _unit_ryxz(q, degrees):
 
 
 def _raw_ryxz(q, conv, degrees):
-    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -569,7 +538,7 @@ def _raw_ryxz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -603,7 +572,7 @@ def _raw_ryxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syzx(q, degrees):
+def _unit_syzx(q, conv, degrees):
     """Return [a, b, c] (syzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -646,13 +615,8 @@ def _unit_syzx(q, degrees):
 
 
 def _raw_syzx(q, conv, degrees):
-    """Return [a, b, c] (syzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syzx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -662,7 +626,7 @@ def _raw_syzx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -696,7 +660,7 @@ def _raw_syzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryzx(q, degrees):
+def _unit_ryzx(q, conv, degrees):
     """Return [a, b, c] (ryzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -739,13 +703,8 @@ def _unit_ryzx(q, degrees):
 
 
 def _raw_ryzx(q, conv, degrees):
-    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
@@ -755,7 +714,7 @@ def _raw_ryzx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -789,7 +748,7 @@ def _raw_ryzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szxy(q, degrees):
+def _unit_szxy(q, conv, degrees):
     """Return [a, b, c] (szxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -832,13 +791,8 @@ def _unit_szxy(q, degrees):
 
 
 def _raw_szxy(q, conv, degrees):
-    """Return [a, b, c] (szxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szxy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -848,7 +802,7 @@ def _raw_szxy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -882,7 +836,7 @@ def _raw_szxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzxy(q, degrees):
+def _unit_rzxy(q, conv, degrees):
     """Return [a, b, c] (rzxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -925,13 +879,8 @@ def _unit_rzxy(q, degrees):
 
 
 def _raw_rzxy(q, conv, degrees):
-    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
@@ -941,7 +890,7 @@ def _raw_rzxy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -975,7 +924,7 @@ def _raw_rzxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szyx(q, degrees):
+def _unit_szyx(q, conv, degrees):
     """Return [a, b, c] (szyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -1018,13 +967,8 @@ def _unit_szyx(q, degrees):
 
 
 def _raw_szyx(q, conv, degrees):
-    """Return [a, b, c] (szyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szyx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -1034,7 +978,7 @@ def _raw_szyx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -1068,7 +1012,7 @@ def _raw_szyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzyx(q, degrees):
+def _unit_rzyx(q, conv, degrees):
     """Return [a, b, c] (rzyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -1111,13 +1055,8 @@ def _unit_rzyx(q, degrees):
 
 
 def _raw_rzyx(q, conv, degrees):
-    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
@@ -1127,7 +1066,7 @@ def _raw_rzyx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -1161,7 +1100,7 @@ def _raw_rzyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxyx(q, degrees):
+def _unit_sxyx(q, conv, degrees):
     """Return [a, b, c] (sxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
@@ -1206,20 +1145,15 @@ def _unit_sxyx(q, degrees):
 
 
 def _raw_sxyx(q, conv, degrees):
-    """Return [a, b, c] (sxyx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxyx, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1258,7 +1192,7 @@ def _raw_sxyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxyx(q, degrees):
+def _unit_rxyx(q, conv, degrees):
     """Return [a, b, c] (rxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
@@ -1303,20 +1237,15 @@ def _unit_rxyx(q, degrees):
 
 
 def _raw_rxyx(q, conv, degrees):
-    """Return [a, b, c] (rxyx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxyx, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1355,7 +1284,7 @@ def _raw_rxyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxzx(q, degrees):
+def _unit_sxzx(q, conv, degrees):
     """Return [a, b, c] (sxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
@@ -1400,20 +1329,15 @@ def _unit_sxzx(q, degrees):
 
 
 def _raw_sxzx(q, conv, degrees):
-    """Return [a, b, c] (sxzx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxzx, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1452,7 +1376,7 @@ def _raw_sxzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxzx(q, degrees):
+def _unit_rxzx(q, conv, degrees):
     """Return [a, b, c] (rxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
@@ -1497,20 +1421,15 @@ def _unit_rxzx(q, degrees):
 
 
 def _raw_rxzx(q, conv, degrees):
-    """Return [a, b, c] (rxzx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxzx, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1549,7 +1468,7 @@ def _raw_rxzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syxy(q, degrees):
+def _unit_syxy(q, conv, degrees):
     """Return [a, b, c] (syxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
@@ -1594,20 +1513,15 @@ def _unit_syxy(q, degrees):
 
 
 def _raw_syxy(q, conv, degrees):
-    """Return [a, b, c] (syxy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syxy, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1646,7 +1560,7 @@ def _raw_syxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryxy(q, degrees):
+def _unit_ryxy(q, conv, degrees):
     """Return [a, b, c] (ryxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
@@ -1691,20 +1605,15 @@ def _unit_ryxy(q, degrees):
 
 
 def _raw_ryxy(q, conv, degrees):
-    """Return [a, b, c] (ryxy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryxy, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1743,7 +1652,7 @@ def _raw_ryxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syzy(q, degrees):
+def _unit_syzy(q, conv, degrees):
     """Return [a, b, c] (syzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
@@ -1788,20 +1697,15 @@ def _unit_syzy(q, degrees):
 
 
 def _raw_syzy(q, conv, degrees):
-    """Return [a, b, c] (syzy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syzy, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1840,7 +1744,7 @@ def _raw_syzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryzy(q, degrees):
+def _unit_ryzy(q, conv, degrees):
     """Return [a, b, c] (ryzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
@@ -1885,20 +1789,15 @@ def _unit_ryzy(q, degrees):
 
 
 def _raw_ryzy(q, conv, degrees):
-    """Return [a, b, c] (ryzy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryzy, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1937,7 +1836,7 @@ def _raw_ryzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szxz(q, degrees):
+def _unit_szxz(q, conv, degrees):
     """Return [a, b, c] (szxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
@@ -1982,20 +1881,15 @@ def _unit_szxz(q, degrees):
 
 
 def _raw_szxz(q, conv, degrees):
-    """Return [a, b, c] (szxz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szxz, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2034,7 +1928,7 @@ def _raw_szxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzxz(q, degrees):
+def _unit_rzxz(q, conv, degrees):
     """Return [a, b, c] (rzxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
@@ -2079,20 +1973,15 @@ def _unit_rzxz(q, degrees):
 
 
 def _raw_rzxz(q, conv, degrees):
-    """Return [a, b, c] (rzxz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzxz, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2131,7 +2020,7 @@ def _raw_rzxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szyz(q, degrees):
+def _unit_szyz(q, conv, degrees):
     """Return [a, b, c] (szyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
@@ -2176,20 +2065,15 @@ def _unit_szyz(q, degrees):
 
 
 def _raw_szyz(q, conv, degrees):
-    """Return [a, b, c] (szyz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szyz, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2228,7 +2112,7 @@ def _raw_szyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzyz(q, degrees):
+def _unit_rzyz(q, conv, degrees):
     """Return [a, b, c] (rzyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
@@ -2273,20 +2157,15 @@ def _unit_rzyz(q, degrees):
 
 
 def _raw_rzyz(q, conv, degrees):
-    """Return [a, b, c] (rzyz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzyz, proper) of 4 plain finite floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:

@@ -8,8 +8,8 @@ time. Writing the Bernardes-Viollet method out once per convention turns the axi
 sign eps and the intrinsic/extrinsic and proper/Tait-Bryan branches into constants and fuses the
 normalisation of a raw quaternion into the same function. The output is ordinary source code,
 committed to the repository; a test regenerates it and fails if the committed file differs.
-:func:`rot_convert.core.euler.reference_euler` is the plain form of the same equations that the
-generated functions are tested against.
+:func:`rot_convert.testing.oracles.reference_euler` is the plain form of the same equations
+that the generated functions are tested against.
 
 """
 
@@ -27,14 +27,14 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 :mod:`rot_convert.core.euler`; ``test_core_euler.py`` regenerates this file and fails if it
 differs. Each convention ``name`` has two functions:
 
-- ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), of any norm: the equations are homogeneous in q, so the
-  quaternion is only given its canonical sign, not normalised (``conv`` is unused, it is there
-  so that the hub calls every route alike); values that are not plain floats are cleaned
-  (:func:`rot_convert.core.inputs.clean`) first; a squared norm outside (1e-200, 1e200) (zero,
-  nan, inf included) goes through :func:`rot_convert.core.quaternion.to_unit_quaternion`, which
-  normalises carefully or raises ConversionError.
+- ``_unit_<name>(q, conv, degrees)``: from a canonical unit quaternion (x, y, z, w);
+- ``_raw_<name>(q, conv, degrees)``: from 4 plain finite floats (the hub checks them) of any
+  norm: the equations are homogeneous in q, so the quaternion is only given its canonical sign,
+  not normalised; a squared norm outside (1e-200, 1e200) (zero included) goes through
+  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
+  ConversionError.
+
+``conv`` is unused: it is there so that the hub calls every route alike.
 
 The array path (:func:`rot_convert.core.euler.from_quaternion_rows`) evaluates the same
 expressions in the same order. :data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold
@@ -45,7 +45,6 @@ them in :attr:`Convention.index` order.
 import math
 
 from rot_convert.core.angles import R2D
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
@@ -67,21 +66,16 @@ LOCK_RATIO = EXACT_LOCK
 '''
 
 _RAW_PROLOGUE = """\
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    x, y, z, w = q
     if not w > 0.0:
         x, y, z, w = canonical(x, y, z, w)
 """
 
 # The norm check of raw input: hp^2 + hm^2 is |q|^2 (proper) or 2 |q|^2 (Tait-Bryan); outside
-# this range (or nan, inf) the input takes the careful route.
+# this range (inf where the squares overflow) the input takes the careful route.
 _RAW_CHECK = """\
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_{name}(to_unit_quaternion(q, None, False), degrees)
+        return _unit_{name}(to_unit_quaternion(q, None, False), None, degrees)
 """
 
 _UNIT_PROLOGUE = """\
@@ -193,10 +187,9 @@ def _body(conv, kind):
 
 def _function(kind, conv):
     prologue = _RAW_PROLOGUE if kind == 'raw' else _UNIT_PROLOGUE
-    what = '4 values (x, y, z, w), x a float' if kind == 'raw' else 'a canonical unit quaternion'
-    args = 'q, conv, degrees' if kind == 'raw' else 'q, degrees'
-    return ('\n\ndef _%s_%s(%s):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
-            % (kind, conv.name, args, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
+    what = '4 plain finite floats (x, y, z, w)' if kind == 'raw' else 'a canonical unit quaternion'
+    return ('\n\ndef _%s_%s(q, conv, degrees):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
+            % (kind, conv.name, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
                prologue.format(name=conv.name), _body(conv, kind)))
 
 

@@ -15,7 +15,6 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows
 
 _sqrt = math.sqrt
@@ -58,20 +57,8 @@ def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22):
 
 
 def check_matrix(values):
-    """Validate 9 row-major values as a rotation matrix; return them as plain floats."""
-    try:
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
-    except (TypeError, ValueError):
-        r00 = None
-    if (r00.__class__ is float and r01.__class__ is float and r02.__class__ is float
-            and r10.__class__ is float and r11.__class__ is float and r12.__class__ is float
-            and r20.__class__ is float and r21.__class__ is float and r22.__class__ is float):
-        err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
-        if err <= ORTHONORMAL_TOLERANCE and det > 0.0:
-            return r00, r01, r02, r10, r11, r12, r20, r21, r22
-    # Anything else is cleaned into plain floats (numpy scalars never enter the arithmetic, so
-    # huge ones cannot make numpy warn) and checked again for the error message.
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')
+    """Check 9 plain finite floats (row-major) as a rotation matrix; return them as a tuple."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
     err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
     if not err <= ORTHONORMAL_TOLERANCE:
         raise ConversionError(

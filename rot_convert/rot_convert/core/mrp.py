@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows, within_norm
 
 _sqrt = math.sqrt
@@ -33,13 +32,7 @@ def _shadow(x, y, z):
 
 def to_unit_quaternion(values, conv, degrees):
     """Convert MRPs (3 values) to a canonical unit quaternion (x, y, z, w)."""
-    try:
-        x, y, z = values
-    except (TypeError, ValueError):
-        x = None
-    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
-            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
-        x, y, z = clean(values, 3, 'mrp')
+    x, y, z = values
     n2 = x * x + y * y + z * z  # inf when huge: the shadow set below handles it
     if not n2 <= 1.0:
         x, y, z = _shadow(x, y, z)

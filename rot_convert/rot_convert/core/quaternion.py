@@ -19,7 +19,6 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.inputs import clean
 
 _sqrt = math.sqrt
 #: A squared norm in [UNIT_LOW, UNIT_HIGH] (1 - 2^-52 and 1 + 2^-52: within rounding of 1) counts
@@ -118,13 +117,7 @@ def within_norm(x, y, z, limit):
 
 def to_unit_quaternion(values, conv, degrees):
     """Normalise a quaternion (x, y, z, w) of any non-zero norm to canonical unit form."""
-    try:
-        x, y, z, w = values
-    except (TypeError, ValueError):
-        x = None
-    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
-            and w.__class__ is float):
-        x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
+    x, y, z, w = values
     n2 = x * x + y * y + z * z + w * w  # the expression of normalize() and normalize_rows()
     if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding, e.g. from to_quaternion(): as it is
         if w > 0.0:
@@ -135,8 +128,7 @@ def to_unit_quaternion(values, conv, degrees):
         if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
-    x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
-    return normalize(x, y, z, w)
+    return normalize(x, y, z, w)  # rescaled, or ConversionError for zero
 
 
 def from_unit_quaternion(q, conv, degrees):

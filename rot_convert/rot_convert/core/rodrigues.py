@@ -12,7 +12,6 @@ still gets its large, accurate vector (|g| = 2e9). Inverse: q = (g, 1) / sqrt(1 
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import normalize, normalize_rows
 
 #: |w| below this (unit quaternion) means "180 degrees": no Gibbs vector exists.
@@ -21,13 +20,7 @@ GIBBS_180_TOLERANCE = 1e-12
 
 def to_unit_quaternion(values, conv, degrees):
     """Convert a Gibbs vector (3 values) to a canonical unit quaternion (x, y, z, w)."""
-    try:
-        x, y, z = values
-    except (TypeError, ValueError):
-        x = None
-    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
-            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
-        x, y, z = clean(values, 3, 'rodrigues')
+    x, y, z = values
     return normalize(x, y, z, 1.0, 'rodrigues')
 
 

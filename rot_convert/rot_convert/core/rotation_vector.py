@@ -24,7 +24,6 @@ import math
 import numpy as np
 
 from rot_convert.core.angles import D2R, R2D
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import (
     canonical,
     canonical_rows,
@@ -64,13 +63,7 @@ def _reduce_degrees(x, y, z):
 
 def to_unit_quaternion(values, conv, degrees):
     """Convert a rotation vector (3 values) to a canonical unit quaternion (x, y, z, w)."""
-    try:
-        x, y, z = values
-    except (TypeError, ValueError):
-        x = None
-    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
-            and x * 0.0 + y * 0.0 + z * 0.0 == 0.0):  # plain finite floats, or clean them
-        x, y, z = clean(values, 3, 'rotation_vector')
+    x, y, z = values
     if degrees:
         x, y, z = _reduce_degrees(x, y, z)
         x, y, z = x * D2R, y * D2R, z * D2R

@@ -4,10 +4,11 @@ Independent oracles: scipy, transforms3d, transformations and docs/rotations.md'
 scipy's ``Rotation``, transforms3d, Gohlke's ``transformations``, and the definitions of
 docs/rotations.md written with numpy.
 
-Nothing here calls rot_convert, so a value computed here can be an expected value. scipy,
-transforms3d and transformations are imported on first use, not when this module is imported
-(the ROS-free suite and the benchmark import it without all of them). Convention spellings are
-mapped to scipy's by their own rule below, not by rot_convert's table.
+Nothing here calls rot_convert, so a value computed here can be an expected value (only
+:func:`reference_euler` reads rot_convert's data: a parsed convention and the exact-lock
+thresholds). scipy, transforms3d and transformations are imported on first use, not when this
+module is imported (the ROS-free suite and the benchmark import it without all of them). Convention
+spellings are mapped to scipy's by their own rule below, not by rot_convert's table.
 """
 
 import importlib
@@ -174,3 +175,69 @@ def transforms3d_euler_matrix(angles, spelling):
 def is_proper_convention(spelling):
     """Return whether any accepted spelling (aliases too) is a proper Euler convention."""
     return is_proper(tf_spelling(spelling))
+
+
+def reference_euler(q, conv):
+    """
+    Return Euler angles [a, b, c] (radians) of a unit quaternion, plainly, for any convention.
+
+    The readable form of the method of Bernardes and Viollet (2022) in the equations of
+    :mod:`rot_convert.core.euler`'s docstring, with the same exact-lock rule (its thresholds
+    ``LOCK_RATIO`` and ``LOCK_TAN`` are rot_convert's, data rather than code). ``conv`` is a
+    parsed :class:`rot_convert.core.conventions.Convention` (its axes i, j, m, sign eps, proper
+    and extrinsic). The fast, per-convention functions of
+    :mod:`rot_convert.core.euler_generated` compute the same angles (tests compare them, to
+    rounding).
+
+    >>> from rot_convert.core.conventions import parse_convention
+    >>> q = (0.0, 0.0, math.sqrt(0.5), math.sqrt(0.5))  # 90 degrees about z
+    >>> round(reference_euler(q, parse_convention('sxyz'))[2], 12)  # yaw
+    1.570796326795
+
+    """
+    from rot_convert.core.euler_generated import LOCK_RATIO, LOCK_TAN
+
+    x, y, z, w = q
+    v = (x, y, z)
+    i, j, m, eps = conv.i, conv.j, conv.m, conv.eps
+    if conv.proper:
+        # w = cos B cos(A + C), q_i = cos B sin(A + C), q_j = sin B cos(A - C),
+        # eps q_m = sin B sin(A - C); half angles A, B, C of the intrinsic form.
+        hp = math.hypot(w, v[i])  # |cos B|
+        hm = math.hypot(v[j], v[m])  # |sin B|
+        b = 2.0 * math.atan2(hm, hp)
+        plus = math.atan2(v[i], w)  # A + C
+        minus = math.atan2(eps * v[m], v[j])  # A - C
+        locked_b = (0.0, math.pi)
+        lock_m = hm <= LOCK_RATIO * hp
+        lock_p = hp <= LOCK_RATIO * hm
+    else:
+        # With C' = eps C: w + q_j = (cos B + sin B) cos(A + C'),
+        # q_i + eps q_k = (cos B + sin B) sin(A + C'), w - q_j = (cos B - sin B) cos(A - C'),
+        # q_i - eps q_k = (cos B - sin B) sin(A - C').
+        hp = math.hypot(w + v[j], v[i] + eps * v[m])  # cos B + sin B
+        hm = math.hypot(w - v[j], v[i] - eps * v[m])  # cos B - sin B
+        t = (hp - hm) / (hp + hm)  # tan B
+        b = 2.0 * math.atan(t)
+        plus = math.atan2(v[i] + eps * v[m], w + v[j])  # A + C'
+        minus = math.atan2(v[i] - eps * v[m], w - v[j])  # A - C'
+        locked_b = (0.5 * math.pi, -0.5 * math.pi)
+        lock_m = t >= LOCK_TAN
+        lock_p = t <= -LOCK_TAN
+    # At an exact lock only one of A + C, A - C is defined: the third named angle is set to 0.
+    sign = -1.0 if conv.extrinsic else 1.0
+    if lock_m:
+        minus, b = sign * plus, locked_b[0]
+    elif lock_p:
+        plus, b = sign * minus, locked_b[1]
+    first = plus + minus
+    third = plus - minus if conv.proper else eps * (plus - minus)
+    if conv.extrinsic:
+        first, third = third, first
+    return [_wrap_pi(first), b, _wrap_pi(third)]
+
+
+def _wrap_pi(angle):
+    """Return an angle in (-pi, pi] (math.remainder is exact)."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
