@@ -204,46 +204,12 @@ def lock_set(spelling, rng, per_distance=20):
                                    rng)[0]
 
 
-PI_LD = np.arctan(LD(1)) * 4
-
-
-def _quat_ld(axis, t):
-    q = np.zeros((len(t), 4), dtype=LD)
-    q[:, 'xyz'.index(axis)] = np.sin(t / 2)
-    q[:, 3] = np.cos(t / 2)
-    return q
-
-
-def _qmul_ld(a, b):
-    ax, ay, az, aw = a.T
-    bx, by, bz, bw = b.T
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz],
-                    axis=1)
-
-
 SWEEP_DISTANCES = np.logspace(-17, -11, 61)
 
 
 def sweep_set(spelling, rng, per=10, distances=SWEEP_DISTANCES):
     """Quaternions (float64) of Euler triples with b = lock +- d, d in 1e-17 .. 1e-11 rad."""
-    conv = parse_convention(spelling)
-    seq = conv.name[1:]
-    locks = [LD(0), PI_LD] if conv.proper else [PI_LD / 2, -PI_LD / 2]
-    out = []
-    for lock in locks:
-        for d in distances:
-            for sign in (-1, 1):
-                a = rng.uniform(-math.pi, math.pi, per).astype(LD)
-                c = rng.uniform(-math.pi, math.pi, per).astype(LD)
-                b = np.full(per, lock + sign * LD(d))
-                qs = [_quat_ld(seq[k], t) for k, t in enumerate((a, b, c))]
-                if conv.extrinsic:
-                    q = _qmul_ld(_qmul_ld(qs[2], qs[1]), qs[0])
-                else:
-                    q = _qmul_ld(_qmul_ld(qs[0], qs[1]), qs[2])
-                out.append(q.astype(float))
-    return np.vstack(out)
+    return samples.near_lock_quaternions(spelling, distances, per, rng)
 
 
 def ours_sweep_round_trip(q, spelling):

@@ -200,6 +200,11 @@ def load_baseline(rev):
     try:
         import rot_convert as baseline
         convert = baseline.convert
+        # Import every hooks module of the baseline now: imported later, on its first use,
+        # the registry would find the current package's modules in sys.modules.
+        from rot_convert.core import representations
+        for name in representations.names():
+            representations.hooks(name)
     finally:
         sys.path.pop(0)
         for name in [k for k in sys.modules if k.split('.')[0] == 'rot_convert']:

@@ -338,54 +338,14 @@ def test_second_solution_of_huge_angles(spelling):
                           - _matrix_math([0.1, 1e16, 0.2], 'sxyz')) <= 4e-15
 
 
-LD = np.longdouble
-PI_LD = np.arctan(LD(1)) * 4
-
-
 NEAR_LOCK = np.logspace(-17, -11, 25)
-
-
-def _quaternions_near_lock(spelling, rng, per=3, distances=NEAR_LOCK):
-    """Float quaternions of (a, lock +- d, c), built in longdouble and rounded once."""
-    conv = parse_convention(spelling)
-    locks = [LD(0), PI_LD] if conv.proper else [PI_LD / 2, -PI_LD / 2]
-
-    def elementary(axis, t):
-        q = np.zeros((len(t), 4), dtype=LD)
-        q[:, 'xyz'.index(axis)] = np.sin(t / 2)
-        q[:, 3] = np.cos(t / 2)
-        return q
-
-    def mul(a, b):
-        ax, ay, az, aw = a.T
-        bx, by, bz, bw = b.T
-        return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                         aw * by - ax * bz + ay * bw + az * bx,
-                         aw * bz + ax * by - ay * bx + az * bw,
-                         aw * bw - ax * bx - ay * by - az * bz], axis=1)
-
-    out = []
-    for lock in locks:
-        for d in distances:
-            for sign in (-1, 1):
-                t = [rng.uniform(-math.pi, math.pi, per).astype(LD),
-                     np.full(per, lock + sign * LD(d)),
-                     rng.uniform(-math.pi, math.pi, per).astype(LD)]
-                qs = [elementary(axis, angle)
-                      for axis, angle in zip(conv.name[1:], t, strict=True)]
-                if conv.extrinsic:
-                    q = mul(mul(qs[2], qs[1]), qs[0])
-                else:
-                    q = mul(mul(qs[0], qs[1]), qs[2])
-                out.append(q.astype(float))
-    return np.vstack(out)
 
 
 @pytest.mark.parametrize('spelling', ALL)
 def test_snapped_band_reproduces_the_rotation(spelling):
     # 12.8: within ~1.8e-15 rad of the lock the angles are snapped; the error stays <= 4e-15.
     rng = np.random.default_rng(seed(spelling) + 51)
-    qs = _quaternions_near_lock(spelling, rng)
+    qs = samples.near_lock_quaternions(spelling, NEAR_LOCK, 3, rng)
     truth = Rotation.from_quat(qs).as_matrix()
     batch = convert(qs, 'quaternion', 'euler', to_convention=spelling)
     for row, q, ref in zip(batch, qs, truth, strict=True):

@@ -16,6 +16,9 @@ from geometry_msgs.msg import (
     Vector3Stamped,
 )
 import pytest
+from rot_convert.testing.ros_messages import quaternion_of as quat
+from rot_convert.testing.ros_messages import quaternion_stamped as quaternion_msg
+from rot_convert.testing.ros_messages import vector_of as vec
 from scipy.spatial.transform import Rotation
 
 pytestmark = pytest.mark.ros
@@ -66,22 +69,6 @@ def exchange(wire, topic, msg):
     found = answers()
     assert len(found) == len(received), process.output()
     return found
-
-
-def quaternion_msg(rotation, sec, frame):
-    msg = QuaternionStamped()
-    msg.quaternion.x, msg.quaternion.y, msg.quaternion.z, msg.quaternion.w = map(
-        float, rotation.as_quat())
-    msg.header.stamp.sec, msg.header.frame_id = sec, frame
-    return msg
-
-
-def vec(msg):
-    return [msg.vector.x, msg.vector.y, msg.vector.z]
-
-
-def quat(q):
-    return [q.x, q.y, q.z, q.w]
 
 
 def check_rotation(outs, rotation):

@@ -18,6 +18,9 @@ from geometry_msgs.msg import (
 )
 import pytest
 from rclpy.parameter import Parameter
+from rot_convert.testing.ros_messages import quaternion_of as quat
+from rot_convert.testing.ros_messages import quaternion_stamped as quaternion_msg
+from rot_convert.testing.ros_messages import vector_of as vec
 from scipy.spatial.transform import Rotation
 
 NS = '/inproc_continuous'
@@ -55,22 +58,6 @@ class Link:
         self.ros.spin_for(0.1)
         for r in self.received.values():
             r.clear()
-
-
-def quaternion_msg(rotation, sec, frame='spin', flip=False):
-    msg = QuaternionStamped()
-    q = rotation.as_quat() * (-1.0 if flip else 1.0)
-    msg.quaternion.x, msg.quaternion.y, msg.quaternion.z, msg.quaternion.w = map(float, q)
-    msg.header.stamp.sec, msg.header.frame_id = sec, frame
-    return msg
-
-
-def vec(msg):
-    return [msg.vector.x, msg.vector.y, msg.vector.z]
-
-
-def quat(q):
-    return [q.x, q.y, q.z, q.w]
 
 
 def rotations_of(outs, degrees):

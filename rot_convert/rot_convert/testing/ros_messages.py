@@ -91,6 +91,29 @@ def msg_floats(msg, prefix=''):
     return out
 
 
+# -- scipy rotations in and out of messages (the continuity tests) ------------------------------
+
+def quaternion_stamped(rotation, sec, frame='spin', flip=False):
+    """Return a QuaternionStamped of a scipy Rotation (-q with ``flip``), stamped sec and frame."""
+    from geometry_msgs.msg import QuaternionStamped
+
+    msg = QuaternionStamped()
+    q = rotation.as_quat() * (-1.0 if flip else 1.0)
+    msg.quaternion.x, msg.quaternion.y, msg.quaternion.z, msg.quaternion.w = map(float, q)
+    msg.header.stamp.sec, msg.header.frame_id = sec, frame
+    return msg
+
+
+def vector_of(msg):
+    """Return [x, y, z] of a Vector3Stamped."""
+    return [msg.vector.x, msg.vector.y, msg.vector.z]
+
+
+def quaternion_of(q):
+    """Return [x, y, z, w] of a Quaternion."""
+    return [q.x, q.y, q.z, q.w]
+
+
 # -- QoS of the reliable set-ups ------------------------------------------------------------------
 
 def reliable_qos(depth=1000, reliable=True):

@@ -172,6 +172,49 @@ def near_lock_euler(spelling, distances=LOCK_DISTANCES, per_distance=4, seed=0, 
     return np.array(rows), np.array(dist)
 
 
+def near_lock_quaternions(spelling, distances, per, rng):
+    """
+    Return float64 quaternions of Euler triples (a, lock +- d, c), for each lock and distance d.
+
+    ``spelling`` is a TF spelling (``sxyz``, ``rzxz``, ...); a and c are random in (-pi, pi),
+    ``per`` rows for each lock, distance and side. The quaternions are composed in long double
+    from the three elementary rotations and rounded to float64 once, so that a distance as small
+    as 1e-17 rad still shows (in float64 the lock angle itself is off by 6e-17).
+    """
+    ld = np.longdouble
+    pi_ld = np.arctan(ld(1)) * 4
+    locks = [ld(0), pi_ld] if is_proper(spelling) else [pi_ld / 2, -pi_ld / 2]
+
+    def elementary(axis, t):
+        q = np.zeros((len(t), 4), dtype=ld)
+        q[:, 'xyz'.index(axis)] = np.sin(t / 2)
+        q[:, 3] = np.cos(t / 2)
+        return q
+
+    def mul(a, b):
+        ax, ay, az, aw = a.T
+        bx, by, bz, bw = b.T
+        return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                         aw * by - ax * bz + ay * bw + az * bx,
+                         aw * bz + ax * by - ay * bx + az * bw,
+                         aw * bw - ax * bx - ay * by - az * bz], axis=1)
+
+    out = []
+    for lock in locks:
+        for d in distances:
+            for sign in (-1, 1):
+                a = rng.uniform(-math.pi, math.pi, per).astype(ld)
+                c = rng.uniform(-math.pi, math.pi, per).astype(ld)
+                b = np.full(per, lock + sign * ld(d))
+                qs = [elementary(axis, t) for axis, t in zip(spelling[1:], (a, b, c), strict=True)]
+                if spelling[0] == 's':  # static axes: the first rotation is applied first
+                    q = mul(mul(qs[2], qs[1]), qs[0])
+                else:
+                    q = mul(mul(qs[0], qs[1]), qs[2])
+                out.append(q.astype(float))
+    return np.vstack(out)
+
+
 def lock_rows(spelling, distances=(0.0,) + LOCK_DISTANCES, first=0.4, third=-1.1):
     """Return angle triples (rad) at and near each lock, in range, with fixed outer angles."""
     low, high = middle_range(spelling)
