@@ -5,7 +5,9 @@ import importlib
 import itertools
 import math
 import pkgutil
+import re
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -379,6 +381,62 @@ def test_plain_float_lists_take_the_fast_path(monkeypatch):
     convert(np.array([0.0, 0.0, 1.0, 1.0]), 'quaternion', 'euler')
     convert([[0.0, 0.0, 1.0, 1.0]], 'quaternion', 'euler')
     assert calls == [('quaternion', 'euler')] * 3
+
+
+def _spy_record(seen):
+    """Return a throwaway 3-value representation whose one-rotation hooks record their input."""
+    from rot_convert.core import representations, rotation_vector
+
+    hooks = types.ModuleType('spy_hooks')
+
+    def to_unit_quaternion(values, conv, degrees):
+        seen.append(values)
+        return rotation_vector.to_unit_quaternion(values, conv, degrees)
+
+    def from_unit_quaternion(q, conv, degrees):
+        seen.append(q)
+        return rotation_vector.from_unit_quaternion(q, conv, degrees)
+
+    hooks.to_unit_quaternion, hooks.from_unit_quaternion = to_unit_quaternion, from_unit_quaternion
+    hooks.to_unit_quaternion_rows = rotation_vector.to_unit_quaternion_rows
+    hooks.from_unit_quaternion_rows = rotation_vector.from_unit_quaternion_rows
+    return representations.Representation('spy', ('sx', 'sy', 'sz'), 'sx sy sz (a spy)',
+                                          (0.0, 0.0, 0.0), hooks)
+
+
+def test_hooks_see_only_plain_finite_floats():
+    # Issue 21.5: the hub's guard is the one check of one rotation; a hook is given plain
+    # finite floats of its count, or is not called at all (ConversionError, clean()'s words).
+    from rot_convert.core import representations
+
+    seen = []
+    representations.register(_spy_record(seen))
+    try:
+        plain = [0.1, 0.2, 0.3]
+        makers = (list, tuple, np.array, iter, lambda v: [np.float64(v[0])] + v[1:],
+                  lambda v: (v[0], np.float32(v[1]), v[2]))
+        for make in makers:
+            expected = convert(plain, 'rotation_vector', 'euler')
+            assert convert(make(plain), 'spy', 'euler') == pytest.approx(expected, abs=1e-7)
+            assert rot_convert.to_quaternion(make(plain), 'spy') == \
+                pytest.approx(rot_convert.to_quaternion(plain, 'rotation_vector'), abs=1e-7)
+        assert convert([0, 1, True], 'spy', 'euler') == \
+            convert([0.0, 1.0, 1.0], 'rotation_vector', 'euler')
+        for q in ([0.0, 0.0, 0.6, 0.8], (0, 0, 0, 1), np.array([0.0, 0.0, 0.6, 0.8])):
+            assert rot_convert.from_quaternion(q, 'spy') == \
+                rot_convert.from_quaternion(q, 'rotation_vector')
+        for values, message in (((0.1, math.nan, 0.3), 'spy value 1 is not finite: nan'),
+                                ([math.inf, 0.0, 0.0], 'spy value 0 is not finite: inf'),
+                                ((0.1, 0.2), 'spy expects 3 values, got 2'),
+                                (('0.1', 0.2, 0.3), "spy value 0 is not a real number: '0.1'")):
+            with pytest.raises(rot_convert.ConversionError, match='^%s$' % re.escape(message)):
+                convert(values, 'spy', 'quaternion')
+    finally:
+        representations.unregister('spy')
+    assert len(seen) == 2 * 6 + 1 + 3  # every good call above reached a hook once
+    for values in seen:
+        assert values.__class__ in (list, tuple) and len(values) in (3, 4), values
+        assert all(v.__class__ is float and math.isfinite(v) for v in values), values
 
 
 CORE_MODULES = sorted(info.name for info in pkgutil.iter_modules(rot_convert.core.__path__))

@@ -11,8 +11,9 @@ converting row i alone within 4 ulp of max(the row's largest |component|, pi) (1
 :mod:`rot_convert.testing.asserts`).
 
 :func:`convert` is the hub, the one place that looks a route up, checks the values and calls the
-hooks; :func:`to_quaternion`, :func:`from_quaternion` and :func:`from_canonical_quaternion` call it
-with a private route key of their own (one rotation only). Its guard lets one rotation given as a
+hooks; :func:`to_quaternion` and :func:`from_quaternion` call it with a private route key of their
+own (one rotation only), and :func:`from_canonical_quaternion`, which trusts its input, takes
+its route without the guard. Its guard lets one rotation given as a
 list or tuple of plain finite floats (``__class__ is float``, see docs/speed.md) go straight to the
 hooks; anything else takes :func:`_convert_careful`: a batch, or one rotation cleaned first
 (:func:`rot_convert.core.inputs.clean`). So the one-rotation hooks only ever see plain finite
@@ -83,12 +84,13 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
         route = _ROUTES[from_repr][to_repr][from_convention][to_convention]
     except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
         route = _route(from_repr, to_repr, from_convention, to_convention)
-    first, second, cin, cout, count = route
+    first, second, cin, cout, count, checked = route
     if degrees is not False and degrees is not True:
         degrees = flag(degrees, 'degrees')
     try:
         # The guard: a list or tuple of `count` plain floats, all finite (their sum times 0.0
-        # is 0.0 only then; a sum that overflows merely takes the careful path), unpacked into
+        # is 0.0 only then; a sum that overflows merely takes the careful path) unless the
+        # first hook refuses non-finite values itself (`checked`, see _route). Unpacked into
         # names count by count: the fastest test in Python.
         plain = False
         if values.__class__ is list or values.__class__ is tuple:
@@ -98,14 +100,14 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
                 except ValueError:  # another count: clean() says so
                     a = b = c = d = None
                 plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
-                         and d.__class__ is float and (a + b + c + d) * 0.0 == 0.0)
+                         and d.__class__ is float and (checked or (a + b + c + d) * 0.0 == 0.0))
             elif count == 3:
                 try:
                     a, b, c = values
                 except ValueError:
                     a = b = c = None
                 plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
-                         and (a + b + c) * 0.0 == 0.0)
+                         and (checked or (a + b + c) * 0.0 == 0.0))
             elif count == 9:
                 try:
                     a, b, c, d, e, f, g, h, i = values
@@ -114,7 +116,7 @@ def convert(values, from_repr, to_repr, *, from_convention=None, to_convention=N
                 plain = (a.__class__ is float and b.__class__ is float and c.__class__ is float
                          and d.__class__ is float and e.__class__ is float and f.__class__ is float
                          and g.__class__ is float and h.__class__ is float and i.__class__ is float
-                         and (a + b + c + d + e + f + g + h + i) * 0.0 == 0.0)
+                         and (checked or (a + b + c + d + e + f + g + h + i) * 0.0 == 0.0))
         if not plain:
             return _convert_careful(values, from_repr, to_repr, route, degrees)
         if second is None:
@@ -140,7 +142,8 @@ class _OneRotation:
 
 #: The route keys of to_quaternion() (to the canonical unit quaternion, a tuple: its route is
 #: the to-unit hook alone), from_quaternion() (a quaternion, one rotation) and
-#: from_canonical_quaternion() (from a canonical unit quaternion: the from-unit hook alone).
+#: from_canonical_quaternion() (from a canonical unit quaternion: the from-unit hook alone,
+#: unguarded).
 _UNIT = _OneRotation('the canonical unit quaternion')
 _QUATERNION = _OneRotation('one quaternion')
 _CANONICAL = _OneRotation('a canonical unit quaternion')
@@ -180,18 +183,30 @@ def from_canonical_quaternion(q, to_repr, *, convention=None, degrees=False):
     Convert a quaternion that :func:`to_quaternion` returned to ``to_repr``; pure :mod:`math`.
 
     ``q`` must be such a result (a canonical unit quaternion of plain floats): it is used as it
-    is, without the normalisation of :func:`from_quaternion` (for converting one rotation to
-    several outputs, as the node does per message); only its values are checked, as everywhere.
-    Anything but a canonical unit quaternion is the caller's error and may give a wrong answer:
-    this is why it is not public API (not in ``rot_convert.__all__``, whose functions check
-    every input). Return a list of floats.
+    is, without the check and normalisation of :func:`from_quaternion` (for converting one
+    rotation to several outputs, as the node does per message). Anything else is the caller's
+    error and may give a wrong answer: this is why it is not public API (not in
+    ``rot_convert.__all__``, whose functions check every input). Return a list of floats.
 
     >>> q = to_quaternion([0.0, 0.0, 90.0], 'euler', degrees=True)
     >>> from_canonical_quaternion(q, 'axis_angle', degrees=True)
     [0.0, 0.0, 1.0, 90.0]
 
     """
-    return convert(q, _CANONICAL, to_repr, to_convention=convention, degrees=degrees)
+    # convert()'s route, looked up here without its guard: through convert() this call would
+    # cost about 40 % more (docs/speed.md), once per output of every message in the node.
+    try:
+        first, _, _, cout, _, _ = _ROUTES[_CANONICAL][to_repr][None][convention]
+    except Exception:  # noqa: BLE001 - not seen yet, unhashable or hostile: _route() decides
+        first, _, _, cout, _, _ = _route(_CANONICAL, to_repr, None, convention)
+    if degrees is not False and degrees is not True:
+        degrees = flag(degrees, 'degrees')
+    try:
+        return first(q, cout, degrees)
+    except ConversionError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - safety net: the contract is ConversionError only
+        raise ConversionError('cannot convert quaternion %s: %s' % (describe(q), exc)) from exc
 
 
 def _name(rep):
@@ -200,11 +215,13 @@ def _name(rep):
 
 
 # _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout,
-# count), filled by _route() as combinations are first used; only valid names get in, and at
-# most _MAX_ROUTES. convert() returns second(first(values, cin, degrees), cout, degrees), or
-# where second is None first(values, cout, degrees) alone: the generated function for
+# count, checked), filled by _route() as combinations are first used; only valid names get in,
+# and at most _MAX_ROUTES. convert() returns second(first(values, cin, degrees), cout, degrees),
+# or where second is None first(values, cout, degrees) alone: the generated function for
 # quaternion -> Euler, the to-unit hook for to_quaternion (whose cout is its cin), the from-unit
-# hook for from_canonical_quaternion. count is the number of values of the input.
+# hook for from_canonical_quaternion. count is the number of values of the input; checked says
+# that the first hook refuses non-finite values itself (its module's REFUSES_NON_FINITE), or
+# that they are a canonical quaternion's (from_canonical_quaternion), so the guard need not.
 _ROUTES = {}
 _MAX_ROUTES = 4096
 _route_count = 0
@@ -214,22 +231,25 @@ def _route(from_repr, to_repr, from_convention, to_convention):
     """Look the names up (ConversionError for a bad one) and return the route."""
     cin, cout = parse_convention(from_convention), parse_convention(to_convention)
     if from_repr is _CANONICAL:
-        to_unit, count = None, 4
+        to_unit, count, checked = None, 4, True
     else:
         record = representations.get(_name(from_repr))
-        to_unit, count = representations.hooks(record.name).to_unit_quaternion, record.count
+        module = representations.hooks(record.name)
+        to_unit, count = module.to_unit_quaternion, record.count
+        checked = getattr(module, 'REFUSES_NON_FINITE', False) is True
     if to_repr is _UNIT:
-        route = (to_unit, None, cin, cin, count)
+        route = (to_unit, None, cin, cin, count, checked)
     else:
         from_unit = representations.hooks(representations.get(to_repr).name).from_unit_quaternion
         if from_unit is _EULER_OUT:  # the generated function itself: one call fewer
             from_unit = FROM_UNIT_QUATERNION[cout.index]
-            if to_unit is _QUATERNION_IN:  # fused: the raw generated function alone
+            if to_unit is _QUATERNION_IN:  # fused: the raw generated function alone (which
+                # leaves non-finite values to quaternion.to_unit_quaternion, as it does zero)
                 to_unit, from_unit = FROM_RAW_QUATERNION[cout.index], None
         if to_unit is None or from_unit is None:
-            route = (to_unit or from_unit, None, cin, cout, count)
+            route = (to_unit or from_unit, None, cin, cout, count, checked)
         else:
-            route = (to_unit, from_unit, cin, cout, count)
+            route = (to_unit, from_unit, cin, cout, count, checked)
     global _route_count
     if _route_count < _MAX_ROUTES:
         by_from = _ROUTES.setdefault(from_repr, {}).setdefault(to_repr, {})
@@ -253,7 +273,7 @@ def _convert_careful(values, from_repr, to_repr, route, degrees):
     if (from_repr.__class__ is not _OneRotation and to_repr.__class__ is not _OneRotation
             and _is_batch(values, from_repr)):
         return _convert_rows(values, from_repr, to_repr, route[2], route[3], degrees)
-    first, second, cin, cout, count = route
+    first, second, cin, cout, count, _ = route
     values = clean(values, count, _name(from_repr))  # plain floats, or ConversionError
     if second is None:
         return first(values, cout, degrees)

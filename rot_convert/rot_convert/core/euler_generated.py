@@ -32,6 +32,7 @@ _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
+_MINUS_PI = -math.pi  # named, so that no comparison negates on every call
 
 #: Unit-quaternion half-angle hypot at or below which a lock counts as exact: 4 ulp of 1.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
@@ -39,6 +40,7 @@ EXACT_LOCK = 4.0 * 2.220446049250313e-16
 #: the distance d of b from +-pi/2 (to first order), and the unit hypot is d / sqrt(2), so
 #: this is the EXACT_LOCK rule, b within about 1.26e-15 rad of the lock, on any norm.
 LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
+_MINUS_LOCK_TAN = -LOCK_TAN
 #: Proper Euler: the ratio r = min(hp, hm) / max(hp, hm) at or below which the lock is exact
 #: (r = tan(b / 2) or its inverse, about half the distance; b within about 1.8e-15 rad).
 LOCK_RATIO = EXACT_LOCK
@@ -62,18 +64,18 @@ def _unit_sxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -108,18 +110,18 @@ def _raw_sxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -150,18 +152,18 @@ def _unit_rxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -196,18 +198,18 @@ def _raw_rxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -238,18 +240,18 @@ def _unit_sxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -284,18 +286,18 @@ def _raw_sxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -326,18 +328,18 @@ def _unit_rxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -372,18 +374,18 @@ def _raw_rxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -414,18 +416,18 @@ def _unit_syxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -460,18 +462,18 @@ def _raw_syxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -502,18 +504,18 @@ def _unit_ryxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -548,18 +550,18 @@ def _raw_ryxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -590,18 +592,18 @@ def _unit_syzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -636,18 +638,18 @@ def _raw_syzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -678,18 +680,18 @@ def _unit_ryzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -724,18 +726,18 @@ def _raw_ryzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -766,18 +768,18 @@ def _unit_szxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -812,18 +814,18 @@ def _raw_szxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -854,18 +856,18 @@ def _unit_rzxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -900,18 +902,18 @@ def _raw_rzxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -942,18 +944,18 @@ def _unit_szyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -988,18 +990,18 @@ def _raw_szyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1030,18 +1032,18 @@ def _unit_rzyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1076,18 +1078,18 @@ def _raw_rzyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1127,11 +1129,11 @@ def _unit_sxyx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1175,11 +1177,11 @@ def _raw_sxyx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1219,11 +1221,11 @@ def _unit_rxyx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1267,11 +1269,11 @@ def _raw_rxyx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1311,11 +1313,11 @@ def _unit_sxzx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1359,11 +1361,11 @@ def _raw_sxzx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1403,11 +1405,11 @@ def _unit_rxzx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1451,11 +1453,11 @@ def _raw_rxzx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1495,11 +1497,11 @@ def _unit_syxy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1543,11 +1545,11 @@ def _raw_syxy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1587,11 +1589,11 @@ def _unit_ryxy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1635,11 +1637,11 @@ def _raw_ryxy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1679,11 +1681,11 @@ def _unit_syzy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1727,11 +1729,11 @@ def _raw_syzy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1771,11 +1773,11 @@ def _unit_ryzy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1819,11 +1821,11 @@ def _raw_ryzy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1863,11 +1865,11 @@ def _unit_szxz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1911,11 +1913,11 @@ def _raw_szxz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1955,11 +1957,11 @@ def _unit_rzxz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2003,11 +2005,11 @@ def _raw_rzxz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2047,11 +2049,11 @@ def _unit_szyz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2095,11 +2097,11 @@ def _raw_szyz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2139,11 +2141,11 @@ def _unit_rzyz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2187,11 +2189,11 @@ def _raw_rzyz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D

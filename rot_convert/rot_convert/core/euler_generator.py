@@ -53,6 +53,7 @@ _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
+_MINUS_PI = -math.pi  # named, so that no comparison negates on every call
 
 #: Unit-quaternion half-angle hypot at or below which a lock counts as exact: 4 ulp of 1.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
@@ -60,6 +61,7 @@ EXACT_LOCK = 4.0 * 2.220446049250313e-16
 #: the distance d of b from +-pi/2 (to first order), and the unit hypot is d / sqrt(2), so
 #: this is the EXACT_LOCK rule, b within about 1.26e-15 rad of the lock, on any norm.
 LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
+_MINUS_LOCK_TAN = -LOCK_TAN
 #: Proper Euler: the ratio r = min(hp, hm) / max(hp, hm) at or below which the lock is exact
 #: (r = tan(b / 2) or its inverse, about half the distance; b within about 1.8e-15 rad).
 LOCK_RATIO = EXACT_LOCK
@@ -131,7 +133,7 @@ _TAIT_BRYAN = """\
     if t >= LOCK_TAN:
         minus = {lock_minus}
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = {lock_plus}
         b = -_HALF_PI
 """
@@ -140,11 +142,11 @@ _EPILOGUE = """\
 {combine}
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D

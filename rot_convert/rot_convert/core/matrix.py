@@ -15,12 +15,17 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
+from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, canonical_rows, sumsq_rows
 
 _sqrt = math.sqrt
 
 #: Frobenius norm of R^T R - I above which an input matrix is rejected.
 ORTHONORMAL_TOLERANCE = 1e-6
+#: to_unit_quaternion refuses non-finite values itself (they make ||R^T R - I|| nan or inf, which
+#: fails the tolerance), so the hub's guard need not test them (see
+#: :mod:`rot_convert.core.conversion`).
+REFUSES_NON_FINITE = True
 
 
 def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22, sqrt=_sqrt):
@@ -57,10 +62,11 @@ def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22):
 
 
 def check_matrix(values):
-    """Check 9 plain finite floats (row-major) as a rotation matrix; return them as a tuple."""
+    """Check 9 plain floats (row-major) as a rotation matrix; return them as a tuple."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
     err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
     if not err <= ORTHONORMAL_TOLERANCE:
+        clean(values, 9, 'matrix')  # a non-finite value makes err nan or inf: named first
         raise ConversionError(
             'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
             'use matrix_nearest_rotation() to repair it explicitly'

@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from rot_convert.core.errors import ConversionError
+from rot_convert.core.inputs import clean
 
 _sqrt = math.sqrt
 #: A squared norm in [UNIT_LOW, UNIT_HIGH] (1 - 2^-52 and 1 + 2^-52: within rounding of 1) counts
@@ -115,6 +116,12 @@ def within_norm(x, y, z, limit):
     return x, y, z
 
 
+#: to_unit_quaternion refuses non-finite values itself (they make its squared norm nan or inf,
+#: which takes the rare branch), so the hub's guard need not test them (see
+#: :mod:`rot_convert.core.conversion`).
+REFUSES_NON_FINITE = True
+
+
 def to_unit_quaternion(values, conv, degrees):
     """Normalise a quaternion (x, y, z, w) of any non-zero norm to canonical unit form."""
     x, y, z, w = values
@@ -128,7 +135,10 @@ def to_unit_quaternion(values, conv, degrees):
         if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
-    return normalize(x, y, z, w)  # rescaled, or ConversionError for zero
+    # Zero, tiny, huge or not finite: clean() names a non-finite value; normalize() rescales
+    # the others, or refuses zero.
+    x, y, z, w = clean(values, 4, 'quaternion')
+    return normalize(x, y, z, w)
 
 
 def from_unit_quaternion(q, conv, degrees):
