@@ -45,7 +45,9 @@ Naming scheme (followed by every module of this package):
 - **Hooks**: every representation module defines the same four functions, which only the hub
   calls: ``to_unit_quaternion(values, conv, degrees)`` and ``from_unit_quaternion(q, conv,
   degrees)`` for one rotation (pure :mod:`math`; the hub hands them plain finite floats, of the
-  right count, and they check nothing of that themselves), ``to_unit_quaternion_rows`` and
+  right count, and they check nothing of that themselves; a module whose own checks refuse
+  non-finite input says ``REFUSES_NON_FINITE = True``, and is then given plain floats that may
+  be nan or inf), ``to_unit_quaternion_rows`` and
   ``from_unit_quaternion_rows`` for (N, k) arrays. ``_rows`` always means "the same, for an
   (N, k) array".
 - **Internal but shared** names have no underscore and live in the module of the thing they are
