@@ -439,6 +439,22 @@ def test_hooks_see_only_plain_finite_floats():
         assert all(v.__class__ is float and math.isfinite(v) for v in values), values
 
 
+@pytest.mark.parametrize('rep', REPRESENTATIONS)
+@pytest.mark.parametrize('bad', [math.nan, math.inf, -math.inf])
+def test_non_finite_quaternions_are_refused_on_every_route(rep, bad):
+    # Quaternion input is left to quaternion.to_unit_quaternion's own check (REFUSES_NON_FINITE),
+    # also on the fused route to Euler, where a nan w once became 0.0 in canonical().
+    conventions = ('sxyz', 'rzxz', 'szyx') if rep == 'euler' else (None,)
+    for index, convention in itertools.product(range(4), conventions):
+        q = [0.1, -0.2, 0.3, -0.5]
+        q[index] = bad
+        message = '^quaternion value %d is not finite: %r$' % (index, bad)
+        with pytest.raises(rot_convert.ConversionError, match=message):
+            convert(q, 'quaternion', rep, to_convention=convention)
+        with pytest.raises(rot_convert.ConversionError, match=message):
+            rot_convert.from_quaternion(tuple(q), rep, convention=convention)
+
+
 CORE_MODULES = sorted(info.name for info in pkgutil.iter_modules(rot_convert.core.__path__))
 
 

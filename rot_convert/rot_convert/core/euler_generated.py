@@ -7,9 +7,9 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, conv, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, conv, degrees)``: from 4 plain finite floats (the hub checks them) of any
-  norm: the equations are homogeneous in q, so the quaternion is only given its canonical sign,
-  not normalised; a squared norm outside (1e-200, 1e200) (zero included) goes through
+- ``_raw_<name>(q, conv, degrees)``: from 4 plain floats (the hub checks them) of any norm:
+  the equations are homogeneous in q, so the quaternion is only given its canonical sign, not
+  normalised; a squared norm outside (1e-200, 1e200) (zero, nan and inf included) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -89,9 +89,11 @@ def _unit_sxyz(q, conv, degrees):
 
 
 def _raw_sxyz(q, conv, degrees):
-    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -177,9 +179,11 @@ def _unit_rxyz(q, conv, degrees):
 
 
 def _raw_rxyz(q, conv, degrees):
-    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -265,9 +269,11 @@ def _unit_sxzy(q, conv, degrees):
 
 
 def _raw_sxzy(q, conv, degrees):
-    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -353,9 +359,11 @@ def _unit_rxzy(q, conv, degrees):
 
 
 def _raw_rxzy(q, conv, degrees):
-    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -441,9 +449,11 @@ def _unit_syxz(q, conv, degrees):
 
 
 def _raw_syxz(q, conv, degrees):
-    """Return [a, b, c] (syxz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (syxz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -529,9 +539,11 @@ def _unit_ryxz(q, conv, degrees):
 
 
 def _raw_ryxz(q, conv, degrees):
-    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -617,9 +629,11 @@ def _unit_syzx(q, conv, degrees):
 
 
 def _raw_syzx(q, conv, degrees):
-    """Return [a, b, c] (syzx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (syzx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -705,9 +719,11 @@ def _unit_ryzx(q, conv, degrees):
 
 
 def _raw_ryzx(q, conv, degrees):
-    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -793,9 +809,11 @@ def _unit_szxy(q, conv, degrees):
 
 
 def _raw_szxy(q, conv, degrees):
-    """Return [a, b, c] (szxy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (szxy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -881,9 +899,11 @@ def _unit_rzxy(q, conv, degrees):
 
 
 def _raw_rzxy(q, conv, degrees):
-    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -969,9 +989,11 @@ def _unit_szyx(q, conv, degrees):
 
 
 def _raw_szyx(q, conv, degrees):
-    """Return [a, b, c] (szyx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (szyx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -1057,9 +1079,11 @@ def _unit_rzyx(q, conv, degrees):
 
 
 def _raw_rzyx(q, conv, degrees):
-    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -1147,9 +1171,11 @@ def _unit_sxyx(q, conv, degrees):
 
 
 def _raw_sxyx(q, conv, degrees):
-    """Return [a, b, c] (sxyx, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (sxyx, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
@@ -1239,9 +1265,11 @@ def _unit_rxyx(q, conv, degrees):
 
 
 def _raw_rxyx(q, conv, degrees):
-    """Return [a, b, c] (rxyx, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rxyx, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
@@ -1331,9 +1359,11 @@ def _unit_sxzx(q, conv, degrees):
 
 
 def _raw_sxzx(q, conv, degrees):
-    """Return [a, b, c] (sxzx, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (sxzx, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
@@ -1423,9 +1453,11 @@ def _unit_rxzx(q, conv, degrees):
 
 
 def _raw_rxzx(q, conv, degrees):
-    """Return [a, b, c] (rxzx, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rxzx, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
@@ -1515,9 +1547,11 @@ def _unit_syxy(q, conv, degrees):
 
 
 def _raw_syxy(q, conv, degrees):
-    """Return [a, b, c] (syxy, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (syxy, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
@@ -1607,9 +1641,11 @@ def _unit_ryxy(q, conv, degrees):
 
 
 def _raw_ryxy(q, conv, degrees):
-    """Return [a, b, c] (ryxy, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (ryxy, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
@@ -1699,9 +1735,11 @@ def _unit_syzy(q, conv, degrees):
 
 
 def _raw_syzy(q, conv, degrees):
-    """Return [a, b, c] (syzy, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (syzy, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
@@ -1791,9 +1829,11 @@ def _unit_ryzy(q, conv, degrees):
 
 
 def _raw_ryzy(q, conv, degrees):
-    """Return [a, b, c] (ryzy, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (ryzy, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
@@ -1883,9 +1923,11 @@ def _unit_szxz(q, conv, degrees):
 
 
 def _raw_szxz(q, conv, degrees):
-    """Return [a, b, c] (szxz, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (szxz, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
@@ -1975,9 +2017,11 @@ def _unit_rzxz(q, conv, degrees):
 
 
 def _raw_rzxz(q, conv, degrees):
-    """Return [a, b, c] (rzxz, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rzxz, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
@@ -2067,9 +2111,11 @@ def _unit_szyz(q, conv, degrees):
 
 
 def _raw_szyz(q, conv, degrees):
-    """Return [a, b, c] (szyz, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (szyz, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z
@@ -2159,9 +2205,11 @@ def _unit_rzyz(q, conv, degrees):
 
 
 def _raw_rzyz(q, conv, degrees):
-    """Return [a, b, c] (rzyz, proper) of 4 plain finite floats (x, y, z, w)."""
+    """Return [a, b, c] (rzyz, proper) of 4 plain floats (x, y, z, w)."""
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z

@@ -28,9 +28,9 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 differs. Each convention ``name`` has two functions:
 
 - ``_unit_<name>(q, conv, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, conv, degrees)``: from 4 plain finite floats (the hub checks them) of any
-  norm: the equations are homogeneous in q, so the quaternion is only given its canonical sign,
-  not normalised; a squared norm outside (1e-200, 1e200) (zero included) goes through
+- ``_raw_<name>(q, conv, degrees)``: from 4 plain floats (the hub checks them) of any norm:
+  the equations are homogeneous in q, so the quaternion is only given its canonical sign, not
+  normalised; a squared norm outside (1e-200, 1e200) (zero, nan and inf included) goes through
   :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
   ConversionError.
 
@@ -67,9 +67,13 @@ _MINUS_LOCK_TAN = -LOCK_TAN
 LOCK_RATIO = EXACT_LOCK
 '''
 
+# w nan would become 0.0 in canonical(): it takes the careful route, which refuses it (any other
+# non-finite value makes hp^2 + hm^2 nan or inf, below).
 _RAW_PROLOGUE = """\
     x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_{name}(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
 """
 
@@ -189,7 +193,7 @@ def _body(conv, kind):
 
 def _function(kind, conv):
     prologue = _RAW_PROLOGUE if kind == 'raw' else _UNIT_PROLOGUE
-    what = '4 plain finite floats (x, y, z, w)' if kind == 'raw' else 'a canonical unit quaternion'
+    what = '4 plain floats (x, y, z, w)' if kind == 'raw' else 'a canonical unit quaternion'
     return ('\n\ndef _%s_%s(q, conv, degrees):\n    """Return [a, b, c] (%s, %s) of %s."""\n%s%s'
             % (kind, conv.name, conv.name, 'proper' if conv.proper else 'Tait-Bryan', what,
                prologue.format(name=conv.name), _body(conv, kind)))
