@@ -211,7 +211,7 @@ def from_canonical_quaternion(q, to_repr, *, convention=None, degrees=False):
 
 def _name(rep):
     """Return the representation name of a route key, for messages."""
-    return 'quaternion' if rep.__class__ is _OneRotation else rep
+    return 'quaternion' if type(rep) is _OneRotation else rep  # type(): hostile objects too
 
 
 # _ROUTES[from_repr][to_repr][from_convention][to_convention] = (first, second, cin, cout,
@@ -270,7 +270,7 @@ representations.on_change(_forget_routes)
 
 def _convert_careful(values, from_repr, to_repr, route, degrees):
     """Convert anything but the guard's plain floats: a batch, or one rotation of any kind."""
-    if (from_repr.__class__ is not _OneRotation and to_repr.__class__ is not _OneRotation
+    if (type(from_repr) is not _OneRotation and type(to_repr) is not _OneRotation
             and _is_batch(values, from_repr)):
         return _convert_rows(values, from_repr, to_repr, route[2], route[3], degrees)
     first, second, cin, cout, count, _ = route
