@@ -6,14 +6,14 @@ Written by :mod:`rot_convert.core.euler_generator` from the equations in
 :mod:`rot_convert.core.euler`; ``test_core_euler.py`` regenerates this file and fails if it
 differs. Each convention ``name`` has two functions:
 
-- ``_unit_<name>(q, degrees)``: from a canonical unit quaternion (x, y, z, w);
-- ``_raw_<name>(q, conv, degrees)``: from 4 values of which the first is a plain float (the
-  hub's fast path checks it), of any norm: the equations are homogeneous in q, so the
-  quaternion is only given its canonical sign, not normalised (``conv`` is unused, it is there
-  so that the hub calls every route alike); values that are not plain floats are cleaned
-  (:func:`rot_convert.core.inputs.clean`) first; a squared norm outside (1e-200, 1e200) (zero,
-  nan, inf included) goes through :func:`rot_convert.core.quaternion.to_unit_quaternion`, which
-  normalises carefully or raises ConversionError.
+- ``_unit_<name>(q, conv, degrees)``: from a canonical unit quaternion (x, y, z, w);
+- ``_raw_<name>(q, conv, degrees)``: from 4 plain floats (the hub checks them) of any norm:
+  the equations are homogeneous in q, so the quaternion is only given its canonical sign, not
+  normalised; a squared norm outside (1e-200, 1e200) (zero, nan and inf included) goes through
+  :func:`rot_convert.core.quaternion.to_unit_quaternion`, which normalises carefully or raises
+  ConversionError.
+
+``conv`` is unused: it is there so that the hub calls every route alike.
 
 The array path (:func:`rot_convert.core.euler.from_quaternion_rows`) evaluates the same
 expressions in the same order. :data:`FROM_UNIT_QUATERNION` and :data:`FROM_RAW_QUATERNION` hold
@@ -24,7 +24,6 @@ them in :attr:`Convention.index` order.
 import math
 
 from rot_convert.core.angles import R2D
-from rot_convert.core.inputs import clean
 from rot_convert.core.quaternion import canonical, to_unit_quaternion
 
 _atan = math.atan
@@ -33,6 +32,7 @@ _sqrt = math.sqrt
 _PI = math.pi
 _TAU = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
+_MINUS_PI = -math.pi  # named, so that no comparison negates on every call
 
 #: Unit-quaternion half-angle hypot at or below which a lock counts as exact: 4 ulp of 1.
 EXACT_LOCK = 4.0 * 2.220446049250313e-16
@@ -40,12 +40,13 @@ EXACT_LOCK = 4.0 * 2.220446049250313e-16
 #: the distance d of b from +-pi/2 (to first order), and the unit hypot is d / sqrt(2), so
 #: this is the EXACT_LOCK rule, b within about 1.26e-15 rad of the lock, on any norm.
 LOCK_TAN = 1.0 - math.sqrt(2.0) * EXACT_LOCK
+_MINUS_LOCK_TAN = -LOCK_TAN
 #: Proper Euler: the ratio r = min(hp, hm) / max(hp, hm) at or below which the lock is exact
 #: (r = tan(b / 2) or its inverse, about half the distance; b within about 1.8e-15 rad).
 LOCK_RATIO = EXACT_LOCK
 
 
-def _unit_sxyz(q, degrees):
+def _unit_sxyz(q, conv, degrees):
     """Return [a, b, c] (sxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -63,18 +64,18 @@ def _unit_sxyz(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -88,14 +89,11 @@ def _unit_sxyz(q, degrees):
 
 
 def _raw_sxyz(q, conv, degrees):
-    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxyz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -104,7 +102,7 @@ def _raw_sxyz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -114,18 +112,18 @@ def _raw_sxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -138,7 +136,7 @@ def _raw_sxyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxyz(q, degrees):
+def _unit_rxyz(q, conv, degrees):
     """Return [a, b, c] (rxyz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -156,18 +154,18 @@ def _unit_rxyz(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -181,14 +179,11 @@ def _unit_rxyz(q, degrees):
 
 
 def _raw_rxyz(q, conv, degrees):
-    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxyz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -197,7 +192,7 @@ def _raw_rxyz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -207,18 +202,18 @@ def _raw_rxyz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -231,7 +226,7 @@ def _raw_rxyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxzy(q, degrees):
+def _unit_sxzy(q, conv, degrees):
     """Return [a, b, c] (sxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -249,18 +244,18 @@ def _unit_sxzy(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -274,14 +269,11 @@ def _unit_sxzy(q, degrees):
 
 
 def _raw_sxzy(q, conv, degrees):
-    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxzy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -290,7 +282,7 @@ def _raw_sxzy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -300,18 +292,18 @@ def _raw_sxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -324,7 +316,7 @@ def _raw_sxzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxzy(q, degrees):
+def _unit_rxzy(q, conv, degrees):
     """Return [a, b, c] (rxzy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -342,18 +334,18 @@ def _unit_rxzy(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -367,14 +359,11 @@ def _unit_rxzy(q, degrees):
 
 
 def _raw_rxzy(q, conv, degrees):
-    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxzy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -383,7 +372,7 @@ def _raw_rxzy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -393,18 +382,18 @@ def _raw_rxzy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -417,7 +406,7 @@ def _raw_rxzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syxz(q, degrees):
+def _unit_syxz(q, conv, degrees):
     """Return [a, b, c] (syxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -435,18 +424,18 @@ def _unit_syxz(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -460,14 +449,11 @@ def _unit_syxz(q, degrees):
 
 
 def _raw_syxz(q, conv, degrees):
-    """Return [a, b, c] (syxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syxz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -476,7 +462,7 @@ def _raw_syxz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -486,18 +472,18 @@ def _raw_syxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -510,7 +496,7 @@ def _raw_syxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryxz(q, degrees):
+def _unit_ryxz(q, conv, degrees):
     """Return [a, b, c] (ryxz, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -528,18 +514,18 @@ def _unit_ryxz(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -553,14 +539,11 @@ def _unit_ryxz(q, degrees):
 
 
 def _raw_ryxz(q, conv, degrees):
-    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryxz, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -569,7 +552,7 @@ def _raw_ryxz(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -579,18 +562,18 @@ def _raw_ryxz(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -603,7 +586,7 @@ def _raw_ryxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syzx(q, degrees):
+def _unit_syzx(q, conv, degrees):
     """Return [a, b, c] (syzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -621,18 +604,18 @@ def _unit_syzx(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -646,14 +629,11 @@ def _unit_syzx(q, degrees):
 
 
 def _raw_syzx(q, conv, degrees):
-    """Return [a, b, c] (syzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syzx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -662,7 +642,7 @@ def _raw_syzx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -672,18 +652,18 @@ def _raw_syzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -696,7 +676,7 @@ def _raw_syzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryzx(q, degrees):
+def _unit_ryzx(q, conv, degrees):
     """Return [a, b, c] (ryzx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + z
@@ -714,18 +694,18 @@ def _unit_ryzx(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -739,14 +719,11 @@ def _unit_ryzx(q, degrees):
 
 
 def _raw_ryzx(q, conv, degrees):
-    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryzx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + z
     mr = w - z
@@ -755,7 +732,7 @@ def _raw_ryzx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -765,18 +742,18 @@ def _raw_ryzx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -789,7 +766,7 @@ def _raw_ryzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szxy(q, degrees):
+def _unit_szxy(q, conv, degrees):
     """Return [a, b, c] (szxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -807,18 +784,18 @@ def _unit_szxy(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -832,14 +809,11 @@ def _unit_szxy(q, degrees):
 
 
 def _raw_szxy(q, conv, degrees):
-    """Return [a, b, c] (szxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szxy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -848,7 +822,7 @@ def _raw_szxy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -858,18 +832,18 @@ def _raw_szxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -882,7 +856,7 @@ def _raw_szxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzxy(q, degrees):
+def _unit_rzxy(q, conv, degrees):
     """Return [a, b, c] (rzxy, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + x
@@ -900,18 +874,18 @@ def _unit_rzxy(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -925,14 +899,11 @@ def _unit_rzxy(q, degrees):
 
 
 def _raw_rzxy(q, conv, degrees):
-    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzxy, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + x
     mr = w - x
@@ -941,7 +912,7 @@ def _raw_rzxy(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -951,18 +922,18 @@ def _raw_rzxy(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -975,7 +946,7 @@ def _raw_rzxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szyx(q, degrees):
+def _unit_szyx(q, conv, degrees):
     """Return [a, b, c] (szyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -993,18 +964,18 @@ def _unit_szyx(q, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1018,14 +989,11 @@ def _unit_szyx(q, degrees):
 
 
 def _raw_szyx(q, conv, degrees):
-    """Return [a, b, c] (szyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szyx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -1034,7 +1002,7 @@ def _raw_szyx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -1044,18 +1012,18 @@ def _raw_szyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = -plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = -minus
         b = -_HALF_PI
     c = plus + minus
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1068,7 +1036,7 @@ def _raw_szyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzyx(q, degrees):
+def _unit_rzyx(q, conv, degrees):
     """Return [a, b, c] (rzyx, Tait-Bryan) of a canonical unit quaternion."""
     x, y, z, w = q
     pr = w + y
@@ -1086,18 +1054,18 @@ def _unit_rzyx(q, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1111,14 +1079,11 @@ def _unit_rzyx(q, degrees):
 
 
 def _raw_rzyx(q, conv, degrees):
-    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzyx, Tait-Bryan) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     pr = w + y
     mr = w - y
@@ -1127,7 +1092,7 @@ def _raw_rzyx(q, conv, degrees):
     hp2 = pr * pr + pi_ * pi_
     hm2 = mr * mr + mi * mi
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     t = (hp - hm) / (hp + hm)
@@ -1137,18 +1102,18 @@ def _raw_rzyx(q, conv, degrees):
     if t >= LOCK_TAN:
         minus = plus
         b = _HALF_PI
-    elif t <= -LOCK_TAN:
+    elif t <= _MINUS_LOCK_TAN:
         plus = minus
         b = -_HALF_PI
     a = plus + minus
     c = minus - plus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1161,7 +1126,7 @@ def _raw_rzyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxyx(q, degrees):
+def _unit_sxyx(q, conv, degrees):
     """Return [a, b, c] (sxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
@@ -1188,11 +1153,11 @@ def _unit_sxyx(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1206,20 +1171,17 @@ def _unit_sxyx(q, degrees):
 
 
 def _raw_sxyx(q, conv, degrees):
-    """Return [a, b, c] (sxyx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxyx, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1241,11 +1203,11 @@ def _raw_sxyx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1258,7 +1220,7 @@ def _raw_sxyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxyx(q, degrees):
+def _unit_rxyx(q, conv, degrees):
     """Return [a, b, c] (rxyx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = z
@@ -1285,11 +1247,11 @@ def _unit_rxyx(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1303,20 +1265,17 @@ def _unit_rxyx(q, degrees):
 
 
 def _raw_rxyx(q, conv, degrees):
-    """Return [a, b, c] (rxyx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxyx, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxyx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = z
     hp2 = w * w + x * x
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxyx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxyx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1338,11 +1297,11 @@ def _raw_rxyx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1355,7 +1314,7 @@ def _raw_rxyx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_sxzx(q, degrees):
+def _unit_sxzx(q, conv, degrees):
     """Return [a, b, c] (sxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
@@ -1382,11 +1341,11 @@ def _unit_sxzx(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1400,20 +1359,17 @@ def _unit_sxzx(q, degrees):
 
 
 def _raw_sxzx(q, conv, degrees):
-    """Return [a, b, c] (sxzx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (sxzx, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_sxzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_sxzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_sxzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1435,11 +1391,11 @@ def _raw_sxzx(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1452,7 +1408,7 @@ def _raw_sxzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rxzx(q, degrees):
+def _unit_rxzx(q, conv, degrees):
     """Return [a, b, c] (rxzx, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -y
@@ -1479,11 +1435,11 @@ def _unit_rxzx(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1497,20 +1453,17 @@ def _unit_rxzx(q, degrees):
 
 
 def _raw_rxzx(q, conv, degrees):
-    """Return [a, b, c] (rxzx, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rxzx, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rxzx(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -y
     hp2 = w * w + x * x
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rxzx(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rxzx(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1532,11 +1485,11 @@ def _raw_rxzx(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1549,7 +1502,7 @@ def _raw_rxzx(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syxy(q, degrees):
+def _unit_syxy(q, conv, degrees):
     """Return [a, b, c] (syxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
@@ -1576,11 +1529,11 @@ def _unit_syxy(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1594,20 +1547,17 @@ def _unit_syxy(q, degrees):
 
 
 def _raw_syxy(q, conv, degrees):
-    """Return [a, b, c] (syxy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syxy, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1629,11 +1579,11 @@ def _raw_syxy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1646,7 +1596,7 @@ def _raw_syxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryxy(q, degrees):
+def _unit_ryxy(q, conv, degrees):
     """Return [a, b, c] (ryxy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -z
@@ -1673,11 +1623,11 @@ def _unit_ryxy(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1691,20 +1641,17 @@ def _unit_ryxy(q, degrees):
 
 
 def _raw_ryxy(q, conv, degrees):
-    """Return [a, b, c] (ryxy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryxy, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryxy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -z
     hp2 = w * w + y * y
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryxy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryxy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1726,11 +1673,11 @@ def _raw_ryxy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1743,7 +1690,7 @@ def _raw_ryxy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_syzy(q, degrees):
+def _unit_syzy(q, conv, degrees):
     """Return [a, b, c] (syzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
@@ -1770,11 +1717,11 @@ def _unit_syzy(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1788,20 +1735,17 @@ def _unit_syzy(q, degrees):
 
 
 def _raw_syzy(q, conv, degrees):
-    """Return [a, b, c] (syzy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (syzy, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_syzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_syzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_syzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1823,11 +1767,11 @@ def _raw_syzy(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1840,7 +1784,7 @@ def _raw_syzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_ryzy(q, degrees):
+def _unit_ryzy(q, conv, degrees):
     """Return [a, b, c] (ryzy, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = x
@@ -1867,11 +1811,11 @@ def _unit_ryzy(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1885,20 +1829,17 @@ def _unit_ryzy(q, degrees):
 
 
 def _raw_ryzy(q, conv, degrees):
-    """Return [a, b, c] (ryzy, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (ryzy, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_ryzy(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = x
     hp2 = w * w + y * y
     hm2 = z * z + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_ryzy(to_unit_quaternion(q, None, False), degrees)
+        return _unit_ryzy(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -1920,11 +1861,11 @@ def _raw_ryzy(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1937,7 +1878,7 @@ def _raw_ryzy(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szxz(q, degrees):
+def _unit_szxz(q, conv, degrees):
     """Return [a, b, c] (szxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
@@ -1964,11 +1905,11 @@ def _unit_szxz(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -1982,20 +1923,17 @@ def _unit_szxz(q, degrees):
 
 
 def _raw_szxz(q, conv, degrees):
-    """Return [a, b, c] (szxz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szxz, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2017,11 +1955,11 @@ def _raw_szxz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2034,7 +1972,7 @@ def _raw_szxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzxz(q, degrees):
+def _unit_rzxz(q, conv, degrees):
     """Return [a, b, c] (rzxz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = y
@@ -2061,11 +1999,11 @@ def _unit_rzxz(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2079,20 +2017,17 @@ def _unit_rzxz(q, degrees):
 
 
 def _raw_rzxz(q, conv, degrees):
-    """Return [a, b, c] (rzxz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzxz, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzxz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = y
     hp2 = w * w + z * z
     hm2 = x * x + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzxz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzxz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2114,11 +2049,11 @@ def _raw_rzxz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2131,7 +2066,7 @@ def _raw_rzxz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_szyz(q, degrees):
+def _unit_szyz(q, conv, degrees):
     """Return [a, b, c] (szyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
@@ -2158,11 +2093,11 @@ def _unit_szyz(q, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2176,20 +2111,17 @@ def _unit_szyz(q, degrees):
 
 
 def _raw_szyz(q, conv, degrees):
-    """Return [a, b, c] (szyz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (szyz, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_szyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_szyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_szyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2211,11 +2143,11 @@ def _raw_szyz(q, conv, degrees):
     a = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2228,7 +2160,7 @@ def _raw_szyz(q, conv, degrees):
     return [a, b, c]
 
 
-def _unit_rzyz(q, degrees):
+def _unit_rzyz(q, conv, degrees):
     """Return [a, b, c] (rzyz, proper) of a canonical unit quaternion."""
     x, y, z, w = q
     qm = -x
@@ -2255,11 +2187,11 @@ def _unit_rzyz(q, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D
@@ -2273,20 +2205,17 @@ def _unit_rzyz(q, degrees):
 
 
 def _raw_rzyz(q, conv, degrees):
-    """Return [a, b, c] (rzyz, proper) of 4 values (x, y, z, w), x a float."""
-    try:
-        x, y, z, w = q
-    except (TypeError, ValueError):
-        y = None
-    if not (y.__class__ is float and z.__class__ is float and w.__class__ is float):
-        x, y, z, w = clean(q, 4, 'quaternion')  # plain floats, or a ConversionError
+    """Return [a, b, c] (rzyz, proper) of 4 plain floats (x, y, z, w)."""
+    x, y, z, w = q
     if not w > 0.0:
+        if not w <= 0.0:
+            return _unit_rzyz(to_unit_quaternion(q, None, False), None, degrees)
         x, y, z, w = canonical(x, y, z, w)
     qm = -x
     hp2 = w * w + z * z
     hm2 = y * y + qm * qm
     if not 2e-200 < hp2 + hm2 < 2e200:
-        return _unit_rzyz(to_unit_quaternion(q, None, False), degrees)
+        return _unit_rzyz(to_unit_quaternion(q, None, False), None, degrees)
     hp = _sqrt(hp2)
     hm = _sqrt(hm2)
     if hm <= hp:
@@ -2308,11 +2237,11 @@ def _raw_rzyz(q, conv, degrees):
     c = plus - minus
     if a > _PI:
         a -= _TAU
-    elif a <= -_PI:
+    elif a <= _MINUS_PI:
         a += _TAU
     if c > _PI:
         c -= _TAU
-    elif c <= -_PI:
+    elif c <= _MINUS_PI:
         c += _TAU
     if degrees:
         a *= R2D

@@ -22,6 +22,10 @@ _sqrt = math.sqrt
 
 #: Frobenius norm of R^T R - I above which an input matrix is rejected.
 ORTHONORMAL_TOLERANCE = 1e-6
+#: to_unit_quaternion refuses non-finite values itself (they make ||R^T R - I|| nan or inf, which
+#: fails the tolerance), so the hub's guard need not test them (see
+#: :mod:`rot_convert.core.conversion`).
+REFUSES_NON_FINITE = True
 
 
 def _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22, sqrt=_sqrt):
@@ -58,22 +62,11 @@ def shepperd(r00, r01, r02, r10, r11, r12, r20, r21, r22):
 
 
 def check_matrix(values):
-    """Validate 9 row-major values as a rotation matrix; return them as plain floats."""
-    try:
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
-    except (TypeError, ValueError):
-        r00 = None
-    if (r00.__class__ is float and r01.__class__ is float and r02.__class__ is float
-            and r10.__class__ is float and r11.__class__ is float and r12.__class__ is float
-            and r20.__class__ is float and r21.__class__ is float and r22.__class__ is float):
-        err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
-        if err <= ORTHONORMAL_TOLERANCE and det > 0.0:
-            return r00, r01, r02, r10, r11, r12, r20, r21, r22
-    # Anything else is cleaned into plain floats (numpy scalars never enter the arithmetic, so
-    # huge ones cannot make numpy warn) and checked again for the error message.
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = clean(values, 9, 'matrix')
+    """Check 9 plain floats (row-major) as a rotation matrix; return them as a tuple."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = values
     err, det = _orthonormality(r00, r01, r02, r10, r11, r12, r20, r21, r22)
     if not err <= ORTHONORMAL_TOLERANCE:
+        clean(values, 9, 'matrix')  # a non-finite value makes err nan or inf: named first
         raise ConversionError(
             'matrix is not orthonormal: ||R^T R - I|| = %.3g > %.3g (ORTHONORMAL_TOLERANCE); '
             'use matrix_nearest_rotation() to repair it explicitly'

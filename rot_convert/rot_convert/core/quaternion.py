@@ -116,15 +116,15 @@ def within_norm(x, y, z, limit):
     return x, y, z
 
 
+#: to_unit_quaternion refuses non-finite values itself (they make its squared norm nan or inf,
+#: which takes the rare branch), so the hub's guard need not test them (see
+#: :mod:`rot_convert.core.conversion`).
+REFUSES_NON_FINITE = True
+
+
 def to_unit_quaternion(values, conv, degrees):
     """Normalise a quaternion (x, y, z, w) of any non-zero norm to canonical unit form."""
-    try:
-        x, y, z, w = values
-    except (TypeError, ValueError):
-        x = None
-    if not (x.__class__ is float and y.__class__ is float and z.__class__ is float
-            and w.__class__ is float):
-        x, y, z, w = clean(values, 4, 'quaternion')  # plain floats, or a ConversionError
+    x, y, z, w = values
     n2 = x * x + y * y + z * z + w * w  # the expression of normalize() and normalize_rows()
     if UNIT_LOW <= n2 <= UNIT_HIGH:  # unit to rounding, e.g. from to_quaternion(): as it is
         if w > 0.0:
@@ -135,7 +135,9 @@ def to_unit_quaternion(values, conv, degrees):
         if w > 0.0:
             return (x / n, y / n, z / n, w / n)
         return canonical(x / n, y / n, z / n, w / n)
-    x, y, z, w = clean(values, 4, 'quaternion')  # refuses nan and inf
+    # Zero, tiny, huge or not finite: clean() names a non-finite value; normalize() rescales
+    # the others, or refuses zero.
+    x, y, z, w = clean(values, 4, 'quaternion')
     return normalize(x, y, z, w)
 
 
