@@ -24,15 +24,17 @@ import subprocess
 import sys
 import time
 
-#: (input, continuous) cases, each measured in every round.
-CASES = (('pose', False), ('quaternion', False), ('imu', False), ('pose', True))
+#: (input, continuous, rejected) cases, each measured in every round; a rejected case's messages
+#: carry a NaN quaternion component (the node warns, throttled, and publishes nothing).
+CASES = (('pose', False, False), ('quaternion', False, False), ('imu', False, False),
+         ('pose', True, False), ('quaternion', False, True))
 
 
-def _case_name(name, continuous):
-    return f'{name}{" continuous" if continuous else ""}'
+def _case_name(name, continuous, rejected):
+    return f'{name}{" continuous" if continuous else ""}{" NaN (rejected)" if rejected else ""}'
 
 
-def _messages(msg_type, name, count):
+def _messages(msg_type, name, count, rejected):
     """Return `count` messages of input `name`, rotations about a tilted axis, stamps rising."""
     messages = []
     for i in range(count):
@@ -41,7 +43,7 @@ def _messages(msg_type, name, count):
         s = math.sin(half) / math.sqrt(3.0)
         q = {'pose': lambda m: m.pose.orientation, 'quaternion': lambda m: m.quaternion,
              'imu': lambda m: m.orientation}[name](msg)
-        q.x, q.y, q.z, q.w = s, s, s, math.cos(half)
+        q.x, q.y, q.z, q.w = math.nan if rejected else s, s, s, math.cos(half)
         msg.header.stamp.sec, msg.header.stamp.nanosec = 1000 + i // 1000, (i % 1000) * 1000
         msg.header.frame_id = 'bench'
         messages.append(msg)
@@ -69,15 +71,15 @@ def _load(tree, count):
     source = pathlib.Path(rot_convert.__file__).resolve()
     assert source.is_relative_to(pathlib.Path(tree).resolve()), (source, tree)  # that tree's
     cases = {}
-    for name, continuous in CASES:
+    for name, continuous, rejected in CASES:
         node = ConverterNode(parameter_overrides=[
             Parameter('continuous', value=continuous), Parameter('inputs', value=[name])])
         callback = node.make_callback(name)
-        messages = _messages(INPUT[name].msg_type, name, count)
+        messages = _messages(INPUT[name].msg_type, name, count, rejected)
         for msg in messages[:200]:  # warm up: every module the path needs is imported now
             callback(msg)
         node._plan = type(node._plan).build(node._plan.settings, node._outputs)  # fresh states
-        cases[_case_name(name, continuous)] = (node, callback, messages)
+        cases[_case_name(name, continuous, rejected)] = (node, callback, messages, rejected)
     return _own_modules(), cases
 
 
@@ -93,16 +95,17 @@ def worker(trees, count, repeats):
             order = list(zip(trees, loaded, strict=True))
             for tree, (modules, cases) in order if repeat % 2 == 0 else order[::-1]:
                 sys.modules.update(modules)  # the tree's own modules while its code runs
-                for case, (_, callback, messages) in cases.items():
+                for case, (_, callback, messages, _) in cases.items():
                     start = time.thread_time_ns()
                     for msg in messages:
                         callback(msg)
                     per_message = (time.thread_time_ns() - start) / len(messages) / 1000.0
                     best[tree][case] = min(best[tree][case], per_message)
         for _, cases in loaded:
-            for case, (node, _, _) in cases.items():
+            for case, (node, _, _, rejected) in cases.items():
                 stats = next(iter(node._input_stats.values()))
-                assert stats.rejected == 0, (case, stats.last_rejection)
+                assert (stats.rejected == stats.received) if rejected else (
+                    stats.rejected == 0), (case, stats.last_rejection)
                 node.destroy_node()
     finally:
         rclpy.try_shutdown()

@@ -7,7 +7,7 @@ Checked: exit 130; no bag starts after the signal (the outputs under final names
 the bags finished before it, each complete); no ``.partial`` file or folder is left; the input
 bags hash the same; and no process of the child's session (workers, the resource tracker)
 outlives it. Every wait is bounded. Also: a run in process (as the tests make) converts with
-the garbage collector tuned (command.collect_less) and leaves it as it found it.
+the garbage collector tuned (collector.collect_less) and leaves it as it found it.
 """
 
 import os
@@ -121,7 +121,7 @@ def test_ctrl_c_stops_every_bag_and_leaves_no_partial_output(fleet, tmp_path, jo
 def test_an_in_process_run_restores_the_garbage_collector(fleet, tmp_path, capsys,
                                                           monkeypatch):
     import gc
-    from rot_convert.bag import command
+    from rot_convert.bag import collector, command
     from rot_convert.testing.bag_runs import run
     before = gc.get_threshold()
     seen = []
@@ -134,6 +134,6 @@ def test_an_in_process_run_restores_the_garbage_collector(fleet, tmp_path, capsy
     monkeypatch.setattr(command, '_main', spy)
     code, _, err = run([fleet / 'a.mcap', '--parquet', tmp_path / 'a.parquet'], capsys)
     assert code == 0, err
-    assert seen == [(command.GC_THRESHOLD, True)]  # collecting less while converting
+    assert seen == [(collector.GC_THRESHOLD, True)]  # collecting less while converting
     assert gc.get_threshold() == before and gc.get_freeze_count() == 0
     assert pq.ParquetFile(tmp_path / 'a.parquet').metadata.num_rows == MESSAGES

@@ -226,11 +226,12 @@ def _imu_without_orientation(name):
 
 BAD_MESSAGES = {
     # topic: (builder, text the warning must contain)
-    'quaternion': (_nan_quaternion, 'not finite'),
+    # the quaternion inputs in the words echo and the bag tool use (orientations.reader)
+    'quaternion': (_nan_quaternion, 'non-finite quaternion component: (0.1, nan, 0.2, 0.9)'),
     'pose': (lambda n: make_input(n, ROTATION, quaternion=(math.inf, 0.0, 0.0, 1.0)),
-             'not finite'),
+             'non-finite quaternion component: (inf, 0.0, 0.0, 1.0)'),
     'transform': (lambda n: make_input(n, ROTATION, quaternion=(0.0, 0.0, 0.0, 0.0)),
-                  'zero quaternion'),
+                  'zero quaternion: (0.0, 0.0, 0.0, 0.0)'),
     'euler': (_bad_vector(math.nan), 'not finite'),
     'rodrigues': (_bad_vector(math.inf), 'not finite'),
     'rotation_vector': (_bad_vector(-math.inf), 'not finite'),

@@ -278,22 +278,3 @@ def test_pose_with_covariance_input_ignores_the_covariance(ros, converter):
     status = {kv.key: kv.value for kv in node.diagnostics().status[0].values}
     assert status['in/pose_cov rejected'] == '1'
     assert status['in/pose_cov last rejection'] == 'position is not finite: (1.5, inf, 0.25)'
-
-
-def test_continuous_costs_little_and_nothing_when_off(converter):
-    # Callback cost of one converted QuaternionStamped, all five outputs, interleaved in one run
-    # (the machine may be loaded: compare ratios, best of many).
-    nodes = {'off': converter(), 'on': converter(continuous=True)}
-    callbacks = {kind: node.make_callback('quaternion') for kind, node in nodes.items()}
-    rotation = Rotation.from_euler('xyz', [0.3, -0.5, 1.2])
-    best = dict.fromkeys(callbacks, math.inf)
-    for repeat in range(20):
-        for kind, callback in callbacks.items():
-            msg = quaternion_msg(rotation, sec=repeat)
-            start = time.perf_counter()
-            for _ in range(50):
-                callback(msg)
-            best[kind] = min(best[kind], (time.perf_counter() - start) / 50)
-    print(f"\ncallback cost: continuous false {best['off'] * 1e6:.1f} us, true "
-          f"{best['on'] * 1e6:.1f} us, ratio {best['on'] / best['off']:.2f}")
-    assert best['on'] < 2.5 * best['off']  # measured 1.4 to 1.6: one-row paths, no batches

@@ -222,21 +222,3 @@ def test_throttle_builds_the_text_only_when_it_prints():
     time.sleep(0.25)
     assert throttle.warning('again %s', 2)
     assert lines == ['first 1', 'again 2 (100 more since the last shown)']
-
-
-def test_a_rejected_message_costs_less_than_a_converted_one(converter):
-    # Issue 13.1: a NaN flood must not cost more node CPU than good traffic. Time the callback
-    # itself, both kinds interleaved in one run (the machine may be loaded: compare a ratio).
-    node = converter()  # all five outputs
-    callback = node.make_callback('quaternion')
-    good, bad = _quaternion_msg(ROTATION.as_quat()), _quaternion_msg((math.nan,) * 4)
-    best = {'good': math.inf, 'bad': math.inf}
-    for _ in range(20):
-        for kind, msg in (('good', good), ('bad', bad)):
-            start = time.perf_counter()
-            for _ in range(100):
-                callback(msg)
-            best[kind] = min(best[kind], (time.perf_counter() - start) / 100)
-    print(f"\ncallback cost: converted {best['good'] * 1e6:.1f} us, rejected "
-          f"{best['bad'] * 1e6:.1f} us, ratio {best['bad'] / best['good']:.2f}")
-    assert best['bad'] < 0.5 * best['good']

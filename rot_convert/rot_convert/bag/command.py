@@ -29,8 +29,6 @@ where reading stopped); 141 the reader of standard output went away.
 """
 
 import argparse
-import contextlib
-import gc
 import os
 import signal
 import sys
@@ -53,6 +51,7 @@ from rot_convert.bag.blocks import (
     Row,
     value_names,
 )
+from rot_convert.bag.collector import collecting_less
 from rot_convert.bag.many import bag_name, EXIT_SOME_FAILED, expand, run_many
 from rot_convert.bag.outputs import OutputError, Outputs
 from rot_convert.bag.positions import POSITION_NAMES, Positions
@@ -669,37 +668,6 @@ def _interrupt(signum, frame):
     """SIGINT: stop reading; a second one (``ros2 launch`` sends two) waits for the clean-up."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     raise KeyboardInterrupt
-
-
-#: Allocations between two young-generation collections while converting (CPython's: 700).
-GC_THRESHOLD = (10_000, 20, 20)
-
-
-def collect_less():
-    """
-    Run CPython's cyclic garbage collector less often from now on; return the old threshold.
-
-    Reading keeps a block of rows (tuples of ints and strings) alive, so the collector, which
-    counts allocations, ran about 4000 times per 1e6 Imu messages, and each full collection
-    scanned every object of the imported modules: 1.3 s of 15 s CPU. With those objects frozen
-    (:func:`gc.freeze`) and :data:`GC_THRESHOLD`, 0.3 s. The rows and messages are freed by
-    reference counting; the collector only finds reference cycles, of which reading makes none.
-    """
-    threshold = gc.get_threshold()
-    gc.freeze()
-    gc.set_threshold(*GC_THRESHOLD)
-    return threshold
-
-
-@contextlib.contextmanager
-def collecting_less():
-    """:func:`collect_less` for the duration of a ``with`` block (a command run in process)."""
-    threshold = collect_less()
-    try:
-        yield
-    finally:
-        gc.set_threshold(*threshold)
-        gc.unfreeze()
 
 
 def main(argv=None):

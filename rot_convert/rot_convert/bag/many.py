@@ -32,6 +32,7 @@ import signal
 import time
 
 from rot_convert.bag import outputs
+from rot_convert.bag.collector import collect_less
 from rot_convert.bag.source import BagError
 from rot_convert.commands.toolkit import EXIT_BAD_INPUT, EXIT_DAMAGED, EXIT_INTERRUPTED
 
@@ -138,7 +139,6 @@ def _worker_start(stop):
     global _stop
     _stop = stop
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from rot_convert.bag.command import collect_less  # imported here: it imports this module
     collect_less()  # for the worker's whole life
 
 

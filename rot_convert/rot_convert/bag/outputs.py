@@ -115,6 +115,11 @@ def check(option, path, bag, directory=False):
             raise OutputError(f'{where} is a directory; give a file name')
         if info is not None and not os.access(real, os.W_OK):
             raise OutputError(f'{where} exists and is not writable')
+    return _in_writable_folder(where, real)
+
+
+def _in_writable_folder(where, real):
+    """Return ``real`` if its folder exists and is writable; OutputError naming ``where``."""
     folder = os.path.dirname(real)
     if not os.path.isdir(folder):
         raise OutputError(f'{where}: no such folder {folder}')
@@ -140,12 +145,7 @@ def check_dataset(option, path, bag):
         raise OutputError(f'{where} is not a directory; --partition writes a directory')
     if os.path.isdir(real) and not os.access(real, os.W_OK | os.X_OK):
         raise OutputError(f'{where} is not writable')
-    folder = os.path.dirname(real)
-    if not os.path.isdir(folder):
-        raise OutputError(f'{where}: no such folder {folder}')
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise OutputError(f'{where}: the folder {folder} is not writable')
-    return real
+    return _in_writable_folder(where, real)
 
 
 def check_dataset_file(option, path, bag):

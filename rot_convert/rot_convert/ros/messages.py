@@ -30,7 +30,8 @@ import math
 from operator import attrgetter
 
 from rot_convert.orientations.fields import quaternion_paths, rclpy_fields_of
-from rot_convert.orientations.reader import NO_ORIENTATION, reader_for, says_no_orientation
+from rot_convert.orientations.reader import (
+    NO_ORIENTATION, quaternion_problem, reader_for, says_no_orientation)
 
 #: A quaternion input whose norm is off 1 by more than this gets a warning (tf2 does the same).
 QUATERNION_NORM_TOLERANCE = 1e-3
@@ -113,6 +114,19 @@ def quaternion_input(type_name, position=None):
         return values, get_position(msg), off
 
     return extract if get_position is None else extract_posed
+
+
+def quaternion_rejection(extract, msg, exc):
+    """
+    Return why the core refused the quaternion of `msg`, in the reader's words.
+
+    The reader's problem (``non-finite quaternion component``, ``zero quaternion``: the words
+    echo and ``rot-convert bag`` use) followed by the (x, y, z, w) read; `exc` itself for any
+    other refusal. Called on the rejection path only: the message is read again.
+    """
+    values = extract(msg)[0]
+    problem = quaternion_problem(values)
+    return exc if problem is None else MessageError(f'{problem}: {values}')
 
 
 def vector_input(path):

@@ -29,7 +29,8 @@ from rot_convert import ConversionError
 from rot_convert.ros import qos, remaps
 from rot_convert.ros.diagnostics import InputStats, OutputStats, PERIOD, RefusalStats, Reporter
 from rot_convert.ros.lifecycle import run, StartupError
-from rot_convert.ros.messages import MessageError, QUATERNION_NORM_TOLERANCE
+from rot_convert.ros.messages import (
+    MessageError, QUATERNION_NORM_TOLERANCE, quaternion_rejection)
 from rot_convert.ros.parameters import (
     check_change,
     check_retired,
@@ -213,6 +214,7 @@ class Converter:
         topic = stats.topic
         warn = self._input_warn[name]
         norm_warn = self._norm_warn[name]
+        quaternion_in = INPUT[name].representation == 'quaternion'
         node = self
 
         def on_message(msg):
@@ -222,6 +224,8 @@ class Converter:
                 values, position, norm = extract(msg)
                 q = plan.to_q[name](values)
             except (ConversionError, MessageError) as exc:
+                if quaternion_in and exc.__class__ is ConversionError:
+                    exc = quaternion_rejection(extract, msg, exc)  # the reader's words
                 stats.rejected += 1
                 stats.last_rejection = exc
                 warn.warning('%s: message rejected, nothing published: %s', topic, exc)

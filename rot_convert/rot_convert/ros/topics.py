@@ -27,26 +27,18 @@ from rot_convert.ros.messages import (
 @dataclass(frozen=True, slots=True)
 class Topic:
     """
-    One topic of the node.
+    One topic of the node: its :class:`rot_convert.orientations.topics.TopicData`, bound to rclpy.
+
+    ``name``, ``direction``, ``representation``, ``carries_position`` and ``content`` are the
+    data's (see there); ``type_name`` is derived from the message class. Added here:
 
     Attributes
     ----------
-    name : str
-        Suffix: the topic is ``~/<direction>/<name>``; also the value in ``inputs``/``outputs``.
-    direction : str
-        ``'in'`` (a subscription) or ``'out'`` (a publisher).
     msg_type : type
         The message class.
-    representation : str
-        The core representation of the values the topic carries (``'quaternion'``, ``'euler'``,
-        ``'rodrigues'``, ``'rotation_vector'``).
     adapter : callable
         Input: the extractor ``extract(msg) -> (values, position, norm)``; output: the writer
         ``write(out, values, position)`` (see :mod:`rot_convert.ros.messages`).
-    carries_position : bool
-        Input: the message has a position that ``~/out/pose`` keeps; output: it carries one.
-    content : str
-        What the topic carries, in words (the docs tables).
 
     """
 
