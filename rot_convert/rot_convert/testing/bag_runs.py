@@ -81,6 +81,12 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot, matplotlib.backends.backend_agg, matplotlib.backends.backend_svg
 import encodings.idna, secrets, shutil
+import importlib, pkgutil, rosbags
+for found in pkgutil.walk_packages(rosbags.__path__, 'rosbags.'):  # it imports some lazily
+    try:
+        importlib.import_module(found.name)
+    except Exception:  # an optional part (e.g. a missing extra): the command does not use it
+        pass
 uid = int(sys.argv[1])
 if uid >= 0:
     # The interpreter lives under /root (mode 700): it is started as root and gives up root
