@@ -13,7 +13,10 @@ timed; default 1 process for all five); this driver (the node's /diagnostics, /p
 search's bookkeeping); a bare rclpy service (bench/bare_service.py); 8 service clients
 (``soak.py client``). The driver once also published, from a thread beside the executor that
 took the five outputs: one GIL for 1.6k sends and 7.9k receptions a second, so every stall of
-one delayed the other and the sends came in bursts.
+one delayed the other and the sends came in bursts. The publisher and the receivers handle the
+messages as CDR bytes (rclpy's serialized publish, raw subscriptions): deserializing the five
+outputs cost the receiver 42 % of a core at 1.4k msg/s, and that receiver falling behind after
+a stall was how the 10-minute soak failed before; on bytes it needs 28 % at 2k msg/s.
 
 1. The node (``python -m rot_convert``, all five outputs, ~/in/pose reliable, every queue
    ``--depth`` deep, 10 000 by default: the node's documented ``qos_overrides`` parameters) is
@@ -27,8 +30,10 @@ one delayed the other and the sends came in bursts.
    its send time (CLOCK_MONOTONIC, shared by all processes) in ``pose.position.x``, which the
    node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
    reports its own lateness behind the schedule (a stall is caught up at once, and measured).
-   The node's RSS and CPU are sampled from /proc every second; the CPU of every process of the
-   benchmark and the driver's garbage-collection time are reported.
+   The soak starts after SETTLE s of quiet (the failed trials' queues drained). The node's RSS
+   and CPU are sampled from /proc every second; the CPU of every process of the benchmark, the
+   driver's garbage-collection time and the machine's idle and stolen CPU (/proc/stat: a VM's
+   host taking the CPU shows as steal) are reported.
 3. From before the rate search to the end, 8 client processes each call the node's ~/convert
    and a bare rclpy service (bench/bare_service.py) in turn, each `--call-rate` times a second,
    waiting up to 3 s per call and not re-sending; their counts start afresh with the soak
@@ -52,6 +57,7 @@ import pathlib
 import select
 import signal
 import statistics
+import struct
 import subprocess
 import sys
 import tempfile
@@ -68,6 +74,7 @@ CLIENTS = 8
 CALL_TIMEOUT = 3.0
 SOAK_DEPTH = 10000
 RSS_LIMIT_MB = 1.0
+SETTLE = 5.0  # s of quiet between the rate search and the soak
 
 
 # -- the client child: python bench/soak.py client RATE SERVICE... -------------------------------
@@ -139,6 +146,24 @@ def run_client(rate, services):
     return 0
 
 
+# -- the messages as CDR bytes --------------------------------------------------------------------
+
+# Both children handle the messages as CDR bytes (little-endian, after a 4-byte encapsulation
+# header): a stamped message starts with header.stamp.sec (int32) and .nanosec (uint32), then
+# header.frame_id (uint32 length with the NUL, the characters). Deserializing five outputs cost
+# the receiver 42 % of a core at 1.4k msg/s, CPU the node and the publisher then lacked.
+_STAMP_SEC, _STAMP_NANOSEC, _FRAME_ID = 4, 8, 12
+_uint_at = struct.Struct('<I').unpack_from
+
+
+def _pose_x_offset(cdr):
+    """Return where a serialized PoseStamped's pose.position.x (float64) is in `cdr`."""
+    if cdr[1] != 1:
+        raise ValueError('not little-endian CDR: encapsulation %r' % bytes(cdr[:4]))
+    end_of_frame_id = _FRAME_ID + 4 + _uint_at(cdr, _FRAME_ID)[0]
+    return 4 + (end_of_frame_id - 4 + 7) // 8 * 8  # float64 aligned to 8 within the body
+
+
 # -- the publisher child: python bench/soak.py publish TOPIC --------------------------------------
 
 def run_publisher(topic, depth):
@@ -157,6 +182,7 @@ def run_publisher(topic, depth):
     import rclpy
     from geometry_msgs.msg import PoseStamped
     from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import serialize_message
     from rclpy.signals import SignalHandlerOptions
 
     stop = {'now': False}
@@ -168,7 +194,11 @@ def run_publisher(topic, depth):
     msg = PoseStamped()
     msg.header.frame_id = 'bench'
     msg.pose.orientation.x, msg.pose.orientation.w = 0.1, 0.99498743710662
-    stamp, position = msg.header.stamp, msg.pose.position
+    # Sent serialized (rclpy's publish of bytes): one message's CDR, its stamp and position.x
+    # written in place; a message object would be converted and serialized on every send.
+    cdr = bytearray(serialize_message(msg))
+    x_offset = _pose_x_offset(cdr)
+    put_int, put_uint, put_double = (struct.Struct(f).pack_into for f in ('<i', '<I', '<d'))
     deadline = time.monotonic() + 30.0
     while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -181,7 +211,7 @@ def run_publisher(topic, depth):
         phase, total, rate = line.split()
         total, rate = int(total), float(rate)
         lateness = array.array('d', bytes(8 * total))
-        stamp.sec = int(phase)
+        put_int(cdr, _STAMP_SEC, int(phase))
         start = clock()
         next_progress = start + 1.0
         worst = 0.0
@@ -194,9 +224,9 @@ def run_publisher(topic, depth):
                 late = now - start - seq / rate
                 lateness[seq] = late
                 worst = max(worst, late)
-                stamp.nanosec = seq
-                position.x = now
-                publisher.publish(msg)
+                put_uint(cdr, _STAMP_NANOSEC, seq)
+                put_double(cdr, x_offset, now)
+                publisher.publish(bytes(cdr))
                 seq += 1
             if now >= next_progress:
                 print('PROGRESS %d %.6f' % (seq, worst), flush=True)
@@ -218,6 +248,7 @@ def run_publisher(topic, depth):
 
 
 # -- the receiver child: python bench/soak.py receive TOPIC TYPE DEPTH ----------------------------
+
 
 def spin_slices(executor, predicate, timeout, step=0.05):
     """
@@ -268,15 +299,18 @@ def run_receiver(depth, topics):
     latency = {'phase': None, 'values': array.array('d')}
     clock = time.monotonic
 
+    phase_of = struct.Struct('<i').unpack_from
+    double_at = struct.Struct('<d').unpack_from
+
     def make_callback(count, timed):
-        def callback(msg):
+        def callback(data):  # the message's CDR bytes (a raw subscription): see _pose_x_offset
             now = clock()
-            phase = msg.header.stamp.sec
+            phase = phase_of(data, _STAMP_SEC)[0]
             count[phase] = count.get(phase, 0) + 1
             if timed:
                 if phase != latency['phase']:
                     latency['phase'], latency['values'] = phase, array.array('d')
-                latency['values'].append(now - msg.pose.position.x)
+                latency['values'].append(now - double_at(data, _pose_x_offset(data))[0])
         return callback
 
     qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
@@ -285,7 +319,7 @@ def run_receiver(depth, topics):
         package, _, name = type_name.split('/')
         msg_type = getattr(importlib.import_module(package + '.msg'), name)
         subs.append(node.create_subscription(
-            msg_type, topic, make_callback(count, name == 'PoseStamped'), qos))
+            msg_type, topic, make_callback(count, name == 'PoseStamped'), qos, raw=True))
     executor = EventsExecutor()
     executor.add_node(node)
     matched = spin_slices(executor, lambda: all(s.get_publisher_count() for s in subs), 30.0)
@@ -331,6 +365,13 @@ def _type_name(msg_type):
 def _percentile(sorted_values, fraction):
     last = len(sorted_values) - 1
     return sorted_values[min(last, int(round(fraction * last)))]
+
+
+def _machine_jiffies():
+    """Return (idle, steal, total) CPU time of the whole machine so far, in clock ticks."""
+    with open('/proc/stat') as f:
+        ticks = [int(x) for x in f.readline().split()[1:9]]  # user .. steal
+    return ticks[3] + ticks[4], ticks[7], sum(ticks)
 
 
 def _crash_free(child, code):
@@ -649,28 +690,37 @@ def soak(driver, node, seconds, rate, log, others):
 
     t0 = time.monotonic()
     cpu0, own0, others0 = node.child.cpu_seconds(), sum(os.times()[:2]), cpu_of_others()
+    machine = [_machine_jiffies()]
     pub.start(node.phase, total, rate)
     next_note = 30.0
-    noted = {'t': 0.0, 'cpu': 0.0, 'own': 0.0, 'gc': 0.0, 'late': 0.0}
+    noted = {'t': 0.0, 'cpu': 0.0, 'own': 0.0, 'gc': 0.0, 'late': 0.0, 'jiffies': machine[0]}
     try:
         while pub.poll() and pub.done is None:
             driver.spin_until(lambda: not pub.poll() or pub.done, 1.0)
             t = time.monotonic() - t0
             samples.append((t, node.child.rss_mb(), node.child.cpu_seconds() - cpu0))
-            row = {'t': t, 'cpu': samples[-1][2], 'own': sum(os.times()[:2]) - own0,
+            machine.append(_machine_jiffies())
+            (idle0, steal0, total0), (idle1, steal1, total1) = machine[-2:]
+            row = {'idle': 100 * (idle1 - idle0) / max(1, total1 - total0),
+                   'steal': 100 * (steal1 - steal0) / max(1, total1 - total0),
+                   't': t, 'cpu': samples[-1][2], 'own': sum(os.times()[:2]) - own0,
                    'gc': sum(gc_clock.seconds), 'sent': pub.sent,
                    'in': counters.snapshot()['received'] - before['received'],
                    'out': node.counts[last], 'late': pub.take_worst()}
             trace.append(row)
             if t >= next_note:
                 span = t - noted['t']
+                (idle0, steal0, total0), (idle1, steal1, total1) = noted['jiffies'], machine[-1]
                 log('  %4.0f s: sent %d, node got %d, out/pose %d; last %.0f s: node CPU %.0f %%,'
-                    ' driver CPU %.0f %% (gc %.2f s), publisher %.3f s late at worst; RSS %.2f MB'
+                    ' driver CPU %.0f %% (gc %.2f s), publisher %.3f s late at worst; RSS %.2f MB;'
+                    ' machine idle %.0f %%, stolen %.1f %%'
                     % (t, row['sent'], row['in'], row['out'], span,
                        100 * (row['cpu'] - noted['cpu']) / span,
                        100 * (row['own'] - noted['own']) / span, row['gc'] - noted['gc'],
-                       max(r['late'] for r in trace if r['t'] > noted['t']), samples[-1][1]))
-                noted = row
+                       max(r['late'] for r in trace if r['t'] > noted['t']), samples[-1][1],
+                       100 * (idle1 - idle0) / (total1 - total0),
+                       100 * (steal1 - steal0) / (total1 - total0)))
+                noted = {**row, 'jiffies': machine[-1]}
                 next_note += 30.0
         if pub.done is None:
             raise RuntimeError('the publisher child exited during the soak')
@@ -718,9 +768,18 @@ def soak(driver, node, seconds, rate, log, others):
         'driver_gc_seconds': [round(x, 3) for x in gc_clock.seconds],
         'driver_gc_collections': gc_clock.count,
         # every 10 s: seconds, sent, node received, ~/out/pose received, publisher's lateness
+        # (s, worst), the machine's idle and stolen CPU (% of all cores, least and most of a
+        # 1 s sample: a VM's host taking the CPU shows as steal)
         'trace_every_10_s': [[round(r['t']), r['sent'], r['in'], r['out'],
-                              round(max(x['late'] for x in trace[i - 9:i + 1]), 3)]
+                              round(max(x['late'] for x in trace[i - 9:i + 1]), 3),
+                              round(min(x['idle'] for x in trace[i - 9:i + 1]), 1),
+                              round(max(x['steal'] for x in trace[i - 9:i + 1]), 1)]
                              for i, r in enumerate(trace) if i % 10 == 9],
+        'machine_idle_percent_mean': round(100 * (machine[-1][0] - machine[0][0])
+                                           / (machine[-1][2] - machine[0][2]), 1),
+        'machine_steal_percent_mean': round(100 * (machine[-1][1] - machine[0][1])
+                                            / (machine[-1][2] - machine[0][2]), 2),
+        'machine_steal_percent_max_1_s': round(max(r['steal'] for r in trace), 1),
     }
 
 
@@ -802,6 +861,7 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None,
         out['search_cpu'] = search['cpu']
         rate = fraction * search['max_rate_hz']
         seconds = minutes * 60.0
+        driver.spin_until(lambda: False, SETTLE)  # the failed trials' queues drained, repaired
         log('loss-free %.0f msg/s; soaking %.0f s at %.0f msg/s, %d clients calling ...'
             % (search['max_rate_hz'], seconds, rate, CLIENTS))
         for c in clients:
