@@ -30,7 +30,8 @@ a stall was how the 10-minute soak failed before; on bytes it needs 28 % at 2k m
    its send time (CLOCK_MONOTONIC, shared by all processes) in ``pose.position.x``, which the
    node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
    reports its own lateness behind the schedule (a stall is caught up at once, and measured).
-   The soak starts after SETTLE s of quiet (the failed trials' queues drained). The node's RSS
+   The soak starts once the node's counts stay the same for 2 s (the failed trials' queues
+   drained: in one run 425 of their messages reached the node after a fixed 5 s). The node's RSS
    and CPU are sampled from /proc every second; the CPU of every process of the benchmark, the
    driver's garbage-collection time and the machine's idle and stolen CPU (/proc/stat: a VM's
    host taking the CPU shows as steal) are reported.
@@ -74,7 +75,6 @@ CLIENTS = 8
 CALL_TIMEOUT = 3.0
 SOAK_DEPTH = 10000
 RSS_LIMIT_MB = 1.0
-SETTLE = 5.0  # s of quiet between the rate search and the soak
 
 
 # -- the client child: python bench/soak.py client RATE SERVICE... -------------------------------
@@ -405,6 +405,23 @@ class NodeCounters:
             if status.name.endswith(': converter'):
                 self.values = {v.key: v.value for v in status.values}
 
+    def settled(self, driver, quiet=2.0, limit=30.0):
+        """
+        Spin until the node's counts stay the same for `quiet` s (at most `limit`); return them.
+
+        The rate search's failed trials leave messages in the queues and repairs under way; the
+        soak starts once they are done, so that its counts are its own.
+        """
+        deadline = time.monotonic() + limit
+        last = self.snapshot()
+        while time.monotonic() < deadline:
+            driver.spin_until(lambda: False, quiet)
+            now = self.snapshot()
+            if now == last:
+                break
+            last = now
+        return last
+
     def snapshot(self):
         """Return (received, converted) of ~/in/pose and published per output, as ints."""
         kv = self.values
@@ -676,7 +693,7 @@ def soak(driver, node, seconds, rate, log, others):
     gc_clock = GcClock()
     counters = NodeCounters(driver)
     driver.spin_until(lambda: counters.values, 5.0)
-    before = counters.snapshot()
+    before = counters.settled(driver)
     node.new_phase()
     last = [t.rsplit('/', 1)[1] for t in node.topics_out].index('pose')  # ~/out/pose
 
@@ -861,7 +878,6 @@ def run(minutes, fraction, call_rate, log, search_window=20.0, fixed_rate=None,
         out['search_cpu'] = search['cpu']
         rate = fraction * search['max_rate_hz']
         seconds = minutes * 60.0
-        driver.spin_until(lambda: False, SETTLE)  # the failed trials' queues drained, repaired
         log('loss-free %.0f msg/s; soaking %.0f s at %.0f msg/s, %d clients calling ...'
             % (search['max_rate_hz'], seconds, rate, CLIENTS))
         for c in clients:
