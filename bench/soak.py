@@ -30,8 +30,8 @@ a stall was how the 10-minute soak failed before; on bytes it needs 28 % at 2k m
    its send time (CLOCK_MONOTONIC, shared by all processes) in ``pose.position.x``, which the
    node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
    reports its own lateness behind the schedule (a stall is caught up at once, and measured).
-   The soak starts once the node's counts stay the same for 2 s (the failed trials' queues
-   drained: in one run 425 of their messages reached the node after a fixed 5 s). The node's RSS
+   The soak starts once the node has used under a fifth of a core for 2 s in a row: the failed
+   trials' backlog drained (:func:`settle`). The node's RSS
    and CPU are sampled from /proc every second; the CPU of every process of the benchmark, the
    driver's garbage-collection time and the machine's idle and stolen CPU (/proc/stat: a VM's
    host taking the CPU shows as steal) are reported.
@@ -405,23 +405,6 @@ class NodeCounters:
             if status.name.endswith(': converter'):
                 self.values = {v.key: v.value for v in status.values}
 
-    def settled(self, driver, quiet=2.0, limit=30.0):
-        """
-        Spin until the node's counts stay the same for `quiet` s (at most `limit`); return them.
-
-        The rate search's failed trials leave messages in the queues and repairs under way; the
-        soak starts once they are done, so that its counts are its own.
-        """
-        deadline = time.monotonic() + limit
-        last = self.snapshot()
-        while time.monotonic() < deadline:
-            driver.spin_until(lambda: False, quiet)
-            now = self.snapshot()
-            if now == last:
-                break
-            last = now
-        return last
-
     def snapshot(self):
         """Return (received, converted) of ~/in/pose and published per output, as ints."""
         kv = self.values
@@ -682,6 +665,28 @@ def soak_classes(rosbench):
     return SoakDriver, SoakTarget
 
 
+def settle(driver, child, busy=0.2, quiet=2, limit=180.0):
+    """
+    Spin until the node used under `busy` of a core in each of `quiet` seconds in a row.
+
+    Return the seconds it took (at most `limit`: then the soak starts anyway, and the report
+    says so). The rate search's failed trials leave the node a backlog (10 000-deep queues
+    full, repairs under way) that can take a minute to drain; a soak started on it fails from
+    its first second. The node's CPU tells when it is done: its /diagnostics cannot, as its
+    timer waits behind the backlog in the same executor (counts unchanged for 2 s were taken
+    for quiet once, with 170 000 messages still queued).
+    """
+    t0 = time.monotonic()
+    calm = 0
+    cpu = child.cpu_seconds()
+    while calm < quiet and time.monotonic() - t0 < limit:
+        driver.spin_until(lambda: False, 1.0)
+        now = child.cpu_seconds()
+        calm = calm + 1 if now - cpu < busy else 0
+        cpu = now
+    return time.monotonic() - t0
+
+
 def soak(driver, node, seconds, rate, log, others):
     """
     Publish at `rate` for `seconds`; return the topic figures (counts, latency, RSS, CPU).
@@ -692,8 +697,11 @@ def soak(driver, node, seconds, rate, log, others):
     total = int(rate * seconds)
     gc_clock = GcClock()
     counters = NodeCounters(driver)
-    driver.spin_until(lambda: counters.values, 5.0)
-    before = counters.settled(driver)
+    settle_seconds = settle(driver, node.child)
+    log('the node settled in %.0f s; soaking' % settle_seconds)
+    counters.values = {}
+    driver.spin_until(lambda: counters.values, 5.0)  # a report made after the settling
+    before = counters.snapshot()
     node.new_phase()
     last = [t.rsplit('/', 1)[1] for t in node.topics_out].index('pose')  # ~/out/pose
 
@@ -760,6 +768,7 @@ def soak(driver, node, seconds, rate, log, others):
     after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
     return {
         'rate_hz': rate, 'seconds': seconds, 'sent': pub.done['sent'],
+        'settle_seconds': round(settle_seconds, 1), 'settled': settle_seconds < 180.0,
         'send_rate_held_hz': pub.done['sent'] / elapsed,
         'publisher_lateness_ms': {k[9:-3]: pub.done[k] for k in pub.done
                                   if k.startswith('lateness_')},
@@ -927,11 +936,11 @@ def summary(out):
     t, services = out['topics'], out['services']
     rows = ['soak: %s' % ', '.join('%s %s' % (k.replace('_', ' '), 'yes' if v else 'NO')
                                    for k, v in out['verdict'].items()),
-            '%s, soak %.0f msg/s for %.0f s, %d sent'
+            '%s, settled in %.0f s, soak %.0f msg/s for %.0f s, %d sent'
             ' (held %.1f msg/s; publisher late p99 %.1f ms, max %.1f ms)'
             % ('no search: rate given' if out.get('rate_given_hz') else 'loss-free rate %.0f msg/s'
                ' (%g s windows)' % (out['loss_free_rate_hz'], out['search_window_s']),
-               t['rate_hz'], t['seconds'],
+               t['settle_seconds'], t['rate_hz'], t['seconds'],
                t['sent'], t['send_rate_held_hz'], t['publisher_lateness_ms']['p99'],
                t['publisher_lateness_ms']['max'])]
     rows += ['  %s: received %d, lost %d' % (topic, n, t['lost'][topic])
