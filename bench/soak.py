@@ -31,10 +31,10 @@ a stall was how the 10-minute soak failed before; on bytes it needs 28 % at 2k m
    node keeps on ~/out/pose: latency p50 / p99 from publication to ~/out/pose. The publisher
    reports its own lateness behind the schedule (a stall is caught up at once, and measured).
    The soak starts once the node has used under a fifth of a core for 2 s in a row: the failed
-   trials' backlog drained (:func:`settle`). The node's RSS
-   and CPU are sampled from /proc every second; the CPU of every process of the benchmark, the
-   driver's garbage-collection time and the machine's idle and stolen CPU (/proc/stat: a VM's
-   host taking the CPU shows as steal) are reported.
+   trials' backlog drained (:func:`settle`). The node's RSS and CPU are sampled from /proc
+   every second; the CPU of every process of the benchmark, the driver's garbage-collection
+   time and the machine's idle and stolen CPU (/proc/stat: a VM's host taking the CPU shows as
+   steal) are reported.
 3. From before the rate search to the end, 8 client processes each call the node's ~/convert
    and a bare rclpy service (bench/bare_service.py) in turn, each `--call-rate` times a second,
    waiting up to 3 s per call and not re-sending; their counts start afresh with the soak
@@ -75,6 +75,7 @@ CLIENTS = 8
 CALL_TIMEOUT = 3.0
 SOAK_DEPTH = 10000
 RSS_LIMIT_MB = 1.0
+SETTLE_LIMIT = 180.0  # s the soak waits at most for the search's backlog to drain
 
 
 # -- the client child: python bench/soak.py client RATE SERVICE... -------------------------------
@@ -150,8 +151,7 @@ def run_client(rate, services):
 
 # Both children handle the messages as CDR bytes (little-endian, after a 4-byte encapsulation
 # header): a stamped message starts with header.stamp.sec (int32) and .nanosec (uint32), then
-# header.frame_id (uint32 length with the NUL, the characters). Deserializing five outputs cost
-# the receiver 42 % of a core at 1.4k msg/s, CPU the node and the publisher then lacked.
+# header.frame_id (uint32 length with the NUL, the characters).
 _STAMP_SEC, _STAMP_NANOSEC, _FRAME_ID = 4, 8, 12
 _uint_at = struct.Struct('<I').unpack_from
 
@@ -248,7 +248,6 @@ def run_publisher(topic, depth):
 
 
 # -- the receiver child: python bench/soak.py receive TOPIC TYPE DEPTH ----------------------------
-
 
 def spin_slices(executor, predicate, timeout, step=0.05):
     """
@@ -665,7 +664,7 @@ def soak_classes(rosbench):
     return SoakDriver, SoakTarget
 
 
-def settle(driver, child, busy=0.2, quiet=2, limit=180.0):
+def settle(driver, child, busy=0.2, quiet=2, limit=SETTLE_LIMIT):
     """
     Spin until the node used under `busy` of a core in each of `quiet` seconds in a row.
 
@@ -768,7 +767,7 @@ def soak(driver, node, seconds, rate, log, others):
     after_warm_up = next(rss for t, rss, _ in samples if t >= warm_up)
     return {
         'rate_hz': rate, 'seconds': seconds, 'sent': pub.done['sent'],
-        'settle_seconds': round(settle_seconds, 1), 'settled': settle_seconds < 180.0,
+        'settle_seconds': round(settle_seconds, 1), 'settled': settle_seconds < SETTLE_LIMIT,
         'send_rate_held_hz': pub.done['sent'] / elapsed,
         'publisher_lateness_ms': {k[9:-3]: pub.done[k] for k in pub.done
                                   if k.startswith('lateness_')},
