@@ -373,6 +373,12 @@ def _machine_jiffies():
     return ticks[3] + ticks[4], ticks[7], sum(ticks)
 
 
+def _machine_percent(before, after):
+    """Return the machine's (idle, stolen) CPU between two _machine_jiffies(), in % of all."""
+    total = max(1, after[2] - before[2])
+    return 100 * (after[0] - before[0]) / total, 100 * (after[1] - before[1]) / total
+
+
 def _crash_free(child, code):
     return code == 0 and 'Traceback' not in child.output()
 
@@ -724,17 +730,16 @@ def soak(driver, node, seconds, rate, log, others):
             t = time.monotonic() - t0
             samples.append((t, node.child.rss_mb(), node.child.cpu_seconds() - cpu0))
             machine.append(_machine_jiffies())
-            (idle0, steal0, total0), (idle1, steal1, total1) = machine[-2:]
-            row = {'idle': 100 * (idle1 - idle0) / max(1, total1 - total0),
-                   'steal': 100 * (steal1 - steal0) / max(1, total1 - total0),
-                   't': t, 'cpu': samples[-1][2], 'own': sum(os.times()[:2]) - own0,
-                   'gc': sum(gc_clock.seconds), 'sent': pub.sent,
+            idle, steal = _machine_percent(*machine[-2:])
+            row = {'idle': idle, 'steal': steal, 't': t, 'cpu': samples[-1][2],
+                   'own': sum(os.times()[:2]) - own0, 'gc': sum(gc_clock.seconds),
+                   'sent': pub.sent,
                    'in': counters.snapshot()['received'] - before['received'],
                    'out': node.counts[last], 'late': pub.take_worst()}
             trace.append(row)
             if t >= next_note:
                 span = t - noted['t']
-                (idle0, steal0, total0), (idle1, steal1, total1) = noted['jiffies'], machine[-1]
+                idle, steal = _machine_percent(noted['jiffies'], machine[-1])
                 log('  %4.0f s: sent %d, node got %d, out/pose %d; last %.0f s: node CPU %.0f %%,'
                     ' driver CPU %.0f %% (gc %.2f s), publisher %.3f s late at worst; RSS %.2f MB;'
                     ' machine idle %.0f %%, stolen %.1f %%'
@@ -742,8 +747,7 @@ def soak(driver, node, seconds, rate, log, others):
                        100 * (row['cpu'] - noted['cpu']) / span,
                        100 * (row['own'] - noted['own']) / span, row['gc'] - noted['gc'],
                        max(r['late'] for r in trace if r['t'] > noted['t']), samples[-1][1],
-                       100 * (idle1 - idle0) / (total1 - total0),
-                       100 * (steal1 - steal0) / (total1 - total0)))
+                       idle, steal))
                 noted = {**row, 'jiffies': machine[-1]}
                 next_note += 30.0
         if pub.done is None:
@@ -800,10 +804,8 @@ def soak(driver, node, seconds, rate, log, others):
                               round(min(x['idle'] for x in trace[i - 9:i + 1]), 1),
                               round(max(x['steal'] for x in trace[i - 9:i + 1]), 1)]
                              for i, r in enumerate(trace) if i % 10 == 9],
-        'machine_idle_percent_mean': round(100 * (machine[-1][0] - machine[0][0])
-                                           / (machine[-1][2] - machine[0][2]), 1),
-        'machine_steal_percent_mean': round(100 * (machine[-1][1] - machine[0][1])
-                                            / (machine[-1][2] - machine[0][2]), 2),
+        'machine_idle_percent_mean': round(_machine_percent(machine[0], machine[-1])[0], 1),
+        'machine_steal_percent_mean': round(_machine_percent(machine[0], machine[-1])[1], 2),
         'machine_steal_percent_max_1_s': round(max(r['steal'] for r in trace), 1),
     }
 
