@@ -92,17 +92,8 @@ def test_shipped_params_file_starts_the_node_with_its_values(ros, start_node):
     assert convert_one(ros, '/rot_convert/in/quaternion', '/rot_convert/out/euler'), node.output()
 
 
-def _endpoint_qos(ros, topic, kind, timeout=15.0):
-    getter = (ros.node.get_publishers_info_by_topic if kind == 'publisher'
-              else ros.node.get_subscriptions_info_by_topic)
-    found = []
-
-    def seen():
-        found[:] = [i.qos_profile for i in getter(topic) if i.node_name == 'rot_convert']
-        return bool(found)
-
-    assert ros.spin_until(seen, timeout), f'no {kind} of rot_convert on {topic}'
-    return found[0]
+def _endpoint_qos(ros, topic, kind):
+    return ros.endpoint_qos(topic, kind, node_name='rot_convert')[0]
 
 
 QOS_FILE = textwrap.dedent("""\

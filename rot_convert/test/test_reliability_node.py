@@ -193,13 +193,11 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
 def test_qos_override_makes_the_subscription_reliable(ros, start_node):
     """The documented override syntax takes effect (the remote endpoint reports RELIABLE)."""
     node = start_node(*rm.node_args_reliable(inputs=('pose',), outputs=()))
-    topic = f'{rm.NODE}/in/pose'
-    assert ros.spin_until(lambda: ros.node.get_subscriptions_info_by_topic(topic), 20.0), \
-        node.output()
-    info = ros.node.get_subscriptions_info_by_topic(topic)
-    assert [i.qos_profile.reliability for i in info] == [ReliabilityPolicy.RELIABLE]
-    other = ros.node.get_subscriptions_info_by_topic(f'{rm.NODE}/in/quaternion')
-    assert [i.qos_profile.reliability for i in other] == [ReliabilityPolicy.BEST_EFFORT]
+    assert node.proc.poll() is None, node.output()
+    pose = ros.endpoint_qos(f'{rm.NODE}/in/pose', 'subscription', timeout=20.0)
+    assert [q.reliability for q in pose] == [ReliabilityPolicy.RELIABLE]
+    other = ros.endpoint_qos(f'{rm.NODE}/in/quaternion', 'subscription', timeout=20.0)
+    assert [q.reliability for q in other] == [ReliabilityPolicy.BEST_EFFORT]
 
 
 def test_publisher_killed_and_restarted_conversion_resumes(ros, start_node, start_process):

@@ -273,6 +273,26 @@ class RosHarness:
         """Return whether `topic` has `count` publishers within `timeout` s."""
         return self.spin_until(lambda: self.node.count_publishers(topic) >= count, timeout)
 
+    def endpoint_qos(self, topic, kind, node_name=None, timeout=15.0):
+        """Return the QoS profiles of `topic`'s endpoints once discovery shows at least one.
+
+        `kind` is 'publisher' or 'subscription'; `node_name`, if given, keeps only that node's.
+        Fails the test after `timeout` s. Discovery reports endpoints one by one, so wait for
+        each topic asked about, never only for the first.
+        """
+        getter = (self.node.get_publishers_info_by_topic if kind == 'publisher'
+                  else self.node.get_subscriptions_info_by_topic)
+        found = []
+
+        def seen():
+            found[:] = [i.qos_profile for i in getter(topic)
+                        if node_name is None or i.node_name == node_name]
+            return bool(found)
+
+        if not self.spin_until(seen, timeout):
+            pytest.fail(f'no {kind} on {topic} after {timeout} s')
+        return found
+
     def wait_for_service(self, client, process=None, timeout=20.0):
         """Wait until `client`'s service is ready; fail naming it (and `process`'s output)."""
         if not self.spin_until(client.service_is_ready, timeout):
