@@ -274,7 +274,8 @@ class RosHarness:
         return self.spin_until(lambda: self.node.count_publishers(topic) >= count, timeout)
 
     def endpoint_qos(self, topic, kind, node_name=None, timeout=15.0):
-        """Return the QoS profiles of `topic`'s endpoints once discovery shows at least one.
+        """
+        Return the QoS profiles of `topic`'s endpoints once discovery shows at least one.
 
         `kind` is 'publisher' or 'subscription'; `node_name`, if given, keeps only that node's.
         Fails the test after `timeout` s. Discovery reports endpoints one by one, so wait for
