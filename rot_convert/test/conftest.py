@@ -38,7 +38,11 @@ from rot_convert.testing.vmath import (  # noqa: F401 - fixtures, found by pytes
 
 processes.isolate_ros_environment()
 
+# 'ci' is reproducible for a given tree, but Hypothesis also draws literals from the project's
+# own source, so any change to the code reshuffles the examples. 'explore' (a fresh random draw
+# per run) looks for what 'ci' has not met yet: HYPOTHESIS_PROFILE=explore scripts/test-py312.
 settings.register_profile('ci', derandomize=True, deadline=None, print_blob=True)
+settings.register_profile('explore', deadline=None, print_blob=True)
 settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'ci'))
 
 REPO = pathlib.Path(__file__).resolve().parents[2]

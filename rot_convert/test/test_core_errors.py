@@ -212,6 +212,54 @@ def test_subnormal_and_negative_zero(rep):
         pytest.approx(1e-320, rel=1e-3)
 
 
+@pytest.mark.parametrize('w', [5e-324, -5e-324, 0.0, -0.0])
+@pytest.mark.parametrize('xyz, unit', [
+    ((0.0, -3.0, 0.5), (0.0, 3.0 / math.sqrt(9.25), -0.5 / math.sqrt(9.25))),
+    ((0.0, 0.0, 2.0 * math.pi), (0.0, 0.0, 1.0)),
+    ((-4.0, 3.0, 0.0), (0.8, -0.6, 0.0)),
+])
+def test_w_that_underflows_when_normalised_gets_the_w_zero_sign_rule(xyz, unit, w):
+    """
+    The result has w = 0 and its first non-zero value > 0: w / |q| rounds to 0 (|q| > 2 here).
+
+    Both paths used to pick the sign from the input's w before dividing (found by hypothesis):
+    (0, -3, 0.5, 5e-324) became (0, -0.986, 0.164, 0), which is not the canonical sign.
+    """
+    q = [*xyz, w]
+    want = [*unit, 0.0]
+    for out in (convert(q, 'quaternion', 'quaternion'),
+                convert(np.array([q]), 'quaternion', 'quaternion')[0].tolist()):
+        assert out == pytest.approx(want, rel=1e-15, abs=0.0), (q, out)
+        assert math.copysign(1.0, out[3]) == 1.0, (q, out)  # +0.0, as canonical() gives
+
+
+@pytest.mark.parametrize('rep', ['quaternion', 'rodrigues', 'rotation_vector', 'mrp'])
+@pytest.mark.parametrize('t', [5e-324, 3e-320, 2.5e-310, 1e-200, 1e-160])
+def test_tiny_rotation_has_a_unit_axis(rep, t):
+    """
+    (0, t, t) and (3t, 4t, 0) are exact; their axes are (0, 1, 1) / sqrt(2) and (0.6, 0.8, 0).
+
+    A subnormal |xyz| keeps fewer than 53 bits (|(0, 5e-324, 5e-324)| rounds to 5e-324), so
+    dividing by it gave the axis (0, 1, 1), found by hypothesis in CI.
+    """
+    if rep == 'rotation_vector' and t == 5e-324:
+        # The quaternion's xyz is v / 2, and 5e-324 / 2 rounds (to even) to 0: the identity.
+        assert convert([0.0, t, t], rep, 'axis_angle') == [1.0, 0.0, 0.0, 0.0]
+        return
+    w = [1.0] if rep == 'quaternion' else []
+    rows = [[0.0, t, t] + w, [3 * t, 4 * t, 0.0] + w]
+    axes = [[0.0, math.sqrt(0.5), math.sqrt(0.5)], [0.6, 0.8, 0.0]]
+    # The angle is 2|xyz| (quaternion), 4|xyz| (MRP), |xyz| (rotation vector) or 2|xyz| (Gibbs).
+    factor = {'quaternion': 2.0, 'rodrigues': 2.0, 'rotation_vector': 1.0, 'mrp': 4.0}[rep]
+    norms = [math.sqrt(2.0) * t, 5.0 * t]
+    batch = convert(np.array(rows), rep, 'axis_angle')
+    for n, (row, axis, norm) in enumerate(zip(rows, axes, norms, strict=True)):
+        for out in (convert(row, rep, 'axis_angle'), batch[n].tolist()):
+            assert out[:3] == pytest.approx(axis, rel=1e-15, abs=1e-16), (row, out)
+            # The angle is as exact as a number this small can be: 2 subnormal ulps.
+            assert abs(out[3] - factor * norm) <= max(4e-16 * factor * norm, 1e-323), (row, out)
+
+
 # ---------------------------------------------------------------------------------------------
 # Huge values together, and batches against their rows.
 

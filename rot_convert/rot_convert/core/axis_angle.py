@@ -5,11 +5,12 @@ Input axes of any non-zero length are normalised (overflow-safe); a zero axis is
 finite angle is accepted (in degrees reduced exactly modulo 360 first, see
 :mod:`rot_convert.core.angles`). The identity is returned as [1, 0, 0, 0]. The angle is
 2 atan2(|xyz|, w) and the axis xyz / |xyz| from the quaternion, so both stay accurate near 0 and
-near 180 degrees (where R - R^T vanishes). With w >= 0, atan2(|xyz|, w) is at most pi / 2, but
-pi / 2 lies between float(pi / 2) and the next float up, so a faithfully rounded atan2 (numpy's
-SIMD one on AVX-512, for example) may return that next float, and the angle would be pi + 1 ulp:
-both paths clamp the angle to float(pi) (:data:`PI`), which keeps the range [0, pi] (and
-[0, 180] in degrees, as float(pi) * R2D is 180.0).
+near 180 degrees (where R - R^T vanishes); when |xyz| is subnormal, the axis is still a unit
+vector (:func:`~rot_convert.core.quaternion.unit_axis`). With w >= 0, atan2(|xyz|, w) is at most
+pi / 2, but pi / 2 lies between float(pi / 2) and the next float up, so a faithfully rounded
+atan2 (numpy's SIMD one on AVX-512, for example) may return that next float, and the angle
+would be pi + 1 ulp: both paths clamp the angle to float(pi) (:data:`PI`), which keeps the
+range [0, pi] (and [0, 180] in degrees, as float(pi) * R2D is 180.0).
 
 """
 
@@ -25,6 +26,8 @@ from rot_convert.core.quaternion import (
     sin_half,
     sin_half_rows,
     sumsq_rows,
+    unit_axis,
+    unit_axis_rows,
 )
 
 _sqrt = math.sqrt
@@ -65,6 +68,9 @@ def from_unit_quaternion(q, conv, degrees):
         angle = PI
     if degrees:
         angle *= R2D
+    if s < 1e-150:  # |xyz| may be subnormal, with fewer than 53 bits: see unit_axis
+        x, y, z = unit_axis(x, y, z, s)
+        return [x, y, z, angle]
     return [x / s, y / s, z / s, angle]
 
 
@@ -95,8 +101,7 @@ def from_unit_quaternion_rows(q, conv, degrees):
     s = sin_half_rows(q)
     zero = s == 0.0
     out = np.empty((q.shape[0], 4))
-    with np.errstate(divide='ignore', invalid='ignore'):
-        out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), q[:, :3] / s[:, None])
+    out[:, :3] = np.where(zero[:, None], np.array([1.0, 0.0, 0.0]), unit_axis_rows(q, s))
     angle = np.minimum(2.0 * np.arctan2(s, q[:, 3]), PI)  # clamped: see the module docstring
     out[:, 3] = angle * R2D if degrees else angle
     return out

@@ -95,6 +95,24 @@ def sin_half(x, y, z):
     return _sqrt(s2)
 
 
+def unit_axis(x, y, z, s):
+    """
+    Return (x, y, z) / s, the unit rotation axis, given s = sin_half(x, y, z) > 0.
+
+    Below 1e-150, s is a value sin_half scaled back down, and under about 2.2e-308 (subnormal)
+    it keeps fewer than 53 significant bits: (0, 5e-324, 5e-324) has s = 5e-324, not
+    7.07e-324. There the vector is scaled by 2^600 and divided by its own norm instead.
+
+    >>> unit_axis(0.0, 5e-324, 5e-324, sin_half(0.0, 5e-324, 5e-324))
+    (0.0, 0.7071067811865475, 0.7071067811865475)
+
+    """
+    if s < 1e-150:
+        x, y, z = x * _UP, y * _UP, z * _UP
+        s = _sqrt(x * x + y * y + z * z)
+    return x / s, y / s, z / s
+
+
 def within_norm(x, y, z, limit):
     """
     Return (x, y, z), each moved one ulp towards 0 as often as needed for |(x, y, z)| <= limit.
@@ -132,9 +150,10 @@ def to_unit_quaternion(values, conv, degrees):
         return canonical(x, y, z, w)
     if 1e-300 < n2 < 1e300:
         n = _sqrt(n2)
-        if w > 0.0:
-            return (x / n, y / n, z / n, w / n)
-        return canonical(x / n, y / n, z / n, w / n)
+        x, y, z, w = x / n, y / n, z / n, w / n
+        if w > 0.0:  # tested after the division: a subnormal w may have become 0
+            return (x, y, z, w)
+        return canonical(x, y, z, w)
     # Zero, tiny, huge or not finite: clean() names a non-finite value; normalize() rescales
     # the others, or refuses zero.
     x, y, z, w = clean(values, 4, 'quaternion')
@@ -182,11 +201,11 @@ def normalize_rows(q, what='quaternion'):
         n2 = sumsq_rows(q)
     n = np.sqrt(n2)
     n[(n2 >= UNIT_LOW) & (n2 <= UNIT_HIGH)] = 1.0  # unit to rounding: as normalize()
-    w = q[:, 3]
     # Divide by the norm carrying w's sign: x / -n == -(x / n) exactly, which is what
-    # canonical(x / n, ...) gives. Rows with w == 0 follow the full rule separately.
-    out = q / np.copysign(n, w)[:, None]
-    zero = w == 0.0
+    # canonical(x / n, ...) gives. Rows whose w / n is 0 (w was 0, or a subnormal w
+    # underflowed in the division) follow the full rule separately, as canonical() does.
+    out = q / np.copysign(n, q[:, 3])[:, None]
+    zero = out[:, 3] == 0.0
     if zero.any():
         out[zero] = canonical_rows(q[zero] / n[zero, None])
     return out
@@ -210,6 +229,23 @@ def sin_half_rows(q):
     if tiny.any():
         s[tiny] = np.sqrt(sumsq_rows(xyz[tiny] * _UP)) * _DOWN
     return s
+
+
+def unit_axis_rows(q, s):
+    """
+    Return the (N, 3) unit axes xyz / s of unit quaternions, as :func:`unit_axis` computes them.
+
+    `s` is :func:`sin_half_rows` of `q`; rows with s == 0 come back as inf or nan, for the
+    caller to replace.
+    """
+    xyz = q[:, :3]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        axis = xyz / s[:, None]
+    tiny = (s < 1e-150) & (s > 0.0)
+    if tiny.any():
+        up = xyz[tiny] * _UP
+        axis[tiny] = up / np.sqrt(sumsq_rows(up))[:, None]
+    return axis
 
 
 def to_unit_quaternion_rows(arr, conv, degrees):
