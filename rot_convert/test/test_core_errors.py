@@ -256,8 +256,11 @@ def test_tiny_rotation_has_a_unit_axis(rep, t):
     for n, (row, axis, norm) in enumerate(zip(rows, axes, norms, strict=True)):
         for out in (convert(row, rep, 'axis_angle'), batch[n].tolist()):
             assert out[:3] == pytest.approx(axis, rel=1e-15, abs=1e-16), (row, out)
-            # The angle is as exact as a number this small can be: 2 subnormal ulps.
-            assert abs(out[3] - factor * norm) <= max(4e-16 * factor * norm, 1e-323), (row, out)
+            # A few ulps: |xyz| and atan2 each round once (atan2 may be 1 ulp off on SIMD math,
+            # as the perturbation mode makes it), and the angle is twice atan2. A subnormal
+            # angle has steps of 5e-324, so there the tolerance is 8 of them.
+            tol = max(1e-15 * factor * norm, 8 * 5e-324)
+            assert abs(out[3] - factor * norm) <= tol, (row, out)
 
 
 # ---------------------------------------------------------------------------------------------
