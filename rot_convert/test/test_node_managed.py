@@ -26,6 +26,16 @@ pytestmark = pytest.mark.ros
 
 NODE = '/rot_convert'
 S = math.sqrt(0.5)  # yaw 90 degrees: (0, 0, S, S)
+#: The state each transition the tests send ends in when it succeeds.
+GOAL = {
+    Transition.TRANSITION_CONFIGURE: State.PRIMARY_STATE_INACTIVE,
+    Transition.TRANSITION_ACTIVATE: State.PRIMARY_STATE_ACTIVE,
+    Transition.TRANSITION_DEACTIVATE: State.PRIMARY_STATE_INACTIVE,
+    Transition.TRANSITION_CLEANUP: State.PRIMARY_STATE_UNCONFIGURED,
+    Transition.TRANSITION_UNCONFIGURED_SHUTDOWN: State.PRIMARY_STATE_FINALIZED,
+    Transition.TRANSITION_INACTIVE_SHUTDOWN: State.PRIMARY_STATE_FINALIZED,
+    Transition.TRANSITION_ACTIVE_SHUTDOWN: State.PRIMARY_STATE_FINALIZED,
+}
 
 
 def managed_command(*ros_args):
@@ -56,9 +66,16 @@ class Lifecycle:
         return {t.transition.id for t in response.available_transitions}
 
     def change_to(self, transition_id):
+        """
+        Ask for a transition; return whether it succeeded.
+
+        A transition is not sent twice. If its response is lost (see RosHarness.call), the
+        node's state says whether it succeeded.
+        """
         response = self.ros.call(self.change, ChangeState.Request(
-            transition=Transition(id=transition_id)))
-        assert response is not None, self.process.output()
+            transition=Transition(id=transition_id)), attempts=1)
+        if response is None:
+            return self.state() == GOAL[transition_id]
         return response.success
 
 

@@ -300,13 +300,23 @@ class RosHarness:
             output = process.output() if process is not None else ''
             pytest.fail(f'service {client.srv_name} not ready after {timeout} s\n{output}')
 
-    def call(self, client, request, timeout=10.0):
-        """Call a service and return its response, or None on timeout."""
+    def call(self, client, request, timeout=10.0, attempts=2):
+        """
+        Call a service; return its response, or None if `attempts` calls got none in `timeout` s.
+
+        A call with no answer is sent again: Fast DDS drops a response when the server has not
+        yet matched the client's response reader (the server logs "failed to send response
+        (timeout)"; compare ros2/rmw#372), which a loaded machine makes likelier. Pass
+        attempts=1 for a request that must not be repeated (a lifecycle transition).
+        """
         if not self.spin_until(client.service_is_ready, timeout):
             return None
-        future = client.call_async(request)
-        self.spin_until(future.done, timeout)
-        return future.result() if future.done() else None
+        for _ in range(attempts):
+            future = client.call_async(request)
+            if self.spin_until(future.done, timeout):
+                return future.result()
+            client.remove_pending_request(future)
+        return None
 
     def publish_until(self, publisher, msg, done, timeout=10.0, period=0.25):
         """Publish `msg` every `period` s until done() (discovery may drop the first); bounded."""
