@@ -193,10 +193,10 @@ def test_hostile_messages_on_every_input_topic(ros, start_node, start_process, c
 def test_qos_override_makes_the_subscription_reliable(ros, start_node):
     """The documented override syntax takes effect (the remote endpoint reports RELIABLE)."""
     node = start_node(*rm.node_args_reliable(inputs=('pose',), outputs=()))
-    assert node.proc.poll() is None, node.output()
-    pose = ros.endpoint_qos(f'{rm.NODE}/in/pose', 'subscription', timeout=20.0)
+    pose = ros.endpoint_qos(f'{rm.NODE}/in/pose', 'subscription', process=node, timeout=20.0)
     assert [q.reliability for q in pose] == [ReliabilityPolicy.RELIABLE]
-    other = ros.endpoint_qos(f'{rm.NODE}/in/quaternion', 'subscription', timeout=20.0)
+    other = ros.endpoint_qos(f'{rm.NODE}/in/quaternion', 'subscription', process=node,
+                             timeout=20.0)
     assert [q.reliability for q in other] == [ReliabilityPolicy.BEST_EFFORT]
 
 

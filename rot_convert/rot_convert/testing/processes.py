@@ -273,13 +273,14 @@ class RosHarness:
         """Return whether `topic` has `count` publishers within `timeout` s."""
         return self.spin_until(lambda: self.node.count_publishers(topic) >= count, timeout)
 
-    def endpoint_qos(self, topic, kind, node_name=None, timeout=15.0):
+    def endpoint_qos(self, topic, kind, node_name=None, process=None, timeout=15.0):
         """
         Return the QoS profiles of `topic`'s endpoints once discovery shows at least one.
 
         `kind` is 'publisher' or 'subscription'; `node_name`, if given, keeps only that node's.
-        Fails the test after `timeout` s. Discovery reports endpoints one by one, so wait for
-        each topic asked about, never only for the first.
+        Fails the test after `timeout` s, naming the topic (and `process`'s output), as
+        wait_for_service does. Discovery reports endpoints one by one, so wait for each topic
+        asked about, never only for the first.
         """
         getter = (self.node.get_publishers_info_by_topic if kind == 'publisher'
                   else self.node.get_subscriptions_info_by_topic)
@@ -291,7 +292,8 @@ class RosHarness:
             return bool(found)
 
         if not self.spin_until(seen, timeout):
-            pytest.fail(f'no {kind} on {topic} after {timeout} s')
+            output = process.output() if process is not None else ''
+            pytest.fail(f'no {kind} on {topic} after {timeout} s\n{output}')
         return found
 
     def wait_for_service(self, client, process=None, timeout=20.0):
